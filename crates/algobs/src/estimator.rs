@@ -1,0 +1,87 @@
+//! The streaming estimator interface: one sample of position and input in, one estimate out.
+
+/// One measurement: time, measured position and input voltage.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Sample {
+    /// Time of the sample in seconds. Must increase strictly from one sample to the next.
+    pub t: f64,
+    /// Measured position `theta` (rad, or whatever length unit the model uses).
+    pub position: f64,
+    /// Input `V` at time `t` (volts). How the input behaves between samples is a property of
+    /// the estimator's configuration (see [`crate::InputModel`]).
+    pub input: f64,
+}
+
+impl Sample {
+    /// A sample from its three values.
+    pub const fn new(t: f64, position: f64, input: f64) -> Self {
+        Self { t, position, input }
+    }
+
+    /// True when all three values are finite.
+    pub fn is_finite(&self) -> bool {
+        self.t.is_finite() && self.position.is_finite() && self.input.is_finite()
+    }
+}
+
+/// What an estimator reports after a sample.
+///
+/// When `ready` is false the estimator has no estimate yet (start-up, or the sample was
+/// rejected) and `velocity` and `acceleration` are `0.0`; they are never NaN or infinite.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Estimate {
+    /// Estimated velocity `theta'`.
+    pub velocity: f64,
+    /// Estimated acceleration `theta''`.
+    pub acceleration: f64,
+    /// Whether `velocity` and `acceleration` are estimates.
+    pub ready: bool,
+}
+
+impl Estimate {
+    /// The "no estimate" value: zeros, not ready.
+    pub const NOT_READY: Estimate = Estimate {
+        velocity: 0.0,
+        acceleration: 0.0,
+        ready: false,
+    };
+
+    /// A ready estimate, or [`Estimate::NOT_READY`] when either value is not finite.
+    pub fn ready(velocity: f64, acceleration: f64) -> Self {
+        if velocity.is_finite() && acceleration.is_finite() {
+            Estimate {
+                velocity,
+                acceleration,
+                ready: true,
+            }
+        } else {
+            Estimate::NOT_READY
+        }
+    }
+
+    /// `Some((velocity, acceleration))` when ready.
+    pub fn state(&self) -> Option<(f64, f64)> {
+        self.ready.then_some((self.velocity, self.acceleration))
+    }
+}
+
+/// A causal streaming estimator of velocity and acceleration.
+///
+/// Implementations allocate nothing in [`update`](StateEstimator::update) and never return a
+/// non-finite number. A sample that is not finite, or whose time does not increase, is
+/// rejected: the estimator's state is left as it was and the result is not ready.
+pub trait StateEstimator {
+    /// Feed one sample, get the estimate at that sample's time.
+    fn update(&mut self, sample: Sample) -> Estimate;
+
+    /// Forget everything: the next sample starts a new estimation.
+    fn reset(&mut self);
+
+    /// Run [`update`](StateEstimator::update) over a slice; `out` gets one estimate per sample
+    /// (extra entries of `out` are left untouched; extra samples are not processed).
+    fn block(&mut self, samples: &[Sample], out: &mut [Estimate]) {
+        for (s, o) in samples.iter().zip(out.iter_mut()) {
+            *o = self.update(*s);
+        }
+    }
+}
