@@ -59,9 +59,13 @@ pub enum InputModel {
     /// position). Right for logged analogue signals and open-loop simulations.
     #[default]
     Smooth,
-    /// The input sampled at `t[k]` is held constant over `[t[k], t[k+1])`, as a digital
-    /// controller's output through a zero-order hold. The acceleration reported at `t[k]` is
-    /// then the one just before `t[k]`, with the input `V[k-1]` that acted up to `t[k]`.
+    /// The input is piecewise constant, as a digital controller's output through a zero-order
+    /// hold, and a sample's `input` is the value that was held over the interval *ending* at
+    /// that sample, `[t[k-1], t[k])`: what a control loop knows when it samples at `t[k]`,
+    /// before it computes its next output. (A log whose row `k` holds the output computed at
+    /// `t[k]` is shifted by one row to this convention; the lab crate's log estimation does it.)
+    /// The acceleration reported at `t[k]` is the one just before `t[k]`. The first sample's
+    /// input is not used.
     ZeroOrderHold,
 }
 
@@ -146,10 +150,10 @@ impl AlgebraicObserver {
     }
 
     /// Integrands `g2`, `g1` of the chain at the nodes. For a held input, the value acting over
-    /// the interval that ends at node `last` is the sample at node `last - 1`.
+    /// the interval that ends at node `last` is that node's input.
     fn integrands(&self, last: usize) -> ([f64; 4], [f64; 4]) {
         let (a, b) = (self.config.params.a(), self.config.params.b());
-        let held = self.nodes[last - 1].v;
+        let held = self.nodes[last].v;
         let mut g2 = [0.0; 4];
         let mut g1 = [0.0; 4];
         for (j, n) in self.nodes.iter().enumerate() {
@@ -187,10 +191,8 @@ impl AlgebraicObserver {
         let t3 = t * t * t;
         // Corrected eq. (13): theta' = (6/t - B) theta + z1/t^3.
         let velocity = (6.0 / t - b) * n.p + self.z1 / t3;
-        let v = match self.config.input_model {
-            InputModel::Smooth => n.v,
-            InputModel::ZeroOrderHold => self.nodes[2].v,
-        };
+        // Smooth: V(t); held: the value that acted up to t, which is also the sample's input.
+        let v = n.v;
         // Corrected eq. (15): theta'' = (3/t - B) theta' + (-6/t^2 + 3B/t) theta + A V + y1/t^3.
         let acceleration =
             (3.0 / t - b) * velocity + (-6.0 / (t * t) + 3.0 * b / t) * n.p + a * v + self.z2 / t3;

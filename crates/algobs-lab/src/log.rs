@@ -1,0 +1,449 @@
+//! Motor logs: reading them with validation, and running an estimator over them.
+//!
+//! A log is a table with a time column, a position column and an input column (names chosen by
+//! the caller). Reading refuses, with a message naming the file, the line and the column:
+//! an empty file, a header without rows, a missing column (listing the columns found), a short
+//! row, text that is not a number, NaN or infinity, and a time that does not increase strictly.
+//! The time column is the truth: any sampling rate, any (increasing) spacing.
+
+use algobs::{
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, InputModel, MotorParams,
+    ParamError, Sample, StateEstimator,
+};
+use std::fmt;
+use std::io::{self, Read, Write};
+use std::path::Path;
+
+use crate::output::number;
+
+/// Names of the three columns of a log.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Columns {
+    /// Time column (s).
+    pub time: String,
+    /// Position column.
+    pub position: String,
+    /// Input column.
+    pub input: String,
+}
+
+impl Default for Columns {
+    fn default() -> Self {
+        Self {
+            time: "t".into(),
+            position: "position".into(),
+            input: "input".into(),
+        }
+    }
+}
+
+/// A validated log.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Log {
+    /// Sample times, strictly increasing.
+    pub t: Vec<f64>,
+    /// Positions.
+    pub position: Vec<f64>,
+    /// Inputs.
+    pub input: Vec<f64>,
+}
+
+impl Log {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there is no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+}
+
+/// Why a log could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    /// The file could not be opened or read.
+    #[error("{source_name}: cannot read: {error}")]
+    Io {
+        /// The file.
+        source_name: String,
+        /// What went wrong.
+        error: io::Error,
+    },
+    /// The CSV itself is malformed.
+    #[error("{source_name}: line {line}: malformed CSV: {message}")]
+    Csv {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// The parser's message.
+        message: String,
+    },
+    /// No header line.
+    #[error(
+        "{source_name}: the file is empty (expected a header line with the columns {expected})"
+    )]
+    Empty {
+        /// The file.
+        source_name: String,
+        /// The columns looked for.
+        expected: String,
+    },
+    /// A header but no data.
+    #[error("{source_name}: the file has a header but no data rows")]
+    NoRows {
+        /// The file.
+        source_name: String,
+    },
+    /// A requested column is not in the header.
+    #[error("{source_name}: no column named '{column}' ({role}); the columns found are: {found}")]
+    MissingColumn {
+        /// The file.
+        source_name: String,
+        /// The name looked for.
+        column: String,
+        /// Which of time, position, input it was for.
+        role: &'static str,
+        /// The header's columns, comma-separated.
+        found: String,
+    },
+    /// A row has fewer fields than the header.
+    #[error("{source_name}: line {line}: the row has {found} fields, the header has {expected} (column '{column}' is missing)")]
+    ShortRow {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// Fields in the row.
+        found: usize,
+        /// Fields in the header.
+        expected: usize,
+        /// The first missing column.
+        column: String,
+    },
+    /// A field is not a number.
+    #[error("{source_name}: line {line}, column '{column}': '{text}' is not a number")]
+    NotANumber {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// The column.
+        column: String,
+        /// The text found.
+        text: String,
+    },
+    /// A field is NaN or infinite (or overflows).
+    #[error("{source_name}: line {line}, column '{column}': '{text}' is not a finite number")]
+    NotFinite {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// The column.
+        column: String,
+        /// The text found.
+        text: String,
+    },
+    /// Time does not increase strictly.
+    #[error("{source_name}: line {line}, column '{column}': time {value} does not increase (previous row: {previous}); times must be strictly increasing")]
+    TimeNotIncreasing {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// The time column.
+        column: String,
+        /// This row's time.
+        value: f64,
+        /// The previous row's time.
+        previous: f64,
+    },
+}
+
+/// Read a CSV log from a file.
+pub fn read_csv(path: &Path, columns: &Columns) -> Result<Log, LogError> {
+    let name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|error| LogError::Io {
+        source_name: name.clone(),
+        error,
+    })?;
+    parse_csv(&name, file, columns)
+}
+
+/// Read a CSV log from any reader; `source_name` names it in errors.
+pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Result<Log, LogError> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let name = || source_name.to_string();
+    let csv_err = |e: csv::Error| match e.kind() {
+        csv::ErrorKind::Io(_) => LogError::Io {
+            source_name: name(),
+            error: io::Error::other(e.to_string()),
+        },
+        _ => LogError::Csv {
+            source_name: name(),
+            line: e.position().map_or(0, |p| p.line()),
+            message: e.to_string(),
+        },
+    };
+    let header = rdr.headers().map_err(csv_err)?.clone();
+    if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
+        return Err(LogError::Empty {
+            source_name: name(),
+            expected: format!("{}, {}, {}", columns.time, columns.position, columns.input),
+        });
+    }
+    let find = |col: &str, role: &'static str| {
+        header
+            .iter()
+            .position(|h| h == col)
+            .ok_or_else(|| LogError::MissingColumn {
+                source_name: name(),
+                column: col.to_string(),
+                role,
+                found: header.iter().collect::<Vec<_>>().join(", "),
+            })
+    };
+    let idx = [
+        find(&columns.time, "time")?,
+        find(&columns.position, "position")?,
+        find(&columns.input, "input")?,
+    ];
+    let names = [&columns.time, &columns.position, &columns.input];
+    let mut log = Log::default();
+    let mut record = csv::StringRecord::new();
+    while rdr.read_record(&mut record).map_err(csv_err)? {
+        let line = record.position().map_or(0, |p| p.line());
+        if record.len() == 1 && record[0].is_empty() {
+            continue; // blank line
+        }
+        let mut vals = [0.0; 3];
+        for (j, (&i, col)) in idx.iter().zip(names).enumerate() {
+            let text = record.get(i).ok_or_else(|| LogError::ShortRow {
+                source_name: name(),
+                line,
+                found: record.len(),
+                expected: header.len(),
+                column: col.clone(),
+            })?;
+            vals[j] = parse_number(text).map_err(|finite| {
+                let (source_name, column, text) = (name(), col.clone(), text.to_string());
+                if finite {
+                    LogError::NotANumber {
+                        source_name,
+                        line,
+                        column,
+                        text,
+                    }
+                } else {
+                    LogError::NotFinite {
+                        source_name,
+                        line,
+                        column,
+                        text,
+                    }
+                }
+            })?;
+        }
+        if let Some(&prev) = log.t.last() {
+            if !(vals[0] > prev) {
+                return Err(LogError::TimeNotIncreasing {
+                    source_name: name(),
+                    line,
+                    column: columns.time.clone(),
+                    value: vals[0],
+                    previous: prev,
+                });
+            }
+        }
+        log.t.push(vals[0]);
+        log.position.push(vals[1]);
+        log.input.push(vals[2]);
+    }
+    if log.is_empty() {
+        return Err(LogError::NoRows {
+            source_name: name(),
+        });
+    }
+    Ok(log)
+}
+
+/// Parse a finite number; `Err(true)` for text that is not a number, `Err(false)` for NaN,
+/// infinity or overflow.
+fn parse_number(text: &str) -> Result<f64, bool> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(false),
+        Err(_) => Err(true),
+    }
+}
+
+/// The estimators `estimate` can run on a log.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EstimatorKind {
+    /// The paper's algebraic observer ([`AlgebraicObserver`]).
+    Algebraic,
+    /// The backward difference ([`BackwardDifference`]).
+    BackwardDifference,
+}
+
+impl fmt::Display for EstimatorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            EstimatorKind::Algebraic => "algebraic",
+            EstimatorKind::BackwardDifference => "backward-difference",
+        })
+    }
+}
+
+/// How to estimate from a log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimateOptions {
+    /// Which estimator.
+    pub kind: EstimatorKind,
+    /// The motor model.
+    pub params: MotorParams,
+    /// Start-up time of the algebraic observer (s).
+    pub startup: f64,
+    /// How the input acts between samples. For [`InputModel::ZeroOrderHold`] the log's row `k`
+    /// is taken as the value output at `t[k]` and held until `t[k+1]`.
+    pub input_model: InputModel,
+}
+
+impl EstimateOptions {
+    /// Options for `kind` on motor `params` with the defaults (start-up 0.05 s, smooth input).
+    pub fn new(kind: EstimatorKind, params: MotorParams) -> Self {
+        Self {
+            kind,
+            params,
+            startup: AlgebraicConfig::DEFAULT_STARTUP,
+            input_model: InputModel::Smooth,
+        }
+    }
+
+    /// The streaming estimator these options describe.
+    pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+        Ok(match self.kind {
+            EstimatorKind::Algebraic => Box::new(AlgebraicObserver::new(
+                AlgebraicConfig::new(self.params)
+                    .with_startup(self.startup)?
+                    .with_input_model(self.input_model),
+            )),
+            EstimatorKind::BackwardDifference => Box::new(BackwardDifference::new()),
+        })
+    }
+}
+
+/// The samples an estimator gets from a log: for a held input, sample `k` carries the value of
+/// row `k - 1`, the one that acted over `[t[k-1], t[k])` ([`InputModel::ZeroOrderHold`]).
+pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
+    (0..log.len())
+        .map(|k| {
+            let v = match input_model {
+                InputModel::Smooth => log.input[k],
+                InputModel::ZeroOrderHold => log.input[k.saturating_sub(1)],
+            };
+            Sample::new(log.t[k], log.position[k], v)
+        })
+        .collect()
+}
+
+/// Run the estimator described by `options` over the log: one estimate per row.
+pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, ParamError> {
+    let mut est = options.build()?;
+    let s = samples(log, options.input_model);
+    let mut out = vec![Estimate::NOT_READY; s.len()];
+    est.block(&s, &mut out);
+    Ok(out)
+}
+
+/// The header of `estimate`'s output.
+pub const ESTIMATE_HEADER: &str = "t,position,input,velocity,acceleration,ready";
+
+/// One row of `estimate`'s output (no newline): the input values echoed exactly, the estimates
+/// empty where not ready.
+pub fn estimate_row(t: f64, position: f64, input: f64, e: &Estimate) -> String {
+    if e.ready {
+        format!(
+            "{},{},{},{},{},1",
+            number(t),
+            number(position),
+            number(input),
+            number(e.velocity),
+            number(e.acceleration)
+        )
+    } else {
+        format!("{},{},{},,,0", number(t), number(position), number(input))
+    }
+}
+
+/// Write `estimate`'s output for a log and its estimates.
+pub fn write_estimates(w: &mut dyn Write, log: &Log, estimates: &[Estimate]) -> io::Result<()> {
+    writeln!(w, "{ESTIMATE_HEADER}")?;
+    for (k, e) in estimates.iter().enumerate() {
+        writeln!(
+            w,
+            "{}",
+            estimate_row(log.t[k], log.position[k], log.input[k], e)
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Log, LogError> {
+        parse_csv("log.csv", text.as_bytes(), &Columns::default())
+    }
+
+    #[test]
+    fn reads_a_log_in_any_column_order() {
+        let log = parse("input,t,position,extra\n1,0,5,x\n2,0.5,6,y\n").unwrap();
+        assert_eq!(log.t, vec![0.0, 0.5]);
+        assert_eq!(log.position, vec![5.0, 6.0]);
+        assert_eq!(log.input, vec![1.0, 2.0]);
+    }
+
+    #[test]
+    fn bad_logs_name_the_line_and_column() {
+        let msg = |t: &str| parse(t).unwrap_err().to_string();
+        assert!(msg("").contains("empty"), "{}", msg(""));
+        assert!(msg("t,position,input\n").contains("no data rows"));
+        let m = msg("t,pos,input\n0,1,2\n");
+        assert!(
+            m.contains("'position'") && m.contains("t, pos, input"),
+            "{m}"
+        );
+        let m = msg("t,position,input\n0,1,2\n0.1,abc,2\n");
+        assert!(
+            m.contains("line 3") && m.contains("'position'") && m.contains("abc"),
+            "{m}"
+        );
+        let m = msg("t,position,input\n0,1,NaN\n");
+        assert!(
+            m.contains("line 2") && m.contains("'input'") && m.contains("finite"),
+            "{m}"
+        );
+        let m = msg("t,position,input\n0,1,1e999\n");
+        assert!(m.contains("finite"), "{m}");
+        let m = msg("t,position,input\n0,1,2\n0,1,2\n");
+        assert!(
+            m.contains("line 3") && m.contains("does not increase"),
+            "{m}"
+        );
+        let m = msg("t,position,input\n0,1,2\n-1,1,2\n");
+        assert!(
+            m.contains("line 3") && m.contains("does not increase"),
+            "{m}"
+        );
+        let m = msg("t,position,input\n0,1,2\n0.1,1\n");
+        assert!(m.contains("line 3") && m.contains("'input'"), "{m}");
+    }
+}

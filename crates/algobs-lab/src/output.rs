@@ -1,0 +1,101 @@
+//! Writing files so that a failure never leaves a partial file, and numbers that read back exactly.
+
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A file-writing failure, naming the file.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {path}: {source}")]
+pub struct WriteError {
+    /// The file.
+    pub path: PathBuf,
+    /// What went wrong.
+    #[source]
+    pub source: io::Error,
+}
+
+/// Write `path` atomically: `fill` writes into a temporary file in the same directory, which
+/// replaces `path` only when everything succeeded. On any error `path` is left as it was (absent
+/// or with its old content) and the temporary file is removed. The directory is created if needed.
+pub fn write_atomically<E>(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> Result<(), E>,
+) -> Result<(), E>
+where
+    E: From<WriteError>,
+{
+    let err = |source: io::Error| WriteError {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    fs::create_dir_all(&dir).map_err(err)?;
+    let tmp = tempfile::Builder::new()
+        .prefix(".algobs-")
+        .suffix(".tmp")
+        .tempfile_in(&dir)
+        .map_err(err)?;
+    {
+        let mut w = BufWriter::new(tmp.as_file());
+        fill(&mut w)?;
+        w.flush().map_err(err)?;
+    }
+    tmp.as_file().sync_all().map_err(err)?;
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    Ok(())
+}
+
+/// Write bytes atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    write_atomically(path, |w| {
+        w.write_all(bytes).map_err(|source| WriteError {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// A number as CSV text that parses back to the same `f64` (Rust's shortest round-trip form).
+pub fn number(x: f64) -> String {
+    format!("{x}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_write_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("sub/out.csv");
+        let r: Result<(), WriteError> = write_atomically(&p, |w| {
+            w.write_all(b"partial").unwrap();
+            Err(WriteError {
+                path: p.clone(),
+                source: io::Error::other("boom"),
+            })
+        });
+        assert!(r.is_err());
+        assert!(!p.exists());
+        assert_eq!(fs::read_dir(p.parent().unwrap()).unwrap().count(), 0);
+        write_bytes(&p, b"ok").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"ok");
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            123456789.123456789,
+            f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(number(x).parse::<f64>().unwrap(), x);
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! Open- and closed-loop simulation: the plant integrated by `ode5`, sampled every step, with
+//! position noise, feeding estimators only what a sensor gives (time, noisy position, input).
+
+use crate::noise::GaussianNoise;
+use crate::ode::dormand_prince_step;
+use crate::plant::Plant;
+use crate::signal::Signal;
+use algobs::{Estimate, PdController, Sample, StateEstimator};
+
+/// Time grid and measurement of a simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunSpec {
+    /// Integration and sampling step (s).
+    pub step: f64,
+    /// Duration (s); the run has `round(duration/step) + 1` samples, `t = 0` included.
+    pub duration: f64,
+    /// Initial position and velocity.
+    pub initial: [f64; 2],
+    /// Standard deviation of the additive Gaussian position noise (0: none).
+    pub noise: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl RunSpec {
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        (self.duration / self.step).round() as usize + 1
+    }
+}
+
+/// A simulated run: true states and what the sensor saw, one entry per sample.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    /// Sample times.
+    pub t: Vec<f64>,
+    /// True position.
+    pub theta: Vec<f64>,
+    /// True velocity.
+    pub omega: Vec<f64>,
+    /// True acceleration at the sample (for a held input: just before the sample, under the
+    /// input that acted up to it, which is what the estimators are given).
+    pub alpha: Vec<f64>,
+    /// Applied (saturated) input: for a smooth input its value at the sample; in closed loop the
+    /// value held over the interval ending at the sample.
+    pub input: Vec<f64>,
+    /// Measured position: `theta` plus noise.
+    pub measured: Vec<f64>,
+}
+
+impl Trajectory {
+    /// The samples an estimator is given.
+    pub fn samples(&self) -> Vec<Sample> {
+        (0..self.t.len())
+            .map(|k| Sample::new(self.t[k], self.measured[k], self.input[k]))
+            .collect()
+    }
+
+    fn push(&mut self, t: f64, x: [f64; 2], alpha: f64, input: f64, measured: f64) {
+        self.t.push(t);
+        self.theta.push(x[0]);
+        self.omega.push(x[1]);
+        self.alpha.push(alpha);
+        self.input.push(input);
+        self.measured.push(measured);
+    }
+}
+
+/// Simulate the plant driven by the input signal `input` (saturated by the amplifier).
+pub fn open_loop(plant: &Plant, input: &Signal, spec: &RunSpec) -> Trajectory {
+    let mut noise = GaussianNoise::new(spec.noise, spec.seed);
+    let n = spec.samples();
+    let mut traj = Trajectory::default();
+    let mut x = spec.initial;
+    let mut f = |t: f64, x: &[f64; 2]| [x[1], plant.acceleration(x[1], input.value(t))];
+    for k in 0..n {
+        let t = k as f64 * spec.step;
+        let v = plant.saturate(input.value(t));
+        traj.push(t, x, plant.acceleration(x[1], v), v, x[0] + noise.sample());
+        x = dormand_prince_step(&mut f, t, &x, spec.step);
+    }
+    traj
+}
+
+/// A closed-loop run: the trajectory, the estimates the controller used and the reference.
+#[derive(Clone, Debug, Default)]
+pub struct ClosedLoopRun {
+    /// Plant and sensor.
+    pub trajectory: Trajectory,
+    /// The estimator's output at each sample.
+    pub estimates: Vec<Estimate>,
+    /// Reference position at each sample.
+    pub reference: Vec<f64>,
+    /// Commanded voltage computed at each sample and held until the next one (before the
+    /// amplifier's saturation; the controller already limits it to the same range).
+    pub command: Vec<f64>,
+}
+
+/// Close the loop: at each `t[k]` the sensor reads `y[k] = theta(t[k]) + noise`, the estimator
+/// gets `(t[k], y[k], V[k-1])` (the voltage that acted up to `t[k]`, 0 before the first
+/// command), the controller computes `V[k]` from the reference and the estimate, and the plant
+/// integrates one `ode5` step with `V[k]` held over `[t[k], t[k+1])`.
+pub fn closed_loop(
+    plant: &Plant,
+    controller: &PdController,
+    estimator: &mut dyn StateEstimator,
+    reference: &Signal,
+    spec: &RunSpec,
+) -> ClosedLoopRun {
+    let mut noise = GaussianNoise::new(spec.noise, spec.seed);
+    let n = spec.samples();
+    let mut run = ClosedLoopRun::default();
+    let mut x = spec.initial;
+    let mut held = 0.0;
+    for k in 0..n {
+        let t = k as f64 * spec.step;
+        let y = x[0] + noise.sample();
+        let applied = plant.saturate(held);
+        run.trajectory
+            .push(t, x, plant.acceleration(x[1], applied), applied, y);
+        let est = estimator.update(Sample::new(t, y, applied));
+        let (r, dr, _) = reference.eval(t);
+        let v = controller.control(r, dr, y, &est);
+        run.estimates.push(est);
+        run.reference.push(r);
+        run.command.push(v);
+        held = v;
+        let u = plant.saturate(v);
+        let mut f = |_t: f64, x: &[f64; 2]| [x[1], plant.acceleration(x[1], u)];
+        x = dormand_prince_step(&mut f, t, &x, spec.step);
+    }
+    run
+}
