@@ -21,5 +21,6 @@ pub mod output;
 pub mod paper;
 pub mod plant;
 pub mod plot;
+pub mod report;
 pub mod signal;
 pub mod simulate;

@@ -84,6 +84,16 @@ const COLORS: [RGBColor; 5] = [
     RGBColor(148, 103, 189),
 ];
 
+/// A tick label with as many decimals as the axis span needs.
+fn tick(v: f64, span: f64) -> String {
+    if span > 0.0 && (1e-3..1e5).contains(&span) {
+        let decimals = (2.0 - span.log10().floor()).clamp(0.0, 6.0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
@@ -126,7 +136,7 @@ impl Figure {
                     .configure_mesh()
                     .x_desc(&panel.x_label)
                     .y_desc(&panel.y_label)
-                    .y_label_formatter(&|v| format!("{v:.3e}"))
+                    .y_label_formatter(&|v| tick(*v, y1 - y0))
                     .draw()
                     .map_err(|e| err(&e))?;
                 for (i, s) in panel.series.iter().enumerate() {
@@ -159,15 +169,15 @@ impl Figure {
         Ok(svg)
     }
 
-    /// Write `<dir>/<name>.svg`, and `<dir>/<name>.png` when `png` is set.
-    pub fn write(&self, dir: &Path, png: bool) -> Result<(), PlotError> {
+    /// Write `<dir>/<name>.svg`, and `<dir>/<name>.png` when `png` is set; returns the SVG text.
+    pub fn write(&self, dir: &Path, png: bool) -> Result<String, PlotError> {
         let svg = self.to_svg()?;
         write_bytes(&dir.join(format!("{}.svg", self.name)), svg.as_bytes())?;
         if png {
             let bytes = svg_to_png(&svg).map_err(|e| PlotError::Draw(self.name.clone(), e))?;
             write_bytes(&dir.join(format!("{}.png", self.name)), &bytes)?;
         }
-        Ok(())
+        Ok(svg)
     }
 }
 
