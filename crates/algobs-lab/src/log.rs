@@ -251,7 +251,7 @@ pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Res
             })?;
         }
         if let Some(&prev) = log.t.last() {
-            if !(vals[0] > prev) {
+            if vals[0] <= prev {
                 return Err(LogError::TimeNotIncreasing {
                     source_name: name(),
                     line,

@@ -45,8 +45,26 @@ where
         w.flush().map_err(err)?;
     }
     tmp.as_file().sync_all().map_err(err)?;
+    // A temporary file is private (0600); the result gets the permissions of the file it
+    // replaces, or the usual 0644 for a new file.
+    let perms = match fs::metadata(path) {
+        Ok(m) => m.permissions(),
+        Err(_) => default_permissions(tmp.as_file()).map_err(err)?,
+    };
+    fs::set_permissions(tmp.path(), perms).map_err(err)?;
     tmp.persist(path).map_err(|e| err(e.error))?;
     Ok(())
+}
+
+#[cfg(unix)]
+fn default_permissions(_: &fs::File) -> io::Result<fs::Permissions> {
+    use std::os::unix::fs::PermissionsExt;
+    Ok(fs::Permissions::from_mode(0o644))
+}
+
+#[cfg(not(unix))]
+fn default_permissions(f: &fs::File) -> io::Result<fs::Permissions> {
+    Ok(f.metadata()?.permissions())
 }
 
 /// Write bytes atomically.
@@ -92,7 +110,7 @@ mod tests {
             0.1,
             1.0 / 3.0,
             -2.5e-300,
-            123456789.123456789,
+            123456789.12345679,
             f64::MIN_POSITIVE,
         ] {
             assert_eq!(number(x).parse::<f64>().unwrap(), x);

@@ -711,7 +711,7 @@ pub fn claims(s: &Summary) -> Vec<Claim> {
             statement: "Without noise the algebraic velocity matches the numerical derivative to about 1e-3; the acceleration differs more, because the numerical method differentiates twice.",
             justification: "'Of the order of 1e-3' is read as within a factor 10 either side: [1e-4, 1e-2]. 'Differs more': the acceleration difference must exceed the velocity difference. Also the algebraic estimate must be the accurate one: its own errors within the acceptance limits of part 1 (2e-3 rad/s, 0.1 rad/s^2 on [0.05, 2] s).",
             checks: vec![
-                between("max |velocity difference| on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_difference, 1e-4, 1e-2),
+                between("max abs velocity difference on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_difference, 1e-4, 1e-2),
                 at_least(
                     "acceleration difference / velocity difference",
                     o.noiseless.acceleration_max_abs_difference / o.noiseless.velocity_max_abs_difference,

@@ -216,7 +216,7 @@ impl StateEstimator for AlgebraicObserver {
         };
         if self.count > 0 {
             let newest = (self.count.min(4) - 1) as usize;
-            if !(node.tau > self.nodes[newest].tau) {
+            if node.tau <= self.nodes[newest].tau {
                 return Estimate::NOT_READY;
             }
         }

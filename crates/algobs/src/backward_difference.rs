@@ -31,7 +31,7 @@ impl BackwardDifference {
 
 impl StateEstimator for BackwardDifference {
     fn update(&mut self, s: Sample) -> Estimate {
-        if !s.is_finite() || (self.count > 0 && !(s.t > self.last.t)) {
+        if !s.is_finite() || (self.count > 0 && s.t <= self.last.t) {
             return Estimate::NOT_READY;
         }
         let (velocity, acceleration) = if self.count == 0 {

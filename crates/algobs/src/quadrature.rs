@@ -93,8 +93,8 @@ mod tests {
             7.0 + 3.0 * h,
         );
         let am = [1.0, -5.0, 19.0, 9.0];
-        for j in 0..4 {
-            assert!((q.w[j] - am[j] * h / 24.0).abs() < 1e-15, "{:?}", q.w);
+        for (w, am) in q.w.iter().zip(am) {
+            assert!((w - am * h / 24.0).abs() < 1e-15, "{:?}", q.w);
         }
     }
 
