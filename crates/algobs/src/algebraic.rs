@@ -196,7 +196,9 @@ impl AlgebraicObserver {
         // Corrected eq. (15): theta'' = (3/t - B) theta' + (-6/t^2 + 3B/t) theta + A V + y1/t^3.
         let acceleration =
             (3.0 / t - b) * velocity + (-6.0 / (t * t) + 3.0 * b / t) * n.p + a * v + self.z2 / t3;
+        // Eq. (18): Gamma = A V - theta'' - B theta'.
         Estimate::ready(velocity, acceleration)
+            .with_disturbance(a * v - acceleration - b * velocity)
     }
 }
 

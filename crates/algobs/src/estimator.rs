@@ -34,6 +34,9 @@ pub struct Estimate {
     pub velocity: f64,
     /// Estimated acceleration `theta''`.
     pub acceleration: f64,
+    /// Estimated disturbance `Gamma` (friction and offset, in the units of `theta''`), when the
+    /// estimator estimates it.
+    pub disturbance: Option<f64>,
     /// Whether `velocity` and `acceleration` are estimates.
     pub ready: bool,
 }
@@ -43,6 +46,7 @@ impl Estimate {
     pub const NOT_READY: Estimate = Estimate {
         velocity: 0.0,
         acceleration: 0.0,
+        disturbance: None,
         ready: false,
     };
 
@@ -52,11 +56,20 @@ impl Estimate {
             Estimate {
                 velocity,
                 acceleration,
+                disturbance: None,
                 ready: true,
             }
         } else {
             Estimate::NOT_READY
         }
+    }
+
+    /// The same estimate with a disturbance estimate (dropped if not finite).
+    pub fn with_disturbance(mut self, disturbance: f64) -> Self {
+        if self.ready && disturbance.is_finite() {
+            self.disturbance = Some(disturbance);
+        }
+        self
     }
 
     /// `Some((velocity, acceleration))` when ready.

@@ -15,21 +15,29 @@
 //! - [`AlgebraicObserver`]: the paper's algebraic velocity and acceleration observer
 //!   (eqs. 13 and 15 in the corrected form of ERRATA, run as the real-time integrator chain);
 //! - [`BackwardDifference`]: the paper's baseline (Simulink's Derivative block, once and twice);
+//! - `FiniteMemoryObserver` (feature `alloc`, on with `std`): the sliding-window observer that is
+//!   exact on samples and of minimum variance, with a friction-switch model for reversals;
 //! - [`quadrature`]: the causal, fourth-order, non-uniform quadrature that discretises the
 //!   integrator chain.
 //!
-//! The crate is `#![no_std]` without its default `std` feature, uses [`libm`] for the few
-//! transcendental functions it needs and allocates nothing, at construction or per sample.
+//! The crate is `#![no_std]` without its default `std` feature and uses [`libm`] for the few
+//! transcendental functions it needs. Nothing allocates per sample; only the finite-memory
+//! observer allocates, once, at construction (feature `alloc`).
 #![no_std]
 #![forbid(unsafe_code)]
 
 #[cfg(feature = "std")]
 extern crate std;
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 pub mod algebraic;
 pub mod backward_difference;
 pub mod control;
 pub mod estimator;
+#[cfg(feature = "alloc")]
+pub mod finite_memory;
 pub mod friction;
 pub mod params;
 pub mod quadrature;
@@ -38,5 +46,7 @@ pub use algebraic::{AlgebraicConfig, AlgebraicObserver, InputModel};
 pub use backward_difference::BackwardDifference;
 pub use control::{PdConfig, PdController};
 pub use estimator::{Estimate, Sample, StateEstimator};
+#[cfg(feature = "alloc")]
+pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};
 pub use params::{MotorParams, ParamError};

@@ -1,0 +1,143 @@
+//! The finite-memory observer against simulated ground truth.
+
+use algobs::{
+    FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver, InputModel, MotorParams,
+    StateEstimator,
+};
+use algobs_lab::paper::{state_errors, PaperConfig};
+use algobs_lab::plant::Plant;
+use algobs_lab::signal::Signal;
+use algobs_lab::simulate::{open_loop, RunSpec, Trajectory};
+
+fn run(cfg: FiniteMemoryConfig, traj: &Trajectory) -> Vec<algobs::Estimate> {
+    let mut obs = FiniteMemoryObserver::new(cfg).unwrap();
+    traj.samples().into_iter().map(|s| obs.update(s)).collect()
+}
+
+fn paper_traj(noise: f64, seed: u64) -> Trajectory {
+    let c = PaperConfig::default();
+    let plant = Plant::new(c.params().unwrap());
+    let spec = RunSpec {
+        step: 1e-3,
+        duration: 2.0,
+        initial: [100.0, 0.0],
+        noise,
+        seed,
+    };
+    open_loop(&plant, &Signal::paper_input(1.0), &spec)
+}
+
+#[test]
+fn noiseless_paper_scenario_is_exact_after_one_window() {
+    let p = PaperConfig::default().params().unwrap();
+    let traj = paper_traj(0.0, 1);
+    for window in [0.02, 0.05, 0.1, 0.2] {
+        let est = run(FiniteMemoryConfig::new(p, window, 1e-3), &traj);
+        let (v, a) = state_errors(&traj, &est, window, 2.0);
+        let d: f64 = est
+            .iter()
+            .zip(&traj.t)
+            .filter(|(_, &t)| t >= window)
+            .map(|(e, _)| (e.disturbance.unwrap() - p.mu()).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "T = {window}: velocity {:.3e}, acceleration {:.3e}, disturbance {d:.3e}",
+            v.max_abs, a.max_abs
+        );
+        assert!(v.max_abs <= 1e-5, "T = {window}: {}", v.max_abs);
+        assert_eq!(v.missing, 0);
+    }
+}
+
+#[test]
+fn noisy_error_attains_the_bound() {
+    let p = PaperConfig::default().params().unwrap();
+    for window in [0.05, 0.1, 0.2] {
+        let kern = FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, window, 1e-3)).unwrap();
+        let bound = kern.bound(1e-3);
+        let (mut sum2, mut count) = (0.0, 0usize);
+        for seed in 0..20 {
+            let traj = paper_traj(1e-3, seed);
+            let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
+            for (k, s) in traj.samples().into_iter().enumerate() {
+                let e = obs.update(s);
+                if e.ready {
+                    sum2 += (e.velocity - traj.omega[k]).powi(2);
+                    count += 1;
+                }
+            }
+        }
+        let rms = (sum2 / count as f64).sqrt();
+        println!(
+            "T = {window}: RMS {rms:.4e}, bound {:.4e}, ratio {:.3}",
+            bound[0],
+            rms / bound[0]
+        );
+        assert!(
+            rms <= 1.15 * bound[0],
+            "T = {window}: {rms} vs {}",
+            bound[0]
+        );
+    }
+}
+
+fn sine_traj(duration: f64, noise: f64, seed: u64) -> (MotorParams, Trajectory) {
+    let p = PaperConfig::default().params().unwrap();
+    let plant = Plant::new(p);
+    let input = Signal::Sine {
+        offset: 0.0,
+        amplitude: 0.5,
+        frequency: 1.0,
+        phase: 0.0,
+    };
+    let spec = RunSpec {
+        step: 1e-3,
+        duration,
+        initial: [0.0, 0.0],
+        noise,
+        seed,
+    };
+    (p, open_loop(&plant, &input, &spec))
+}
+
+fn reversals(traj: &Trajectory) -> usize {
+    traj.omega.windows(2).filter(|w| w[0] * w[1] < 0.0).count()
+}
+
+#[test]
+fn direction_reversals_with_the_friction_switch_model() {
+    let (p, traj) = sine_traj(4.0, 1e-3, 3);
+    assert!(reversals(&traj) >= 6, "{}", reversals(&traj));
+    let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+    let plain = state_errors(&traj, &run(cfg, &traj), 0.1, 4.0).0;
+    cfg.coulomb = p.mu();
+    cfg.direction_threshold = 0.05;
+    let switched = state_errors(&traj, &run(cfg, &traj), 0.1, 4.0).0;
+    let paper = {
+        let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+        let est: Vec<_> = traj.samples().into_iter().map(|s| obs.update(s)).collect();
+        state_errors(&traj, &est, 0.1, 4.0).0
+    };
+    println!(
+        "velocity RMS: switch model {:.4e}, constant Gamma {:.4e}, paper's observer {:.4e}",
+        switched.rms, plain.rms, paper.rms
+    );
+    assert!(switched.rms <= 0.025, "{}", switched.rms);
+    assert!(switched.rms < plain.rms);
+}
+
+#[test]
+fn ten_minutes_with_reversals_do_not_drift() {
+    let (p, traj) = sine_traj(600.0, 1e-3, 5);
+    let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+    cfg.coulomb = p.mu();
+    cfg.direction_threshold = 0.05;
+    let est = run(cfg, &traj);
+    let first = state_errors(&traj, &est, 0.1, 10.1).0.rms;
+    let last = state_errors(&traj, &est, 590.0, 600.0).0.rms;
+    println!(
+        "first 10 s {first:.4e}, last 10 s {last:.4e}, ratio {:.3}",
+        last / first
+    );
+    assert!(last / first <= 1.3 && first / last <= 1.3);
+}

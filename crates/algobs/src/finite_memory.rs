@@ -1,0 +1,458 @@
+//! A finite-memory (sliding-window) algebraic observer: exact on samples, minimum variance.
+//!
+//! ## Model inside a window
+//! Over a window of `N = n + 1` samples `t_j = t_0 + j h` (`tau_j = j h`, `T = n h`), with the
+//! input known and a constant disturbance `Gamma`, every sampled trajectory of
+//! `theta'' + B theta' + Gamma = A u` is exactly
+//!
+//! ```text
+//! theta_j = c0 + c1 tau_j phi1(-B tau_j) - Gamma tau_j^2 phi2(-B tau_j) + (L u)_j
+//! ```
+//!
+//! with `c0 = theta(t_0)`, `c1 = theta'(t_0)`, `phi1(-x) = (1 - e^-x)/x`,
+//! `phi2(-x) = (x - 1 + e^-x)/x^2` (so `tau phi1(-B tau) = (1 - e^(-B tau))/B` and
+//! `tau^2 phi2(-B tau) = r(tau) = tau/B - (1 - e^(-B tau))/B^2` of the design notes, both well
+//! defined at `B = 0`), and `L` the zero-state response of the *sampled* model to the window's
+//! inputs, computed exactly for the input's behaviour between samples ([`InputModel`]):
+//! with `x = B h`, `Phi = [[1, h phi1(-x)], [0, e^-x]]`, `G0 = A h [h phi2(-x), phi1(-x)]`,
+//! `G1 = A h [h phi3(-x), phi2(-x)]`,
+//! - zero-order hold (the sample's input acted over the interval ending at it):
+//!   `s_(j+1) = Phi s_j + G0 u_(j+1)`;
+//! - smooth input (linear between samples, first-order hold):
+//!   `s_(j+1) = Phi s_j + (G0 - G1) u_j + G1 u_(j+1)`.
+//!
+//! So `y = X beta + L u + noise` with `beta = (c0, c1, Gamma)`.
+//!
+//! ## Estimator
+//! Velocity, acceleration and disturbance at the window's end are `q = g' beta + l' u`
+//! (velocity: `g = (0, e^-BT, -T phi1(-BT))`, `l` the zero-state velocity; acceleration:
+//! `theta'' = A u_n - B theta' - Gamma`; disturbance: `g = (0, 0, 1)`). Every linear estimator
+//! that is exact for all `beta` (the annihilation principle of the paper, over a moving window)
+//! is `q = k'(y - L u) + l'u` with `X'k = g`; the one of least variance under white position noise
+//! is the Gauss-Markov choice `k = X (X'X)^-1 g`, with variance `sigma^2 g'(X'X)^-1 g`, which for
+//! Gaussian noise is the Cramer-Rao bound of the window ([`FiniteMemoryKernels::bound`]). It is
+//! two FIR kernels per output: `k` on the positions and `m = l - L'k` on the inputs, computed once
+//! (in `O(N)`, with the adjoint recursion of the sampled model for `L'k`). References:
+//! Fliess & Sira-Ramirez (ESAIM COCV 2003) for the annihilation; Shmaliy (IEEE TSP 2009) for
+//! unbiased finite-memory estimators.
+//!
+//! ## Floating point
+//! `k` sums to zero (`1'k = g_0 = 0`), so the newest position is subtracted before the dot
+//! product: a constant added to `theta` (an encoder offset, or hours of turning one way) leaves
+//! the estimate unchanged in floating point as well. The ring buffer stores every sample twice
+//! so that the window is always one contiguous slice; each output costs `2 N` multiply-adds,
+//! nothing accumulates from one sample to the next, so nothing drifts.
+//!
+//! ## Friction reversals and standstill
+//! With [`FiniteMemoryConfig::coulomb`] set (`mu > 0`), the Coulomb friction `mu sign(theta')`
+//! is moved into the input: each sample's input is stored as `u - (mu/A) s`, with `s` the
+//! direction of the latest velocity estimate (`+1`, `-1`, or `0` when its magnitude is below
+//! [`FiniteMemoryConfig::direction_threshold`]). The remaining `Gamma` is then the offset
+//! (plus any error in `mu`), which is constant across a reversal, and the window stays exact
+//! through it. At standstill (`s = 0`) the static friction is whatever balances the drive; it
+//! is constant while the input is, and is then absorbed by `Gamma`. Without `coulomb`, a window
+//! that straddles a reversal is biased until the reversal has left it (one window).
+//!
+//! ## Validity
+//! The kernels assume a uniform step `h`. A sample whose spacing differs from `h` by more than
+//! 10 % restarts the observer (a gap in the log); a restart, like the start, reports nothing
+//! until the window is full again.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::algebraic::InputModel;
+use crate::estimator::{Estimate, Sample, StateEstimator};
+use crate::params::{non_negative, positive, MotorParams, ParamError};
+
+/// `phi_k(-x) = sum_j (-x)^j / (j + k)!`, the functions of exponential integrators at `-x`.
+pub fn phi(k: u32, x: f64) -> f64 {
+    if x.abs() < 0.5 {
+        let mut fact = 1.0;
+        for i in 1..=k {
+            fact *= i as f64;
+        }
+        let mut term = 1.0 / fact;
+        let mut sum = term;
+        for j in 1..18 {
+            term *= -x / (j + k) as f64;
+            sum += term;
+        }
+        sum
+    } else {
+        // phi_0(-x) = e^-x, phi_(k+1)(-x) = (1/k! - phi_k(-x)) / x.
+        let mut p = libm::exp(-x);
+        let mut fact = 1.0;
+        for i in 0..k {
+            if i > 0 {
+                fact *= i as f64;
+            }
+            p = (1.0 / fact - p) / x;
+        }
+        p
+    }
+}
+
+/// Configuration of a [`FiniteMemoryObserver`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FiniteMemoryConfig {
+    /// The motor model (`A`, `B`).
+    pub params: MotorParams,
+    /// Window length `T` (s), at least 3 steps.
+    pub window: f64,
+    /// Sampling step `h` (s).
+    pub step: f64,
+    /// How the input acts between samples.
+    pub input_model: InputModel,
+    /// Coulomb coefficient `mu` of the friction-switch model (0: no switch model).
+    pub coulomb: f64,
+    /// Velocity magnitude below which the direction is taken as 0 (standstill).
+    pub direction_threshold: f64,
+}
+
+impl FiniteMemoryConfig {
+    /// A configuration without friction-switch model, smooth input.
+    pub fn new(params: MotorParams, window: f64, step: f64) -> Self {
+        Self {
+            params,
+            window,
+            step,
+            input_model: InputModel::Smooth,
+            coulomb: 0.0,
+            direction_threshold: 0.0,
+        }
+    }
+
+    /// Number of samples in a window, `round(T/h) + 1`.
+    pub fn samples(&self) -> usize {
+        (self.window / self.step).round() as usize + 1
+    }
+
+    /// Check the configuration.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("window", self.window)?;
+        positive("step", self.step)?;
+        non_negative("Coulomb coefficient of the switch model", self.coulomb)?;
+        non_negative("direction threshold", self.direction_threshold)?;
+        let n = self.window / self.step;
+        if !(3.0..=1e7).contains(&n) {
+            return Err(ParamError::NotPositive(
+                "window/step - 3 (the window must hold at least 4 and at most 1e7 samples)",
+                n - 3.0,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The precomputed kernels of one window (immutable; share them between observers).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FiniteMemoryKernels {
+    config: FiniteMemoryConfig,
+    /// Position kernels for velocity, acceleration, disturbance; index 0 is the oldest sample.
+    position: [Vec<f64>; 3],
+    /// Input kernels, same layout.
+    input: [Vec<f64>; 3],
+    /// `g'(X'X)^-1 g` for the three outputs.
+    variance_factor: [f64; 3],
+}
+
+fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    // Gaussian elimination with partial pivoting on a symmetric positive definite 3x3 system.
+    let mut a = [
+        [m[0][0], m[0][1], m[0][2], b[0]],
+        [m[1][0], m[1][1], m[1][2], b[1]],
+        [m[2][0], m[2][1], m[2][2], b[2]],
+    ];
+    for c in 0..3 {
+        let p = (c..3)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap_or(c);
+        a.swap(c, p);
+        for r in c + 1..3 {
+            let f = a[r][c] / a[c][c];
+            for k in c..4 {
+                a[r][k] -= f * a[c][k];
+            }
+        }
+    }
+    let mut x = [0.0; 3];
+    for r in (0..3).rev() {
+        let mut s = a[r][3];
+        for k in r + 1..3 {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = s / a[r][r];
+    }
+    x
+}
+
+impl FiniteMemoryKernels {
+    /// Compute the kernels (allocates `6 N` numbers).
+    pub fn new(config: FiniteMemoryConfig) -> Result<Self, ParamError> {
+        config.validate()?;
+        let (a, b, h) = (config.params.a(), config.params.b(), config.step);
+        let n1 = config.samples();
+        let n = n1 - 1;
+        let t_end = n as f64 * h;
+        // Columns of X, scaled by 1, 1/T, 1/T^2 for conditioning (the scale cancels in k).
+        let col = |j: usize| {
+            let tau = j as f64 * h;
+            let u = tau / t_end;
+            [1.0, u * phi(1, b * tau), -u * u * phi(2, b * tau)]
+        };
+        let mut xtx = [[0.0; 3]; 3];
+        for j in 0..n1 {
+            let x = col(j);
+            for r in 0..3 {
+                for c in 0..3 {
+                    xtx[r][c] += x[r] * x[c];
+                }
+            }
+        }
+        let e = libm::exp(-b * t_end);
+        // g in the scaled parametrisation beta_s = (c0, c1 T, Gamma T^2).
+        let g_vel = [0.0, e / t_end, -phi(1, b * t_end) / t_end];
+        let g_acc = [
+            0.0,
+            -b * e / t_end,
+            (b * t_end * phi(1, b * t_end) - 1.0) / (t_end * t_end),
+        ];
+        let g_dist = [0.0, 0.0, 1.0 / (t_end * t_end)];
+        let gs = [g_vel, g_acc, g_dist];
+        let mut position: [Vec<f64>; 3] = [vec![0.0; n1], vec![0.0; n1], vec![0.0; n1]];
+        let mut variance_factor = [0.0; 3];
+        for (q, g) in gs.iter().enumerate() {
+            let coef = solve3(xtx, *g);
+            variance_factor[q] = g[0] * coef[0] + g[1] * coef[1] + g[2] * coef[2];
+            for (j, k) in position[q].iter_mut().enumerate() {
+                let x = col(j);
+                *k = x[0] * coef[0] + x[1] * coef[1] + x[2] * coef[2];
+            }
+        }
+        // Sampled model over one step.
+        let x = b * h;
+        let phi_m = [[1.0, h * phi(1, x)], [0.0, libm::exp(-x)]];
+        let g0 = [a * h * h * phi(2, x), a * h * phi(1, x)];
+        let g1 = [a * h * h * phi(3, x), a * h * phi(2, x)];
+        let gd = [g0[0] - g1[0], g0[1] - g1[1]];
+        let dot = |p: [f64; 2], q: [f64; 2]| p[0] * q[0] + p[1] * q[1];
+        let adj = |v: [f64; 2]| [phi_m[0][0] * v[0], phi_m[0][1] * v[0] + phi_m[1][1] * v[1]]; // Phi' v
+                                                                                               // Input weight of sample i on a linear functional of the state at the end, from the
+                                                                                               // backward (adjoint) recursion: w[i] = G' (Phi')^(n-i) d, split by input model.
+        let end_weights = |d: [f64; 2]| {
+            let mut w = vec![0.0; n1];
+            let mut mu = d; // (Phi')^(n-i) d at i = n
+            let mut next = [0.0; 2]; // (Phi')^(n-i-1) d, for the FOH's G0 - G1 part
+            for i in (0..n1).rev() {
+                w[i] = match config.input_model {
+                    InputModel::ZeroOrderHold => {
+                        if i >= 1 {
+                            dot(g0, mu)
+                        } else {
+                            0.0
+                        }
+                    }
+                    InputModel::Smooth => {
+                        (if i >= 1 { dot(g1, mu) } else { 0.0 })
+                            + if i < n { dot(gd, next) } else { 0.0 }
+                    }
+                };
+                next = mu;
+                mu = adj(mu);
+            }
+            w
+        };
+        let l_vel = end_weights([0.0, 1.0]);
+        let mut input: [Vec<f64>; 3] = [vec![0.0; n1], vec![0.0; n1], vec![0.0; n1]];
+        for q in 0..3 {
+            // (L'k)_i = sum_(j >= i) L_ji k_j by the adjoint recursion lambda_i = c k_i + Phi' lambda_(i+1).
+            let k = &position[q];
+            let mut lam = [0.0; 2];
+            let mut lam_next = [0.0; 2];
+            let mut ltk = vec![0.0; n1];
+            for i in (0..n1).rev() {
+                let prev = lam;
+                let pl = adj(prev);
+                lam = [k[i] + pl[0], pl[1]];
+                if i < n {
+                    lam_next = prev;
+                }
+                ltk[i] = match config.input_model {
+                    InputModel::ZeroOrderHold => {
+                        if i >= 1 {
+                            dot(g0, lam)
+                        } else {
+                            0.0
+                        }
+                    }
+                    InputModel::Smooth => {
+                        (if i >= 1 { dot(g1, lam) } else { 0.0 })
+                            + if i < n { dot(gd, lam_next) } else { 0.0 }
+                    }
+                };
+            }
+            for i in 0..n1 {
+                let l = match q {
+                    0 => l_vel[i],
+                    1 => -b * l_vel[i] + if i == n { a } else { 0.0 },
+                    _ => 0.0,
+                };
+                input[q][i] = l - ltk[i];
+            }
+        }
+        Ok(Self {
+            config,
+            position,
+            input,
+            variance_factor,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &FiniteMemoryConfig {
+        &self.config
+    }
+
+    /// Samples per window.
+    pub fn len(&self) -> usize {
+        self.position[0].len()
+    }
+
+    /// Never true: a window holds at least four samples.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Position kernels (velocity, acceleration, disturbance), oldest sample first.
+    pub fn position_kernels(&self) -> &[Vec<f64>; 3] {
+        &self.position
+    }
+
+    /// Input kernels, oldest sample first.
+    pub fn input_kernels(&self) -> &[Vec<f64>; 3] {
+        &self.input
+    }
+
+    /// Standard deviations of the (velocity, acceleration, disturbance) estimates for white
+    /// position noise of standard deviation `sigma`: `sigma sqrt(g'(X'X)^-1 g)`, the Cramer-Rao
+    /// bound of the window's model for Gaussian noise, which this estimator attains.
+    pub fn bound(&self, sigma: f64) -> [f64; 3] {
+        self.variance_factor.map(|v| sigma * libm::sqrt(v.max(0.0)))
+    }
+}
+
+/// The sliding-window observer; see the module documentation.
+#[derive(Clone, Debug)]
+pub struct FiniteMemoryObserver {
+    kernels: FiniteMemoryKernels,
+    /// Positions, each stored at `i` and `i + N`.
+    y: Vec<f64>,
+    /// Effective inputs, same layout.
+    u: Vec<f64>,
+    /// Next write index in `0..N`.
+    head: usize,
+    /// Samples since the last (re)start.
+    filled: usize,
+    last_t: f64,
+    direction: f64,
+    restarts: u64,
+}
+
+impl FiniteMemoryObserver {
+    /// An observer with its own kernels.
+    pub fn new(config: FiniteMemoryConfig) -> Result<Self, ParamError> {
+        Ok(Self::with_kernels(FiniteMemoryKernels::new(config)?))
+    }
+
+    /// An observer on precomputed kernels.
+    pub fn with_kernels(kernels: FiniteMemoryKernels) -> Self {
+        let n = kernels.len();
+        Self {
+            kernels,
+            y: vec![0.0; 2 * n],
+            u: vec![0.0; 2 * n],
+            head: 0,
+            filled: 0,
+            last_t: 0.0,
+            direction: 0.0,
+            restarts: 0,
+        }
+    }
+
+    /// The kernels.
+    pub fn kernels(&self) -> &FiniteMemoryKernels {
+        &self.kernels
+    }
+
+    /// How many times a gap in time restarted the observer.
+    pub fn restarts(&self) -> u64 {
+        self.restarts
+    }
+
+    fn restart(&mut self) {
+        self.head = 0;
+        self.filled = 0;
+        self.direction = 0.0;
+    }
+}
+
+impl StateEstimator for FiniteMemoryObserver {
+    fn update(&mut self, s: Sample) -> Estimate {
+        if !s.is_finite() {
+            return Estimate::NOT_READY;
+        }
+        let cfg = *self.kernels.config();
+        if self.filled > 0 {
+            let dt = s.t - self.last_t;
+            if dt <= 0.0 {
+                return Estimate::NOT_READY;
+            }
+            if (dt - cfg.step).abs() > 0.1 * cfg.step {
+                self.restart();
+                self.restarts += 1;
+            }
+        }
+        self.last_t = s.t;
+        let n = self.kernels.len();
+        // Friction-switch model: the Coulomb friction of the latest estimated direction moves
+        // into the input.
+        let direction = self.direction;
+        let u = s.input - cfg.coulomb / cfg.params.a() * direction;
+        self.y[self.head] = s.position;
+        self.y[self.head + n] = s.position;
+        self.u[self.head] = u;
+        self.u[self.head + n] = u;
+        self.head = (self.head + 1) % n;
+        self.filled = self.filled.saturating_add(1);
+        if self.filled < n {
+            return Estimate::NOT_READY;
+        }
+        // The window, oldest first, is y[head .. head + N]; positions relative to the newest.
+        let ys = &self.y[self.head..self.head + n];
+        let us = &self.u[self.head..self.head + n];
+        let reference = ys[n - 1];
+        let mut out = [0.0; 3];
+        for (q, o) in out.iter_mut().enumerate() {
+            let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
+            *o = kp
+                .iter()
+                .zip(ys)
+                .zip(ki.iter().zip(us))
+                .map(|((k, y), (m, u))| k * (y - reference) + m * u)
+                .sum();
+        }
+        let [velocity, acceleration, constant] = out;
+        self.direction = if velocity.abs() > cfg.direction_threshold && velocity != 0.0 {
+            velocity.signum()
+        } else {
+            0.0
+        };
+        // Total disturbance: the switch model's friction plus the estimated constant part.
+        Estimate::ready(velocity, acceleration).with_disturbance(constant + cfg.coulomb * direction)
+    }
+
+    fn reset(&mut self) {
+        self.restart();
+    }
+}
