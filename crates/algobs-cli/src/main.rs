@@ -42,6 +42,8 @@ enum Command {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum EstimatorArg {
+    /// The sliding-window (finite-memory) observer: exact on samples, minimum variance.
+    FiniteMemory,
     /// The paper's algebraic observer.
     Algebraic,
     /// Backward difference (Simulink's Derivative block), once and twice.
@@ -68,8 +70,18 @@ struct EstimateArgs {
     #[arg(long)]
     b: f64,
     /// Which estimator.
-    #[arg(long, value_enum, default_value = "algebraic")]
+    #[arg(long, value_enum, default_value = "finite-memory")]
     estimator: EstimatorArg,
+    /// Window of the finite-memory observer (s).
+    #[arg(long, default_value_t = 0.1)]
+    window: f64,
+    /// Coulomb coefficient mu (1/s^2) for the finite-memory observer's friction-switch model;
+    /// 0 leaves the friction to the constant disturbance term.
+    #[arg(long, default_value_t = 0.0)]
+    mu: f64,
+    /// Velocity below which the finite-memory observer takes the motor as at rest.
+    #[arg(long, default_value_t = 0.0)]
+    direction_threshold: f64,
     /// Name of the time column (seconds).
     #[arg(long, default_value = "t")]
     time_col: String,
@@ -155,12 +167,20 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
         input: args.input_col.clone(),
     };
     let data = log::read_csv(&args.input, &columns)?;
+    if !(args.window.is_finite() && args.window > 0.0) {
+        bail!("--window {} must be a finite number of seconds > 0 (the growing window, inf, is not available yet)", args.window);
+    }
     let kind = match args.estimator {
+        EstimatorArg::FiniteMemory => EstimatorKind::FiniteMemory {
+            window: args.window,
+        },
         EstimatorArg::Algebraic => EstimatorKind::Algebraic,
         EstimatorArg::BackwardDifference => EstimatorKind::BackwardDifference,
     };
     let mut options = EstimateOptions::new(kind, params);
     options.startup = args.startup;
+    options.coulomb = args.mu;
+    options.direction_threshold = args.direction_threshold;
     options.input_model = match args.input_model {
         InputModelArg::Smooth => InputModel::Smooth,
         InputModelArg::Hold => InputModel::ZeroOrderHold,

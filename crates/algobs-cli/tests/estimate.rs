@@ -62,7 +62,7 @@ fn write_log(path: &Path, log: &Log) {
     std::fs::write(path, s).unwrap();
 }
 
-fn check_accuracy(rate: f64, jitter: f64) {
+fn check_accuracy(rate: f64, jitter: f64, estimator: &str) {
     let dir = tempfile::tempdir().unwrap();
     let (inp, out) = (dir.path().join("log.csv"), dir.path().join("est.csv"));
     let log = independent_log(rate, jitter);
@@ -76,7 +76,7 @@ fn check_accuracy(rate: f64, jitter: f64) {
         "--b",
         "5",
         "--estimator",
-        "algebraic",
+        estimator,
         "--time-col",
         "time",
         "--position-col",
@@ -91,9 +91,14 @@ fn check_accuracy(rate: f64, jitter: f64) {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("t,position,input,velocity,acceleration,ready")
+        Some("t,position,input,velocity,acceleration,ready,disturbance")
     );
     let (mut ev, mut ea, mut ev5, mut ea5) = (0f64, 0f64, 0f64, 0f64);
+    let ready_from = if estimator == "algebraic" {
+        0.05
+    } else {
+        0.1 + 1e-9
+    };
     let mut n = 0;
     for (line, truth) in lines.zip(&log.rows) {
         let f: Vec<&str> = line.split(',').collect();
@@ -101,7 +106,12 @@ fn check_accuracy(rate: f64, jitter: f64) {
         assert_eq!(f[0].parse::<f64>().unwrap(), truth[0]);
         assert_eq!(f[1].parse::<f64>().unwrap(), truth[1]);
         assert_eq!(f[2].parse::<f64>().unwrap(), truth[2]);
-        if truth[0] < 0.05 {
+        let ready_from = if estimator == "algebraic" {
+            0.05
+        } else {
+            0.1 + 1e-9
+        };
+        if truth[0] < ready_from {
             continue;
         }
         assert_eq!(f[5], "1", "ready at t = {}", truth[0]);
@@ -117,7 +127,8 @@ fn check_accuracy(rate: f64, jitter: f64) {
         }
         n += 1;
     }
-    assert_eq!(n, log.rows.iter().filter(|r| r[0] >= 0.05).count());
+    assert_eq!(n, log.rows.iter().filter(|r| r[0] >= ready_from).count());
+    println!("{estimator} at {rate} Hz: velocity {ev:.2e} ({ev5:.2e} after 0.5 s), acceleration {ea:.2e} ({ea5:.2e})");
     assert!(ev <= 2e-3 && ea <= 0.1, "{rate} Hz: {ev} {ea}");
     assert!(
         ev5 <= 1e-4 && ea5 <= 1e-3,
@@ -127,17 +138,20 @@ fn check_accuracy(rate: f64, jitter: f64) {
 
 #[test]
 fn accurate_on_an_independent_500_hz_log() {
-    check_accuracy(500.0, 0.0);
+    check_accuracy(500.0, 0.0, "algebraic");
+    check_accuracy(500.0, 0.0, "finite-memory");
 }
 
 #[test]
 fn accurate_on_an_independent_2_khz_log() {
-    check_accuracy(2000.0, 0.0);
+    check_accuracy(2000.0, 0.0, "algebraic");
+    check_accuracy(2000.0, 0.0, "finite-memory");
 }
 
 #[test]
 fn accurate_on_a_jittered_1_khz_log() {
-    check_accuracy(1000.0, 3e-8);
+    check_accuracy(1000.0, 3e-8, "algebraic");
+    check_accuracy(1000.0, 3e-8, "finite-memory");
 }
 
 #[test]
@@ -158,7 +172,7 @@ fn backward_difference_and_stdout() {
     ]);
     assert!(o.status.success());
     let out = String::from_utf8(o.stdout).unwrap();
-    assert_eq!(out, "t,position,input,velocity,acceleration,ready\n0,0,1,,,0\n0.5,1,1,,,0\n1,3,1,4,4,1\n1.5,6,1,6,4,1\n");
+    assert_eq!(out, "t,position,input,velocity,acceleration,ready,disturbance\n0,0,1,,,0,\n0.5,1,1,,,0,\n1,3,1,4,4,1,\n1.5,6,1,6,4,1,\n");
 }
 
 fn expect_failure(content: &str, extra: &[&str], needles: &[&str]) {

@@ -7,8 +7,8 @@
 //! The time column is the truth: any sampling rate, any (increasing) spacing.
 
 use algobs::{
-    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, InputModel, MotorParams,
-    ParamError, Sample, StateEstimator,
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
+    FiniteMemoryObserver, InputModel, MotorParams, ParamError, Sample, StateEstimator,
 };
 use std::fmt;
 use std::io::{self, Read, Write};
@@ -49,6 +49,16 @@ pub struct Log {
 }
 
 impl Log {
+    /// The median time step (0 for fewer than two samples).
+    pub fn median_step(&self) -> f64 {
+        let mut d: Vec<f64> = self.t.windows(2).map(|w| w[1] - w[0]).collect();
+        if d.is_empty() {
+            return 0.0;
+        }
+        let mid = d.len() / 2;
+        *d.select_nth_unstable_by(mid, f64::total_cmp).1
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
@@ -284,8 +294,13 @@ fn parse_number(text: &str) -> Result<f64, bool> {
 }
 
 /// The estimators `estimate` can run on a log.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EstimatorKind {
+    /// The sliding-window observer ([`FiniteMemoryObserver`]) with this window (s).
+    FiniteMemory {
+        /// Window length (s).
+        window: f64,
+    },
     /// The paper's algebraic observer ([`AlgebraicObserver`]).
     Algebraic,
     /// The backward difference ([`BackwardDifference`]).
@@ -294,10 +309,13 @@ pub enum EstimatorKind {
 
 impl fmt::Display for EstimatorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            EstimatorKind::Algebraic => "algebraic",
-            EstimatorKind::BackwardDifference => "backward-difference",
-        })
+        match self {
+            EstimatorKind::FiniteMemory { window } => {
+                write!(f, "finite-memory (window {window} s)")
+            }
+            EstimatorKind::Algebraic => f.write_str("algebraic"),
+            EstimatorKind::BackwardDifference => f.write_str("backward-difference"),
+        }
     }
 }
 
@@ -313,6 +331,12 @@ pub struct EstimateOptions {
     /// How the input acts between samples. For [`InputModel::ZeroOrderHold`] the log's row `k`
     /// is taken as the value output at `t[k]` and held until `t[k+1]`.
     pub input_model: InputModel,
+    /// Coulomb coefficient for the finite-memory observer's friction-switch model (0: none).
+    pub coulomb: f64,
+    /// Velocity below which the finite-memory observer takes the motor as at rest.
+    pub direction_threshold: f64,
+    /// Sampling step for the finite-memory observer's kernels (s); 0: the log's median step.
+    pub step: f64,
 }
 
 impl EstimateOptions {
@@ -323,12 +347,22 @@ impl EstimateOptions {
             params,
             startup: AlgebraicConfig::DEFAULT_STARTUP,
             input_model: InputModel::Smooth,
+            coulomb: 0.0,
+            direction_threshold: 0.0,
+            step: 0.0,
         }
     }
 
-    /// The streaming estimator these options describe.
+    /// The streaming estimator these options describe (`step` must be set for finite memory).
     pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
         Ok(match self.kind {
+            EstimatorKind::FiniteMemory { window } => {
+                let mut c = FiniteMemoryConfig::new(self.params, window, self.step);
+                c.input_model = self.input_model;
+                c.coulomb = self.coulomb;
+                c.direction_threshold = self.direction_threshold;
+                Box::new(FiniteMemoryObserver::new(c)?)
+            }
             EstimatorKind::Algebraic => Box::new(AlgebraicObserver::new(
                 AlgebraicConfig::new(self.params)
                     .with_startup(self.startup)?
@@ -355,6 +389,19 @@ pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
 
 /// Run the estimator described by `options` over the log: one estimate per row.
 pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, ParamError> {
+    let mut options = *options;
+    if options.step <= 0.0 {
+        options.step = log.median_step();
+    }
+    if let EstimatorKind::FiniteMemory { window } = options.kind {
+        let span = log.t.last().copied().unwrap_or(0.0) - log.t.first().copied().unwrap_or(0.0);
+        if window > span {
+            return Err(ParamError::NotPositive(
+                "log duration - window (the window is longer than the log)",
+                span - window,
+            ));
+        }
+    }
     let mut est = options.build()?;
     let s = samples(log, options.input_model);
     let mut out = vec![Estimate::NOT_READY; s.len()];
@@ -363,22 +410,18 @@ pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, P
 }
 
 /// The header of `estimate`'s output.
-pub const ESTIMATE_HEADER: &str = "t,position,input,velocity,acceleration,ready";
+pub const ESTIMATE_HEADER: &str = "t,position,input,velocity,acceleration,ready,disturbance";
 
 /// One row of `estimate`'s output (no newline): the input values echoed exactly, the estimates
-/// empty where not ready.
+/// empty where not ready (and the disturbance empty where the estimator has none).
 pub fn estimate_row(t: f64, position: f64, input: f64, e: &Estimate) -> String {
+    let head = format!("{},{},{}", number(t), number(position), number(input));
     if e.ready {
-        format!(
-            "{},{},{},{},{},1",
-            number(t),
-            number(position),
-            number(input),
-            number(e.velocity),
-            number(e.acceleration)
-        )
+        let d = e.disturbance.map(number).unwrap_or_default();
+        let (v, a) = (number(e.velocity), number(e.acceleration));
+        format!("{head},{v},{a},1,{d}")
     } else {
-        format!("{},{},{},,,0", number(t), number(position), number(input))
+        format!("{head},,,0,")
     }
 }
 
