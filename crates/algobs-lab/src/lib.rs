@@ -13,6 +13,10 @@
 //! - [`paper`]: the paper's experiments as data, their summary and figures.
 #![forbid(unsafe_code)]
 
+pub mod emps;
+pub mod identify;
+pub mod idim;
+pub mod linalg;
 pub mod log;
 pub mod metrics;
 pub mod noise;

@@ -157,6 +157,32 @@ pub enum LogError {
         /// The text found.
         text: String,
     },
+    /// Not a readable level-5 MAT-file.
+    #[error("{source_name}: not a readable MATLAB level-5 MAT-file: {reason}")]
+    NotMat {
+        /// The file.
+        source_name: String,
+        /// Why.
+        reason: String,
+    },
+    /// A MAT variable is not a vector (or its length differs from the time's).
+    #[error("{source_name}: variable '{variable}' has the wrong shape ({shape}); expected a vector as long as the time")]
+    WrongShape {
+        /// The file.
+        source_name: String,
+        /// The variable.
+        variable: String,
+        /// Its shape.
+        shape: String,
+    },
+    /// A MAT variable is not real numeric data.
+    #[error("{source_name}: variable '{variable}' is not a real numeric array")]
+    WrongType {
+        /// The file.
+        source_name: String,
+        /// The variable.
+        variable: String,
+    },
     /// Time does not increase strictly.
     #[error("{source_name}: line {line}, column '{column}': time {value} does not increase (previous row: {previous}); times must be strictly increasing")]
     TimeNotIncreasing {
@@ -171,6 +197,169 @@ pub enum LogError {
         /// The previous row's time.
         previous: f64,
     },
+}
+
+/// Read a log from a file: a MATLAB level-5 MAT-file (by its header, whatever the name) or CSV.
+pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|error| LogError::Io {
+        source_name: name.clone(),
+        error,
+    })?;
+    let looks_mat = bytes.starts_with(b"MATLAB 5.0 MAT-file")
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    if looks_mat {
+        parse_mat(&name, &bytes, columns)
+    } else {
+        parse_csv(&name, bytes.as_slice(), columns)
+    }
+}
+
+/// Read a MATLAB level-5 MAT-file: the three columns name variables, each a real numeric vector
+/// of the same length.
+pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<Log, LogError> {
+    let name = || source_name.to_string();
+    if !bytes.starts_with(b"MATLAB 5.0 MAT-file") || bytes.len() < 128 {
+        return Err(LogError::NotMat {
+            source_name: name(),
+            reason: "it does not start with a level-5 MAT-file header ('MATLAB 5.0 MAT-file', 128 bytes)".into(),
+        });
+    }
+    // The parser is a dependency: a panic inside it on hostile bytes must not take the tool down.
+    let parsed = std::panic::catch_unwind(|| matfile::MatFile::parse(bytes));
+    let mat = match parsed {
+        Ok(Ok(m)) => m,
+        Ok(Err(e)) => {
+            return Err(LogError::NotMat {
+                source_name: name(),
+                reason: format!("it is truncated or corrupt ({e})"),
+            })
+        }
+        Err(_) => {
+            return Err(LogError::NotMat {
+                source_name: name(),
+                reason: "it is corrupt (the MAT parser failed)".into(),
+            })
+        }
+    };
+    let found = || {
+        mat.arrays()
+            .iter()
+            .map(|a| a.name().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut vectors = Vec::new();
+    for (col, role) in [
+        (&columns.time, "time"),
+        (&columns.position, "position"),
+        (&columns.input, "input"),
+    ] {
+        let arr = mat
+            .find_by_name(col)
+            .ok_or_else(|| LogError::MissingColumn {
+                source_name: name(),
+                column: col.clone(),
+                role,
+                found: found(),
+            })?;
+        let size = arr.size().clone();
+        let is_vector = size.len() == 2 && (size[0] == 1 || size[1] == 1) || size.len() == 1;
+        let shape = size
+            .iter()
+            .map(|d| d.to_string())
+            .collect::<Vec<_>>()
+            .join("x");
+        if !is_vector {
+            return Err(LogError::WrongShape {
+                source_name: name(),
+                variable: col.clone(),
+                shape,
+            });
+        }
+        let data = real_f64(arr.data()).ok_or_else(|| LogError::WrongType {
+            source_name: name(),
+            variable: col.clone(),
+        })?;
+        vectors.push(data);
+    }
+    let len = vectors[0].len();
+    for (v, col) in vectors
+        .iter()
+        .zip([&columns.time, &columns.position, &columns.input])
+    {
+        if v.len() != len {
+            return Err(LogError::WrongShape {
+                source_name: name(),
+                variable: col.clone(),
+                shape: format!("{} elements where '{}' has {len}", v.len(), columns.time),
+            });
+        }
+    }
+    let mut log = Log::default();
+    for k in 0..len {
+        let row = k as u64 + 1;
+        for (v, col) in vectors
+            .iter()
+            .zip([&columns.time, &columns.position, &columns.input])
+        {
+            if !v[k].is_finite() {
+                return Err(LogError::NotFinite {
+                    source_name: name(),
+                    line: row,
+                    column: col.clone(),
+                    text: v[k].to_string(),
+                });
+            }
+        }
+        if let Some(&prev) = log.t.last() {
+            if vectors[0][k] <= prev {
+                return Err(LogError::TimeNotIncreasing {
+                    source_name: name(),
+                    line: row,
+                    column: columns.time.clone(),
+                    value: vectors[0][k],
+                    previous: prev,
+                });
+            }
+        }
+        log.t.push(vectors[0][k]);
+        log.position.push(vectors[1][k]);
+        log.input.push(vectors[2][k]);
+    }
+    if log.is_empty() {
+        return Err(LogError::NoRows {
+            source_name: name(),
+        });
+    }
+    Ok(log)
+}
+
+/// A real numeric array as f64; None for complex data.
+fn real_f64(d: &matfile::NumericData) -> Option<Vec<f64>> {
+    use matfile::NumericData as N;
+    fn conv<T: Copy + Into<f64>>(real: &[T], imag: &Option<Vec<T>>) -> Option<Vec<f64>> {
+        imag.is_none()
+            .then(|| real.iter().map(|&x| x.into()).collect())
+    }
+    match d {
+        N::Double { real, imag } => conv(real, imag),
+        N::Single { real, imag } => conv(real, imag),
+        N::Int8 { real, imag } => conv(real, imag),
+        N::UInt8 { real, imag } => conv(real, imag),
+        N::Int16 { real, imag } => conv(real, imag),
+        N::UInt16 { real, imag } => conv(real, imag),
+        N::Int32 { real, imag } => conv(real, imag),
+        N::UInt32 { real, imag } => conv(real, imag),
+        N::Int64 { real, imag } => imag
+            .is_none()
+            .then(|| real.iter().map(|&x| x as f64).collect()),
+        N::UInt64 { real, imag } => imag
+            .is_none()
+            .then(|| real.iter().map(|&x| x as f64).collect()),
+    }
 }
 
 /// Read a CSV log from a file.

@@ -1,8 +1,7 @@
 //! The finite-memory observer against simulated ground truth.
 
 use algobs::{
-    FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver, InputModel, MotorParams,
-    StateEstimator,
+    FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver, MotorParams, StateEstimator,
 };
 use algobs_lab::paper::{state_errors, PaperConfig};
 use algobs_lab::plant::Plant;
@@ -140,4 +139,33 @@ fn ten_minutes_with_reversals_do_not_drift() {
         last / first
     );
     assert!(last / first <= 1.3 && first / last <= 1.3);
+}
+
+#[test]
+fn centred_smoother_is_exact_and_less_noisy() {
+    let p = PaperConfig::default().params().unwrap();
+    for (noise, seed) in [(0.0, 1), (1e-3, 2)] {
+        let traj = paper_traj(noise, seed);
+        let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+        cfg.lag = 50;
+        let kern = FiniteMemoryKernels::new(cfg).unwrap();
+        let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
+        let mut est = vec![algobs::Estimate::NOT_READY; traj.t.len()];
+        for (k, s) in traj.samples().into_iter().enumerate() {
+            let e = obs.update(s);
+            if e.ready {
+                est[k - 50] = e;
+            }
+        }
+        let (v, a) = state_errors(&traj, &est, 0.05, 1.95);
+        let causal = FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, 0.1, 1e-3))
+            .unwrap()
+            .bound(1e-3)[0];
+        println!("noise {noise}: centred velocity max {:.3e} rms {:.3e} (bound {:.3e}, causal bound {causal:.3e}), acceleration max {:.3e}", v.max_abs, v.rms, kern.bound(1e-3)[0], a.max_abs);
+        if noise == 0.0 {
+            assert!(v.max_abs < 1e-5 && a.max_abs < 1e-3);
+        } else {
+            assert!(v.rms < 1.3 * kern.bound(noise)[0] && kern.bound(1e-3)[0] < causal);
+        }
+    }
 }

@@ -108,6 +108,11 @@ pub struct FiniteMemoryConfig {
     pub coulomb: f64,
     /// Velocity magnitude below which the direction is taken as 0 (standstill).
     pub direction_threshold: f64,
+    /// Samples between the window's end and the time the estimate is for: 0 for the causal
+    /// observer (the estimate is for the newest sample), `n/2` for a centred smoother whose
+    /// estimate is for the middle of the window (delayed by `lag` samples, lower variance; for
+    /// logs, not loops). Exactness holds for any lag.
+    pub lag: usize,
 }
 
 impl FiniteMemoryConfig {
@@ -120,6 +125,7 @@ impl FiniteMemoryConfig {
             input_model: InputModel::Smooth,
             coulomb: 0.0,
             direction_threshold: 0.0,
+            lag: 0,
         }
     }
 
@@ -135,6 +141,12 @@ impl FiniteMemoryConfig {
         non_negative("Coulomb coefficient of the switch model", self.coulomb)?;
         non_negative("direction threshold", self.direction_threshold)?;
         let n = self.window / self.step;
+        if self.lag >= self.samples() {
+            return Err(ParamError::NotPositive(
+                "window samples - lag",
+                self.samples() as f64 - self.lag as f64,
+            ));
+        }
         if !(3.0..=1e7).contains(&n) {
             return Err(ParamError::NotPositive(
                 "window/step - 3 (the window must hold at least 4 and at most 1e7 samples)",
@@ -211,13 +223,16 @@ impl FiniteMemoryKernels {
                 }
             }
         }
-        let e = libm::exp(-b * t_end);
+        // The estimate is for sample `at` of the window (the end for the causal observer).
+        let at = n - config.lag;
+        let t_at = at as f64 * h;
+        let e = libm::exp(-b * t_at);
         // g in the scaled parametrisation beta_s = (c0, c1 T, Gamma T^2).
-        let g_vel = [0.0, e / t_end, -phi(1, b * t_end) / t_end];
+        let g_vel = [0.0, e / t_end, -t_at * phi(1, b * t_at) / (t_end * t_end)];
         let g_acc = [
             0.0,
             -b * e / t_end,
-            (b * t_end * phi(1, b * t_end) - 1.0) / (t_end * t_end),
+            (b * t_at * phi(1, b * t_at) - 1.0) / (t_end * t_end),
         ];
         let g_dist = [0.0, 0.0, 1.0 / (t_end * t_end)];
         let gs = [g_vel, g_acc, g_dist];
@@ -243,9 +258,9 @@ impl FiniteMemoryKernels {
                                                                                                // backward (adjoint) recursion: w[i] = G' (Phi')^(n-i) d, split by input model.
         let end_weights = |d: [f64; 2]| {
             let mut w = vec![0.0; n1];
-            let mut mu = d; // (Phi')^(n-i) d at i = n
-            let mut next = [0.0; 2]; // (Phi')^(n-i-1) d, for the FOH's G0 - G1 part
-            for i in (0..n1).rev() {
+            let mut mu = d; // (Phi')^(at-i) d at i = at
+            let mut next = [0.0; 2]; // (Phi')^(at-i-1) d, for the FOH's G0 - G1 part
+            for i in (0..=at).rev() {
                 w[i] = match config.input_model {
                     InputModel::ZeroOrderHold => {
                         if i >= 1 {
@@ -256,7 +271,7 @@ impl FiniteMemoryKernels {
                     }
                     InputModel::Smooth => {
                         (if i >= 1 { dot(g1, mu) } else { 0.0 })
-                            + if i < n { dot(gd, next) } else { 0.0 }
+                            + if i < at { dot(gd, next) } else { 0.0 }
                     }
                 };
                 next = mu;
@@ -296,7 +311,7 @@ impl FiniteMemoryKernels {
             for i in 0..n1 {
                 let l = match q {
                     0 => l_vel[i],
-                    1 => -b * l_vel[i] + if i == n { a } else { 0.0 },
+                    1 => -b * l_vel[i] + if i == at { a } else { 0.0 },
                     _ => 0.0,
                 };
                 input[q][i] = l - ltk[i];
@@ -351,6 +366,8 @@ pub struct FiniteMemoryObserver {
     y: Vec<f64>,
     /// Effective inputs, same layout.
     u: Vec<f64>,
+    /// Direction used for each sample's friction-switch model, same layout.
+    dir: Vec<f64>,
     /// Next write index in `0..N`.
     head: usize,
     /// Samples since the last (re)start.
@@ -373,6 +390,7 @@ impl FiniteMemoryObserver {
             kernels,
             y: vec![0.0; 2 * n],
             u: vec![0.0; 2 * n],
+            dir: vec![0.0; 2 * n],
             head: 0,
             filled: 0,
             last_t: 0.0,
@@ -400,6 +418,24 @@ impl FiniteMemoryObserver {
 
 impl StateEstimator for FiniteMemoryObserver {
     fn update(&mut self, s: Sample) -> Estimate {
+        self.update_with(s, None)
+    }
+
+    fn reset(&mut self) {
+        self.restart();
+    }
+}
+
+impl FiniteMemoryObserver {
+    /// [`update`](StateEstimator::update) with the direction of motion at the new sample given
+    /// by the caller (`+1`, `-1` or `0`) instead of taken from the latest estimate: for a
+    /// smoother (`lag > 0`), whose own latest estimate is `lag` samples old, or when a better
+    /// direction is known (from an encoder's count direction, or a first pass over a log).
+    pub fn update_with_direction(&mut self, s: Sample, direction: f64) -> Estimate {
+        self.update_with(s, Some(direction.clamp(-1.0, 1.0)))
+    }
+
+    fn update_with(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
         if !s.is_finite() {
             return Estimate::NOT_READY;
         }
@@ -418,18 +454,21 @@ impl StateEstimator for FiniteMemoryObserver {
         let n = self.kernels.len();
         // Friction-switch model: the Coulomb friction of the latest estimated direction moves
         // into the input.
-        let direction = self.direction;
+        let direction = given_direction.unwrap_or(self.direction);
         let u = s.input - cfg.coulomb / cfg.params.a() * direction;
         self.y[self.head] = s.position;
         self.y[self.head + n] = s.position;
         self.u[self.head] = u;
         self.u[self.head + n] = u;
+        self.dir[self.head] = direction;
+        self.dir[self.head + n] = direction;
         self.head = (self.head + 1) % n;
         self.filled = self.filled.saturating_add(1);
         if self.filled < n {
             return Estimate::NOT_READY;
         }
         // The window, oldest first, is y[head .. head + N]; positions relative to the newest.
+        // (With a lag, the estimate is for the sample `lag` steps before the newest.)
         let ys = &self.y[self.head..self.head + n];
         let us = &self.u[self.head..self.head + n];
         let reference = ys[n - 1];
@@ -449,11 +488,10 @@ impl StateEstimator for FiniteMemoryObserver {
         } else {
             0.0
         };
-        // Total disturbance: the switch model's friction plus the estimated constant part.
-        Estimate::ready(velocity, acceleration).with_disturbance(constant + cfg.coulomb * direction)
-    }
-
-    fn reset(&mut self) {
-        self.restart();
+        // Total disturbance: the switch model's friction at the estimate's sample plus the
+        // estimated constant part.
+        let at_direction = self.dir[self.head + n - 1 - cfg.lag];
+        Estimate::ready(velocity, acceleration)
+            .with_disturbance(constant + cfg.coulomb * at_direction)
     }
 }

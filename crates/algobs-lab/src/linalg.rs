@@ -1,0 +1,104 @@
+//! Small dense least squares (a handful of unknowns): written here because the systems are at
+//! most 4x4 and a linear-algebra dependency would be larger than the code.
+
+/// The Cholesky factor `L` (`m = L L'`) of a symmetric positive definite matrix; `None` when
+/// a pivot is not positive beyond rounding (numerically singular) or not a number.
+pub fn cholesky(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+    let n = m.len();
+    let mut l = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for j in 0..=i {
+            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
+            if i == j {
+                let d = m[i][i] - s;
+                let tiny = 1e-14 * m[i][i].abs().max(f64::MIN_POSITIVE);
+                if d.is_nan() || d <= tiny {
+                    return None;
+                }
+                l[i][i] = d.sqrt();
+            } else {
+                l[i][j] = (m[i][j] - s) / l[j][j];
+            }
+        }
+    }
+    Some(l)
+}
+
+/// Solve the symmetric positive definite system `m x = b` by Cholesky; `None` when `m` is not
+/// positive definite (numerically singular).
+pub fn cholesky_solve(m: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
+    let n = b.len();
+    let l = cholesky(m)?;
+    let mut y = vec![0.0; n];
+    for i in 0..n {
+        y[i] = (b[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        x[i] = (y[i] - (i + 1..n).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
+    }
+    Some(x)
+}
+
+/// Ordinary least squares `min |y - X p|`, with the columns scaled to unit norm for
+/// conditioning. Returns the estimate, its covariance `s^2 (X'X)^-1` with
+/// `s^2 = RSS / (rows - cols)`, and the residual RMS; `None` when `X` has dependent columns.
+pub fn least_squares(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, f64)> {
+    let (rows, cols) = (y.len(), x.first()?.len());
+    if rows <= cols {
+        return None;
+    }
+    let scale: Vec<f64> = (0..cols)
+        .map(|c| x.iter().map(|r| r[c] * r[c]).sum::<f64>().sqrt())
+        .map(|s| if s > 0.0 { s } else { 1.0 })
+        .collect();
+    let mut xtx = vec![vec![0.0; cols]; cols];
+    let mut xty = vec![0.0; cols];
+    for (r, &yr) in x.iter().zip(y) {
+        for i in 0..cols {
+            let xi = r[i] / scale[i];
+            xty[i] += xi * yr;
+            for j in 0..cols {
+                xtx[i][j] += xi * r[j] / scale[j];
+            }
+        }
+    }
+    let ps = cholesky_solve(&xtx, &xty)?;
+    let p: Vec<f64> = ps.iter().zip(&scale).map(|(p, s)| p / s).collect();
+    let rss: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(r, &yr)| (yr - r.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>()).powi(2))
+        .sum();
+    let s2 = rss / (rows - cols) as f64;
+    let mut cov = vec![vec![0.0; cols]; cols];
+    for j in 0..cols {
+        let mut e = vec![0.0; cols];
+        e[j] = 1.0;
+        let col = cholesky_solve(&xtx, &e)?;
+        for i in 0..cols {
+            cov[i][j] = s2 * col[i] / (scale[i] * scale[j]);
+        }
+    }
+    Some((p, cov, (rss / rows as f64).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fits_a_line_and_detects_dependence() {
+        let x: Vec<Vec<f64>> = (0..10).map(|i| vec![1.0, i as f64]).collect();
+        let y: Vec<f64> = (0..10).map(|i| 2.0 + 3.0 * i as f64).collect();
+        let (p, cov, rms) = least_squares(&x, &y).unwrap();
+        assert!(
+            (p[0] - 2.0).abs() < 1e-12
+                && (p[1] - 3.0).abs() < 1e-12
+                && rms < 1e-12
+                && cov[0][0] < 1e-20
+        );
+        let x: Vec<Vec<f64>> = (0..10).map(|i| vec![1.0, 2.0, i as f64]).collect();
+        assert!(least_squares(&x, &y).is_none());
+    }
+}
