@@ -3,13 +3,17 @@
 //! Thin wiring only: argument parsing here, everything else in `algobs` and `algobs-lab`.
 
 use algobs::{InputModel, MotorParams};
-use algobs_lab::log::{self, Columns, EstimateOptions, EstimatorKind};
-use algobs_lab::output::{write_atomically, WriteError};
+use algobs_lab::identify::{identify, Identification, IdentifyOptions};
+use algobs_lab::log::{self, Columns, EstimateOptions, EstimatorKind, Log};
+use algobs_lab::output::{number, write_atomically, WriteError};
 use algobs_lab::paper::{self, PaperConfig};
+use algobs_lab::plot::{Figure, Panel, Series};
 use algobs_lab::report;
+use algobs_lab::stream::{Stream, StreamError};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use std::io::Write;
+use serde_json::json;
+use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -36,8 +40,13 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
-    /// Estimate velocity and acceleration from a log (CSV with a header).
+    /// Estimate velocity, acceleration and disturbance from a log (CSV with a header, or a
+    /// MATLAB level-5 MAT-file).
     Estimate(EstimateArgs),
+    /// Identify A, B, Coulomb friction and offset from a log (modulating functions).
+    Identify(IdentifyArgs),
+    /// Estimate line by line: CSV with a header on stdin, the columns of `estimate` on stdout.
+    Stream(StreamArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -58,17 +67,49 @@ enum InputModelArg {
     Hold,
 }
 
-#[derive(Args)]
-struct EstimateArgs {
-    /// The log (CSV with a header line).
-    #[arg(long)]
-    input: PathBuf,
+impl InputModelArg {
+    fn model(self) -> InputModel {
+        match self {
+            InputModelArg::Smooth => InputModel::Smooth,
+            InputModelArg::Hold => InputModel::ZeroOrderHold,
+        }
+    }
+}
+
+#[derive(Args, Clone)]
+struct ColumnArgs {
+    /// Name of the time column (seconds), or of the MAT variable.
+    #[arg(long, default_value = "t")]
+    time_col: String,
+    /// Name of the position column.
+    #[arg(long, default_value = "position")]
+    position_col: String,
+    /// Name of the input column.
+    #[arg(long, default_value = "input")]
+    input_col: String,
+    /// How the input acts between rows.
+    #[arg(long, value_enum, default_value = "smooth")]
+    input_model: InputModelArg,
+}
+
+impl ColumnArgs {
+    fn columns(&self) -> Columns {
+        Columns {
+            time: self.time_col.clone(),
+            position: self.position_col.clone(),
+            input: self.input_col.clone(),
+        }
+    }
+}
+
+#[derive(Args, Clone)]
+struct EstimatorArgs {
     /// Model input gain A (1/(V s^2)), > 0.
     #[arg(long)]
-    a: f64,
+    a: Option<f64>,
     /// Model viscous coefficient B (1/s), >= 0.
     #[arg(long)]
-    b: f64,
+    b: Option<f64>,
     /// Which estimator.
     #[arg(long, value_enum, default_value = "finite-memory")]
     estimator: EstimatorArg,
@@ -82,24 +123,63 @@ struct EstimateArgs {
     /// Velocity below which the finite-memory observer takes the motor as at rest.
     #[arg(long, default_value_t = 0.0)]
     direction_threshold: f64,
-    /// Name of the time column (seconds).
-    #[arg(long, default_value = "t")]
-    time_col: String,
-    /// Name of the position column.
-    #[arg(long, default_value = "position")]
-    position_col: String,
-    /// Name of the input column.
-    #[arg(long, default_value = "input")]
-    input_col: String,
-    /// How the input acts between rows.
-    #[arg(long, value_enum, default_value = "smooth")]
-    input_model: InputModelArg,
     /// Start-up time of the algebraic observer (s), >= 0.
     #[arg(long, default_value_t = algobs::AlgebraicConfig::DEFAULT_STARTUP)]
     startup: f64,
+}
+
+#[derive(Args)]
+struct EstimateArgs {
+    /// The log (CSV with a header line, or a .mat file).
+    #[arg(long)]
+    input: PathBuf,
+    #[command(flatten)]
+    columns: ColumnArgs,
+    #[command(flatten)]
+    estimator: EstimatorArgs,
+    /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed); adds the
+    /// column `friction` (the identified friction at the estimated direction).
+    #[arg(long)]
+    identify: bool,
     /// Output CSV file (written only if everything succeeds); stdout when absent.
     #[arg(long)]
     output: Option<PathBuf>,
+    /// Also draw position, velocity, acceleration and disturbance (and friction) into this
+    /// figure: SVG, or PNG when the name ends in .png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct IdentifyArgs {
+    /// The log (CSV with a header line, or a .mat file).
+    #[arg(long)]
+    input: PathBuf,
+    #[command(flatten)]
+    columns: ColumnArgs,
+    /// Force or torque per unit of input: also print the physical parameters.
+    #[arg(long)]
+    gain: Option<f64>,
+    /// Length of each modulating window (s).
+    #[arg(long, default_value_t = IdentifyOptions::default().window)]
+    mf_window: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct StreamArgs {
+    #[command(flatten)]
+    columns: ColumnArgs,
+    #[command(flatten)]
+    estimator: EstimatorArgs,
+    /// Sampling step for the finite-memory observer (s); default: the first interval.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Stop at the first bad line instead of reporting and skipping it.
+    #[arg(long)]
+    strict: bool,
 }
 
 fn main() {
@@ -107,6 +187,8 @@ fn main() {
     let result = match cli.command {
         Command::Paper { out, seed } => run_paper(&out, seed),
         Command::Estimate(args) => run_estimate(&args),
+        Command::Identify(args) => run_identify(&args),
+        Command::Stream(args) => run_stream(&args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -134,7 +216,10 @@ fn run_paper(out: &Path, seed: u64) -> Result<()> {
     bar.finish_and_clear();
     let n = &summary.open_loop.noiseless;
     let y = &summary.open_loop.noisy;
-    println!("Open loop, no noise: velocity error {:.2e} rad/s (after 0.5 s: {:.2e}), acceleration error {:.2e} rad/s^2 (after 0.5 s: {:.2e})", n.velocity_max_abs_error, n.velocity_max_abs_error_after_0_5s, n.acceleration_max_abs_error, n.acceleration_max_abs_error_after_0_5s);
+    println!(
+        "Open loop, no noise: velocity error {:.2e} rad/s (after 0.5 s: {:.2e}), acceleration error {:.2e} rad/s^2 (after 0.5 s: {:.2e})",
+        n.velocity_max_abs_error, n.velocity_max_abs_error_after_0_5s, n.acceleration_max_abs_error, n.acceleration_max_abs_error_after_0_5s
+    );
     println!(
         "Open loop, noise {}: velocity RMS {:.3e} (backward difference {:.3e}), acceleration RMS {:.3e} (backward difference {:.3e})",
         cfg.noise, y.velocity_rms_error.algebraic, y.velocity_rms_error.backward_difference, y.acceleration_rms_error.algebraic, y.acceleration_rms_error.backward_difference
@@ -150,25 +235,39 @@ fn run_paper(out: &Path, seed: u64) -> Result<()> {
     Ok(())
 }
 
-fn run_estimate(args: &EstimateArgs) -> Result<()> {
-    let params = MotorParams::new(args.a, args.b, 0.0).context("invalid model parameters")?;
+/// Estimator options from the arguments and, when given, an identification.
+fn estimate_options(
+    args: &EstimatorArgs,
+    input_model: InputModel,
+    id: Option<&Identification>,
+) -> Result<EstimateOptions> {
+    let (a, b, mu) = match id {
+        Some(id) => (id.a, id.b, id.coulomb.unwrap_or(0.0).max(0.0)),
+        None => match (args.a, args.b) {
+            (Some(a), Some(b)) => (a, b, args.mu),
+            _ => {
+                bail!("give the model with --a and --b, or --identify to identify it from the log")
+            }
+        },
+    };
+    let params = MotorParams::new(a, b, 0.0).context("invalid model parameters")?;
     if !(args.startup.is_finite() && args.startup >= 0.0) {
         bail!(
             "--startup {} must be a finite number of seconds >= 0",
             args.startup
         );
     }
-    if let Some(out) = &args.output {
-        refuse_overwriting_input(&args.input, out)?;
-    }
-    let columns = Columns {
-        time: args.time_col.clone(),
-        position: args.position_col.clone(),
-        input: args.input_col.clone(),
-    };
-    let data = log::read_csv(&args.input, &columns)?;
     if !(args.window.is_finite() && args.window > 0.0) {
         bail!("--window {} must be a finite number of seconds > 0 (the growing window, inf, is not available yet)", args.window);
+    }
+    if !(mu.is_finite() && mu >= 0.0)
+        || !(args.direction_threshold.is_finite() && args.direction_threshold >= 0.0)
+    {
+        bail!(
+            "--mu {} and --direction-threshold {} must be finite and >= 0",
+            mu,
+            args.direction_threshold
+        );
     }
     let kind = match args.estimator {
         EstimatorArg::FiniteMemory => EstimatorKind::FiniteMemory {
@@ -179,16 +278,68 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
     };
     let mut options = EstimateOptions::new(kind, params);
     options.startup = args.startup;
-    options.coulomb = args.mu;
+    options.coulomb = mu;
     options.direction_threshold = args.direction_threshold;
-    options.input_model = match args.input_model {
-        InputModelArg::Smooth => InputModel::Smooth,
-        InputModelArg::Hold => InputModel::ZeroOrderHold,
+    options.input_model = input_model;
+    Ok(options)
+}
+
+fn read(input: &Path, columns: &ColumnArgs) -> Result<Log> {
+    Ok(log::read_log(input, &columns.columns())?)
+}
+
+fn run_estimate(args: &EstimateArgs) -> Result<()> {
+    for out in args.output.iter().chain(&args.plot) {
+        refuse_overwriting_input(&args.input, out)?;
+    }
+    let data = read(&args.input, &args.columns)?;
+    let model = args.columns.input_model.model();
+    let id = if args.identify {
+        let opts = IdentifyOptions {
+            input_model: model,
+            ..IdentifyOptions::default()
+        };
+        Some(identify(&data, &opts).context("identifying the model (--identify)")?)
+    } else {
+        None
     };
+    let options = estimate_options(&args.estimator, model, id.as_ref())?;
     let estimates = log::estimate(&data, &options)?;
+    // With an identification: the friction of the identified model at the estimated direction.
+    let friction: Option<Vec<Option<f64>>> = id.as_ref().map(|id| {
+        let (mu, c) = match (id.coulomb, id.offset, id.coulomb_plus_offset) {
+            (Some(mu), Some(c), _) => (mu, c),
+            (_, _, Some(k)) => (0.0, k),
+            _ => (0.0, 0.0),
+        };
+        estimates
+            .iter()
+            .map(|e| e.ready.then(|| mu * sign(e.velocity) + c))
+            .collect()
+    });
+    let write = |w: &mut dyn Write| -> std::io::Result<()> {
+        match &friction {
+            None => log::write_estimates(w, &data, &estimates),
+            Some(f) => {
+                writeln!(w, "{},friction", log::ESTIMATE_HEADER)?;
+                for (k, e) in estimates.iter().enumerate() {
+                    let fr = f[k].map(number).unwrap_or_default();
+                    writeln!(
+                        w,
+                        "{},{fr}",
+                        log::estimate_row(data.t[k], data.position[k], data.input[k], e)
+                    )?;
+                }
+                Ok(())
+            }
+        }
+    };
+    if let Some(path) = &args.plot {
+        estimate_figure(&data, &estimates, friction.as_deref(), path)?;
+    }
     match &args.output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
-            log::write_estimates(w, &data, &estimates).map_err(|source| WriteError {
+            write(w).map_err(|source| WriteError {
                 path: path.clone(),
                 source,
             })
@@ -196,9 +347,240 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
         None => {
             let stdout = std::io::stdout();
             let mut w = std::io::BufWriter::new(stdout.lock());
-            log::write_estimates(&mut w, &data, &estimates).context("writing to stdout")?;
+            write(&mut w).context("writing to stdout")?;
             w.flush().context("writing to stdout")?;
         }
+    }
+    if let Some(id) = &id {
+        eprintln!(
+            "identified: A = {:.6}, B = {:.6}, coulomb = {}, offset = {}",
+            id.a,
+            id.b,
+            opt(id.coulomb),
+            opt(id.offset)
+        );
+    }
+    Ok(())
+}
+
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("not separable".into(), |v| format!("{v:.6}"))
+}
+
+fn estimate_figure(
+    data: &Log,
+    est: &[algobs::Estimate],
+    friction: Option<&[Option<f64>]>,
+    path: &Path,
+) -> Result<()> {
+    let t = data.t.clone();
+    let ys = |f: &dyn Fn(&algobs::Estimate) -> f64| {
+        est.iter()
+            .map(|e| if e.ready { f(e) } else { f64::NAN })
+            .collect::<Vec<_>>()
+    };
+    let mut panels = vec![
+        Panel::new(
+            "Position (measured)",
+            "position",
+            vec![Series::new("position", t.clone(), data.position.clone())],
+        ),
+        Panel::new(
+            "Estimated velocity",
+            "velocity",
+            vec![Series::new("velocity", t.clone(), ys(&|e| e.velocity))],
+        ),
+        Panel::new(
+            "Estimated acceleration",
+            "acceleration",
+            vec![Series::new(
+                "acceleration",
+                t.clone(),
+                ys(&|e| e.acceleration),
+            )],
+        ),
+    ];
+    let mut dist = vec![Series::new(
+        "estimated disturbance",
+        t.clone(),
+        ys(&|e| e.disturbance.unwrap_or(f64::NAN)),
+    )];
+    if let Some(f) = friction {
+        dist.push(Series::new(
+            "identified friction",
+            t.clone(),
+            f.iter().map(|x| x.unwrap_or(f64::NAN)).collect(),
+        ));
+    }
+    panels.push(Panel::new(
+        "Friction and disturbance (per unit of inertia)",
+        "acceleration units",
+        dist,
+    ));
+    let fig = Figure {
+        name: "estimate".into(),
+        panels,
+    };
+    let svg = fig.to_svg()?;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        let png = algobs_lab::plot::svg_to_png(&svg).map_err(anyhow::Error::msg)?;
+        algobs_lab::output::write_bytes(path, &png)?;
+    } else {
+        algobs_lab::output::write_bytes(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn run_identify(args: &IdentifyArgs) -> Result<()> {
+    if let Some(g) = args.gain {
+        if !(g.is_finite() && g > 0.0) {
+            bail!("--gain {g} must be a finite number > 0");
+        }
+    }
+    let data = read(&args.input, &args.columns)?;
+    let opts = IdentifyOptions {
+        window: args.mf_window,
+        input_model: args.columns.input_model.model(),
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&data, &opts)?;
+    let nullable = |x: Option<f64>| x.map_or(serde_json::Value::Null, |v| json!(v));
+    let sd = |x: f64| {
+        if x.is_finite() {
+            json!(x)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    let separable = id.coulomb.is_some();
+    let mut out = json!({
+        "A": id.a,
+        "B": id.b,
+        "coulomb": nullable(id.coulomb),
+        "offset": nullable(id.offset),
+        "std": {
+            "A": sd(id.std[0]),
+            "B": sd(id.std[1]),
+            "coulomb": if separable { sd(id.std[2]) } else { serde_json::Value::Null },
+            "offset": if separable { sd(id.std[3]) } else { serde_json::Value::Null },
+        },
+        "windows": id.windows,
+        "residual_rms": id.residual_rms,
+        "direction_fractions": {"forward": id.direction_fractions[0], "backward": id.direction_fractions[1]},
+    });
+    if let Some(k) = id.coulomb_plus_offset {
+        out["coulomb_plus_offset"] = json!(k);
+        out["std"]["coulomb_plus_offset"] = sd(id.std[3]);
+    }
+    if let Some(note) = &id.note {
+        out["note"] = json!(note);
+    }
+    if let Some(pd) = &id.per_direction {
+        out["per_direction"] = json!({
+            "A": pd.a, "B_forward": pd.b[0], "B_backward": pd.b[1],
+            "coulomb_forward": pd.coulomb[0], "coulomb_backward": pd.coulomb[1],
+            "std": {"A": pd.std[0], "B_forward": pd.std[1], "B_backward": pd.std[2], "coulomb_forward": pd.std[3], "coulomb_backward": pd.std[4]},
+        });
+    }
+    if let Some(g) = args.gain {
+        let (p, s) = id.physical(g);
+        out["gain"] = json!(g);
+        out["physical"] = json!({"inertia": p.inertia, "viscous": p.viscous, "coulomb": nullable(p.coulomb), "offset": nullable(p.offset)});
+        out["physical_std"] = json!({"inertia": s.inertia, "viscous": s.viscous, "coulomb": nullable(s.coulomb), "offset": nullable(s.offset)});
+        if let (Some(k), Some(ks)) = (p.coulomb_plus_offset, s.coulomb_plus_offset) {
+            out["physical"]["coulomb_plus_offset"] = json!(k);
+            out["physical_std"]["coulomb_plus_offset"] = json!(ks);
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "Identified from {} ({} windows of {} s, modulating functions):",
+        args.input.display(),
+        id.windows,
+        opts.window
+    );
+    let row = |name: &str, v: Option<f64>, s: f64| match v {
+        Some(v) => println!("  {name:<10} = {v:>14.6} +- {s:.6}"),
+        None => println!("  {name:<10} = {:>14}", "not separable"),
+    };
+    row("A", Some(id.a), id.std[0]);
+    row("B", Some(id.b), id.std[1]);
+    row("coulomb", id.coulomb, id.std[2]);
+    row("offset", id.offset, id.std[3]);
+    if let Some(k) = id.coulomb_plus_offset {
+        row("coulomb+offset", Some(k), id.std[3]);
+    }
+    if let Some(g) = args.gain {
+        let (p, s) = id.physical(g);
+        println!("Physical (gain {g}):");
+        row("inertia", Some(p.inertia), s.inertia);
+        row("viscous", Some(p.viscous), s.viscous);
+        row("coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN));
+        row("offset", p.offset, s.offset.unwrap_or(f64::NAN));
+        if let Some(k) = p.coulomb_plus_offset {
+            row(
+                "coulomb+offset",
+                Some(k),
+                s.coulomb_plus_offset.unwrap_or(f64::NAN),
+            );
+        }
+    }
+    if let Some(note) = &id.note {
+        println!("Note: {note}");
+    }
+    Ok(())
+}
+
+fn run_stream(args: &StreamArgs) -> Result<()> {
+    let mut options = estimate_options(&args.estimator, args.columns.input_model.model(), None)?;
+    if let Some(h) = args.step {
+        if !(h.is_finite() && h > 0.0) {
+            bail!("--step {h} must be a finite number of seconds > 0");
+        }
+        options.step = h;
+    }
+    let mut stream = Stream::new(args.columns.columns(), options);
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let mut header_written = false;
+    let mut skipped = 0u64;
+    for line in stdin.lock().lines() {
+        let line = line.context("reading stdin")?;
+        match stream.push(&line) {
+            Ok(Some(row)) => writeln!(out, "{row}")?,
+            Ok(None) => {
+                if !header_written {
+                    writeln!(out, "{}", stream.header())?;
+                    header_written = true;
+                }
+            }
+            Err(e @ StreamError::BadLine { .. }) if !args.strict => {
+                eprintln!("warning: {e} (skipped)");
+                skipped += 1;
+            }
+            Err(e) => return Err(e.into()),
+        }
+        out.flush()?;
+    }
+    if skipped > 0 {
+        eprintln!("warning: {skipped} bad line(s) skipped");
     }
     Ok(())
 }
@@ -211,7 +593,7 @@ fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
     };
     if same {
         bail!(
-            "--output {} is the input file; choose another path (the input is never modified)",
+            "{} is the input file; choose another output path (the input is never modified)",
             output.display()
         );
     }

@@ -28,3 +28,4 @@ pub mod plot;
 pub mod report;
 pub mod signal;
 pub mod simulate;
+pub mod stream;

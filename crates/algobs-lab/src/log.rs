@@ -562,6 +562,18 @@ impl EstimateOptions {
     }
 }
 
+/// A step measured from time stamps, rounded to the nanosecond, so that the same grid gives the
+/// same kernels whichever interval it was measured on (`estimate` uses the median interval,
+/// `stream` the first).
+pub fn round_step(h: f64) -> f64 {
+    let r = (h * 1e9).round() / 1e9;
+    if r > 0.0 {
+        r
+    } else {
+        h
+    }
+}
+
 /// The samples an estimator gets from a log: for a held input, sample `k` carries the value of
 /// row `k - 1`, the one that acted over `[t[k-1], t[k])` ([`InputModel::ZeroOrderHold`]).
 pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
@@ -580,7 +592,7 @@ pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
 pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, ParamError> {
     let mut options = *options;
     if options.step <= 0.0 {
-        options.step = log.median_step();
+        options.step = round_step(log.median_step());
     }
     if let EstimatorKind::FiniteMemory { window } = options.kind {
         let span = log.t.last().copied().unwrap_or(0.0) - log.t.first().copied().unwrap_or(0.0);
