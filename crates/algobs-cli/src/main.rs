@@ -260,9 +260,8 @@ fn estimate_options(
     if !(args.window.is_finite() && args.window > 0.0) {
         bail!("--window {} must be a finite number of seconds > 0 (the growing window, inf, is not available yet)", args.window);
     }
-    if !(mu.is_finite() && mu >= 0.0)
-        || !(args.direction_threshold.is_finite() && args.direction_threshold >= 0.0)
-    {
+    let finite_non_negative = |x: f64| x.is_finite() && x >= 0.0;
+    if !finite_non_negative(mu) || !finite_non_negative(args.direction_threshold) {
         bail!(
             "--mu {} and --direction-threshold {} must be finite and >= 0",
             mu,
