@@ -42,10 +42,13 @@ enum Command {
     },
     /// Estimate velocity, acceleration and disturbance from a log (CSV with a header, or a
     /// MATLAB level-5 MAT-file).
+    #[command(allow_negative_numbers = true)]
     Estimate(EstimateArgs),
     /// Identify A, B, Coulomb friction and offset from a log (modulating functions).
+    #[command(allow_negative_numbers = true)]
     Identify(IdentifyArgs),
     /// Estimate line by line: CSV with a header on stdin, the columns of `estimate` on stdout.
+    #[command(allow_negative_numbers = true)]
     Stream(StreamArgs),
 }
 
@@ -90,6 +93,19 @@ struct ColumnArgs {
     /// How the input acts between rows.
     #[arg(long, value_enum, default_value = "smooth")]
     input_model: InputModelArg,
+    /// A NaN or infinite position or input, or a gap in time (a step over 1.5 median steps):
+    /// `error` refuses the log naming the row; `restart` restarts the estimators there, flags
+    /// the rows in a `restarted` column and warns with the count.
+    #[arg(long, value_enum, default_value = "error")]
+    on_bad_sample: BadSampleArg,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum BadSampleArg {
+    /// Refuse the log.
+    Error,
+    /// Restart the estimators after the bad sample or gap.
+    Restart,
 }
 
 impl ColumnArgs {
@@ -284,7 +300,33 @@ fn estimate_options(
 }
 
 fn read(input: &Path, columns: &ColumnArgs) -> Result<Log> {
-    Ok(log::read_log(input, &columns.columns())?)
+    let policy = match columns.on_bad_sample {
+        BadSampleArg::Error => log::BadSamples::Error,
+        BadSampleArg::Restart => log::BadSamples::Restart,
+    };
+    let data = log::read_log_with(input, &columns.columns(), policy)?;
+    if policy == log::BadSamples::Restart {
+        let bad = (0..data.len()).filter(|&k| data.is_bad(k)).count();
+        let gaps = data.gaps().len();
+        if bad + gaps > 0 {
+            let places: Vec<u64> = data
+                .restarts()
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| **r)
+                .map(|(k, _)| data.line[k])
+                .collect();
+            let shown: Vec<String> = places.iter().take(10).map(|l| l.to_string()).collect();
+            let more = if places.len() > 10 { ", ..." } else { "" };
+            eprintln!(
+                "warning: {}: {bad} bad sample(s) and {gaps} gap(s); the estimators restart at {} place(s) (lines {}{more})",
+                input.display(),
+                places.len(),
+                shown.join(", ")
+            );
+        }
+    }
+    Ok(data)
 }
 
 fn run_estimate(args: &EstimateArgs) -> Result<()> {
@@ -316,23 +358,25 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
             .map(|e| e.ready.then(|| mu * sign(e.velocity) + c))
             .collect()
     });
-    let write = |w: &mut dyn Write| -> std::io::Result<()> {
-        match &friction {
-            None => log::write_estimates(w, &data, &estimates),
-            Some(f) => {
-                writeln!(w, "{},friction", log::ESTIMATE_HEADER)?;
-                for (k, e) in estimates.iter().enumerate() {
-                    let fr = f[k].map(number).unwrap_or_default();
-                    writeln!(
-                        w,
-                        "{},{fr}",
-                        log::estimate_row(data.t[k], data.position[k], data.input[k], e)
-                    )?;
-                }
-                Ok(())
-            }
-        }
-    };
+    let mut extra: Vec<(&str, Vec<String>)> = Vec::new();
+    if let Some(f) = &friction {
+        extra.push((
+            "friction",
+            f.iter()
+                .map(|x| x.map(number).unwrap_or_default())
+                .collect(),
+        ));
+    }
+    if args.columns.on_bad_sample == BadSampleArg::Restart {
+        let r = data.restarts();
+        extra.push((
+            "restarted",
+            (0..data.len())
+                .map(|k| if r[k] || data.is_bad(k) { "1" } else { "0" }.to_string())
+                .collect(),
+        ));
+    }
+    let write = |w: &mut dyn Write| log::write_estimates_with(w, &data, &estimates, &extra);
     if let Some(path) = &args.plot {
         estimate_figure(&data, &estimates, friction.as_deref(), path)?;
     }

@@ -379,7 +379,22 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
     let bwd = dir.iter().filter(|&&d| d < 0.0).count() as f64 / dir.len() as f64;
     let mods = modulators(opts.order);
     let k = mods.len();
-    let eqs: Vec<Equation> = (0..windows)
+    // Windows with a bad sample or a gap inside are left out (BadSamples::Restart logs).
+    let restarts = log.restarts();
+    let clean = |i: usize| {
+        (i * per..=(i + 1) * per).all(|j| !log.is_bad(j) && (j == i * per || !restarts[j]))
+    };
+    let usable: Vec<usize> = (0..windows).filter(|&i| clean(i)).collect();
+    if usable.len() < 8 {
+        return Err(IdentifyError::TooShort {
+            windows: usable.len(),
+            window: opts.window,
+            needed: 8,
+        });
+    }
+    let windows = usable.len();
+    let eqs: Vec<Equation> = usable
+        .into_iter()
         .flat_map(|i| mods.iter().map(move |&md| (i, md)))
         .map(|(i, md)| equation(log, &dir, i * per, (i + 1) * per, md, opts.input_model))
         .collect();

@@ -42,13 +42,95 @@ impl Default for Columns {
 pub struct Log {
     /// Sample times, strictly increasing.
     pub t: Vec<f64>,
-    /// Positions.
+    /// Positions (NaN only for a bad sample accepted by [`BadSamples::Restart`]).
     pub position: Vec<f64>,
-    /// Inputs.
+    /// Inputs (same).
     pub input: Vec<f64>,
+    /// Where each sample came from, for messages: the line of a CSV file, the element (from 1)
+    /// of a MAT variable.
+    pub line: Vec<u64>,
 }
 
+/// What to do with a bad sample (NaN or infinite position or input) or a gap in time (a step
+/// over [`GAP_FACTOR`] times the median step).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BadSamples {
+    /// Refuse the log, naming the row (the default).
+    #[default]
+    Error,
+    /// Keep the log; the estimators restart after each bad sample or gap, the output flags the
+    /// rows where they restarted, and identification skips the windows that contain one.
+    Restart,
+}
+
+/// A step longer than this many median steps is a gap.
+pub const GAP_FACTOR: f64 = 1.5;
+
 impl Log {
+    /// A log from its columns (lines numbered from 2, as in a CSV file with a header).
+    pub fn from_columns(t: Vec<f64>, position: Vec<f64>, input: Vec<f64>) -> Self {
+        let line = (0..t.len() as u64).map(|k| k + 2).collect();
+        Self {
+            t,
+            position,
+            input,
+            line,
+        }
+    }
+
+    /// The samples `range` as a log of their own.
+    pub fn slice(&self, range: std::ops::Range<usize>) -> Self {
+        Self {
+            t: self.t[range.clone()].to_vec(),
+            position: self.position[range.clone()].to_vec(),
+            input: self.input[range.clone()].to_vec(),
+            line: self.line[range].to_vec(),
+        }
+    }
+
+    /// Whether sample `k` is bad (a NaN or infinite position or input).
+    pub fn is_bad(&self, k: usize) -> bool {
+        !(self.position[k].is_finite() && self.input[k].is_finite())
+    }
+
+    /// The samples that follow a gap: `t[k] - t[k-1] > GAP_FACTOR * median step`.
+    pub fn gaps(&self) -> Vec<usize> {
+        let limit = GAP_FACTOR * self.median_step();
+        (1..self.len())
+            .filter(|&k| self.t[k] - self.t[k - 1] > limit)
+            .collect()
+    }
+
+    /// Where the estimators must start afresh: after a bad sample, and after a gap.
+    pub fn restarts(&self) -> Vec<bool> {
+        let mut r = vec![false; self.len()];
+        for k in self.gaps() {
+            r[k] = true;
+        }
+        for (k, restart) in r.iter_mut().enumerate().skip(1) {
+            if self.is_bad(k - 1) && !self.is_bad(k) {
+                *restart = true;
+            }
+        }
+        r
+    }
+
+    /// Check the log against a policy: with [`BadSamples::Error`], a gap is an error naming its
+    /// row (bad values were already refused by the reader).
+    pub fn check(&self, source_name: &str, policy: BadSamples) -> Result<(), LogError> {
+        if policy == BadSamples::Error {
+            if let Some(&k) = self.gaps().first() {
+                return Err(LogError::Gap {
+                    source_name: source_name.to_string(),
+                    line: self.line[k],
+                    step: self.t[k] - self.t[k - 1],
+                    median: self.median_step(),
+                    count: self.gaps().len(),
+                });
+            }
+        }
+        Ok(())
+    }
     /// The median time step (0 for fewer than two samples).
     pub fn median_step(&self) -> f64 {
         let mut d: Vec<f64> = self.t.windows(2).map(|w| w[1] - w[0]).collect();
@@ -183,6 +265,20 @@ pub enum LogError {
         /// The variable.
         variable: String,
     },
+    /// A step much longer than the others.
+    #[error("{source_name}: line {line}: a gap in time: the step before this row is {step} s, more than 1.5 times the median step {median} s ({count} gap(s) in all); use --on-bad-sample restart to restart the estimators there")]
+    Gap {
+        /// The file.
+        source_name: String,
+        /// The row after the gap.
+        line: u64,
+        /// The long step.
+        step: f64,
+        /// The median step.
+        median: f64,
+        /// How many gaps.
+        count: usize,
+    },
     /// Time does not increase strictly.
     #[error("{source_name}: line {line}, column '{column}': time {value} does not increase (previous row: {previous}); times must be strictly increasing")]
     TimeNotIncreasing {
@@ -201,6 +297,11 @@ pub enum LogError {
 
 /// Read a log from a file: a MATLAB level-5 MAT-file (by its header, whatever the name) or CSV.
 pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
+    read_log_with(path, columns, BadSamples::Error)
+}
+
+/// [`read_log`] with a policy for bad samples and gaps.
+pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|error| LogError::Io {
         source_name: name.clone(),
@@ -210,16 +311,28 @@ pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
         || path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    if looks_mat {
-        parse_mat(&name, &bytes, columns)
+    let log = if looks_mat {
+        parse_mat_with(&name, &bytes, columns, policy)?
     } else {
-        parse_csv(&name, bytes.as_slice(), columns)
-    }
+        parse_csv_with(&name, bytes.as_slice(), columns, policy)?
+    };
+    log.check(&name, policy)?;
+    Ok(log)
 }
 
 /// Read a MATLAB level-5 MAT-file: the three columns name variables, each a real numeric vector
 /// of the same length.
 pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<Log, LogError> {
+    parse_mat_with(source_name, bytes, columns, BadSamples::Error)
+}
+
+/// [`parse_mat`] with a policy for bad samples (NaN or infinite positions or inputs).
+pub fn parse_mat_with(
+    source_name: &str,
+    bytes: &[u8],
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<Log, LogError> {
     let name = || source_name.to_string();
     if !bytes.starts_with(b"MATLAB 5.0 MAT-file") || bytes.len() < 128 {
         return Err(LogError::NotMat {
@@ -227,6 +340,10 @@ pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<L
             reason: "it does not start with a level-5 MAT-file header ('MATLAB 5.0 MAT-file', 128 bytes)".into(),
         });
     }
+    check_mat_elements(bytes).map_err(|reason| LogError::NotMat {
+        source_name: name(),
+        reason,
+    })?;
     // The parser is a dependency: a panic inside it on hostile bytes must not take the tool down.
     let parsed = std::panic::catch_unwind(|| matfile::MatFile::parse(bytes));
     let mat = match parsed {
@@ -301,11 +418,13 @@ pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<L
     let mut log = Log::default();
     for k in 0..len {
         let row = k as u64 + 1;
-        for (v, col) in vectors
+        for (j, (v, col)) in vectors
             .iter()
             .zip([&columns.time, &columns.position, &columns.input])
+            .enumerate()
         {
-            if !v[k].is_finite() {
+            // A bad position or input is kept for BadSamples::Restart; a bad time never is.
+            if !v[k].is_finite() && (j == 0 || policy == BadSamples::Error) {
                 return Err(LogError::NotFinite {
                     source_name: name(),
                     line: row,
@@ -328,6 +447,7 @@ pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<L
         log.t.push(vectors[0][k]);
         log.position.push(vectors[1][k]);
         log.input.push(vectors[2][k]);
+        log.line.push(row);
     }
     if log.is_empty() {
         return Err(LogError::NoRows {
@@ -335,6 +455,45 @@ pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<L
         });
     }
     Ok(log)
+}
+
+/// Walk the top-level data elements of a level-5 MAT-file: each declared size must fit in the
+/// file (the parser itself silently drops a truncated last variable).
+fn check_mat_elements(bytes: &[u8]) -> Result<(), String> {
+    let little = match &bytes[126..128] {
+        b"IM" => true,
+        b"MI" => false,
+        _ => return Err("its endianness indicator is neither 'IM' nor 'MI'".into()),
+    };
+    let word = |b: &[u8]| {
+        let a = [b[0], b[1], b[2], b[3]];
+        if little {
+            u32::from_le_bytes(a)
+        } else {
+            u32::from_be_bytes(a)
+        }
+    };
+    let mut at = 128usize;
+    while at < bytes.len() {
+        if bytes.len() - at < 8 {
+            return Err(format!(
+                "it is truncated: {} stray bytes at offset {at}",
+                bytes.len() - at
+            ));
+        }
+        let size = word(&bytes[at + 4..at + 8]) as usize;
+        let end = at.checked_add(8).and_then(|x| x.checked_add(size));
+        match end {
+            Some(e) if e <= bytes.len() => at = e.div_ceil(8) * 8,
+            _ => {
+                return Err(format!(
+                    "it is truncated: the element at offset {at} declares {size} bytes, {} remain",
+                    bytes.len() - at - 8
+                ))
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A real numeric array as f64; None for complex data.
@@ -372,8 +531,27 @@ pub fn read_csv(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     parse_csv(&name, file, columns)
 }
 
+/// [`parse_csv`] with a policy for bad samples (NaN or infinite positions or inputs).
+pub fn parse_csv_with(
+    source_name: &str,
+    reader: impl Read,
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<Log, LogError> {
+    parse_csv_impl(source_name, reader, columns, policy)
+}
+
 /// Read a CSV log from any reader; `source_name` names it in errors.
 pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Result<Log, LogError> {
+    parse_csv_impl(source_name, reader, columns, BadSamples::Error)
+}
+
+fn parse_csv_impl(
+    source_name: &str,
+    reader: impl Read,
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<Log, LogError> {
     let mut rdr = csv::ReaderBuilder::new()
         .flexible(true)
         .trim(csv::Trim::All)
@@ -430,24 +608,25 @@ pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Res
                 expected: header.len(),
                 column: col.clone(),
             })?;
-            vals[j] = parse_number(text).map_err(|finite| {
-                let (source_name, column, text) = (name(), col.clone(), text.to_string());
-                if finite {
-                    LogError::NotANumber {
-                        source_name,
-                        line,
-                        column,
-                        text,
+            vals[j] =
+                parse_number(text, j > 0 && policy == BadSamples::Restart).map_err(|finite| {
+                    let (source_name, column, text) = (name(), col.clone(), text.to_string());
+                    if finite {
+                        LogError::NotANumber {
+                            source_name,
+                            line,
+                            column,
+                            text,
+                        }
+                    } else {
+                        LogError::NotFinite {
+                            source_name,
+                            line,
+                            column,
+                            text,
+                        }
                     }
-                } else {
-                    LogError::NotFinite {
-                        source_name,
-                        line,
-                        column,
-                        text,
-                    }
-                }
-            })?;
+                })?;
         }
         if let Some(&prev) = log.t.last() {
             if vals[0] <= prev {
@@ -463,6 +642,7 @@ pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Res
         log.t.push(vals[0]);
         log.position.push(vals[1]);
         log.input.push(vals[2]);
+        log.line.push(line);
     }
     if log.is_empty() {
         return Err(LogError::NoRows {
@@ -472,11 +652,11 @@ pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Res
     Ok(log)
 }
 
-/// Parse a finite number; `Err(true)` for text that is not a number, `Err(false)` for NaN,
-/// infinity or overflow.
-fn parse_number(text: &str) -> Result<f64, bool> {
+/// Parse a finite number (or any number when `allow_non_finite`); `Err(true)` for text that is
+/// not a number, `Err(false)` for NaN, infinity or overflow.
+fn parse_number(text: &str, allow_non_finite: bool) -> Result<f64, bool> {
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) if v.is_finite() || allow_non_finite => Ok(v),
         Ok(_) => Err(false),
         Err(_) => Err(true),
     }
@@ -579,9 +759,16 @@ pub fn round_step(h: f64) -> f64 {
 pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
     (0..log.len())
         .map(|k| {
+            // After a bad sample or a gap the held value is unknown: the sample's own is used
+            // (the first sample after a restart only starts the estimator).
+            let held = if k > 0 && !log.is_bad(k - 1) {
+                k - 1
+            } else {
+                k
+            };
             let v = match input_model {
                 InputModel::Smooth => log.input[k],
-                InputModel::ZeroOrderHold => log.input[k.saturating_sub(1)],
+                InputModel::ZeroOrderHold => log.input[held],
             };
             Sample::new(log.t[k], log.position[k], v)
         })
@@ -605,8 +792,17 @@ pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, P
     }
     let mut est = options.build()?;
     let s = samples(log, options.input_model);
+    let restarts = log.restarts();
     let mut out = vec![Estimate::NOT_READY; s.len()];
-    est.block(&s, &mut out);
+    for (k, sample) in s.iter().enumerate() {
+        if restarts[k] {
+            est.reset();
+        }
+        // A bad sample gives no estimate and never enters the estimator.
+        if !log.is_bad(k) {
+            out[k] = est.update(*sample);
+        }
+    }
     Ok(out)
 }
 
@@ -624,6 +820,26 @@ pub fn estimate_row(t: f64, position: f64, input: f64, e: &Estimate) -> String {
     } else {
         format!("{head},,,0,")
     }
+}
+
+/// Write `estimate`'s output with extra columns after the standard ones (name, one text per row).
+pub fn write_estimates_with(
+    w: &mut dyn Write,
+    log: &Log,
+    estimates: &[Estimate],
+    extra: &[(&str, Vec<String>)],
+) -> io::Result<()> {
+    let names: String = extra.iter().map(|(n, _)| format!(",{n}")).collect();
+    writeln!(w, "{ESTIMATE_HEADER}{names}")?;
+    for (k, e) in estimates.iter().enumerate() {
+        let more: String = extra.iter().map(|(_, v)| format!(",{}", v[k])).collect();
+        writeln!(
+            w,
+            "{}{more}",
+            estimate_row(log.t[k], log.position[k], log.input[k], e)
+        )?;
+    }
+    Ok(())
 }
 
 /// Write `estimate`'s output for a log and its estimates.

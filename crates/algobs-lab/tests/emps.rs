@@ -70,12 +70,7 @@ fn emps_parameters_match_the_published_ones() {
 fn emps_halves_agree() {
     let log = emps();
     let mid = log.len() / 2;
-    let half = |r: std::ops::Range<usize>| Log {
-        t: log.t[r.clone()].to_vec(),
-        position: log.position[r.clone()].to_vec(),
-        input: log.input[r].to_vec(),
-    };
-    let (a, b) = (half(0..mid), half(mid..log.len()));
+    let (a, b) = (log.slice(0..mid), log.slice(mid..log.len()));
     let ia = identify(&a, &IdentifyOptions::default()).unwrap();
     let ib = identify(&b, &IdentifyOptions::default()).unwrap();
     let (pa, _) = ia.physical(GTAU);

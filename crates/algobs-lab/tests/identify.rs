@@ -27,11 +27,7 @@ fn log_of(
         seed,
     };
     let tr = open_loop(&plant, &input, &spec);
-    Log {
-        t: tr.t,
-        position: tr.measured,
-        input: tr.input,
-    }
+    Log::from_columns(tr.t, tr.measured, tr.input)
 }
 
 fn sine(amplitude: f64, frequency: f64) -> Signal {

@@ -1,0 +1,526 @@
+//! Hostile input for every command that reads data: a clear message naming the row and the
+//! column, a non-zero exit, no partial output, the input untouched, never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args(args)
+        .output()
+        .expect("run algobs")
+}
+
+fn run_stdin(args: &[&str], input: &[u8]) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let data = input.to_vec();
+    let w = std::thread::spawn(move || {
+        let _ = stdin.write_all(&data);
+    });
+    let out = child.wait_with_output().unwrap();
+    w.join().unwrap();
+    out
+}
+
+/// A level-5 MAT-file with real (or complex) double matrices: `(name, rows, cols, data, complex)`.
+fn mat_file(vars: &[(&str, usize, usize, Vec<f64>, bool)]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut header = b"MATLAB 5.0 MAT-file, written by the algobs tests".to_vec();
+    header.resize(116, b' ');
+    out.extend(header);
+    out.extend([0u8; 8]);
+    out.extend([0x00, 0x01, b'I', b'M']);
+    let pad = |v: &mut Vec<u8>| {
+        while v.len() % 8 != 0 {
+            v.push(0);
+        }
+    };
+    for (name, rows, cols, data, complex) in vars {
+        let mut body = Vec::new();
+        let tag = |v: &mut Vec<u8>, ty: u32, len: usize| {
+            v.extend(ty.to_le_bytes());
+            v.extend((len as u32).to_le_bytes());
+        };
+        tag(&mut body, 6, 8);
+        body.extend((6u32 | if *complex { 0x0800 } else { 0 }).to_le_bytes());
+        body.extend(0u32.to_le_bytes());
+        tag(&mut body, 5, 8);
+        body.extend((*rows as i32).to_le_bytes());
+        body.extend((*cols as i32).to_le_bytes());
+        tag(&mut body, 1, name.len());
+        body.extend(name.as_bytes());
+        pad(&mut body);
+        for _part in 0..if *complex { 2 } else { 1 } {
+            tag(&mut body, 9, 8 * data.len());
+            for x in data {
+                body.extend(x.to_le_bytes());
+            }
+        }
+        tag(&mut out, 14, body.len());
+        out.extend(body);
+    }
+    out
+}
+
+fn csv_log(n: usize) -> String {
+    let mut s = String::from("t,position,input\n");
+    for k in 0..n {
+        let t = k as f64 * 1e-3;
+        s += &format!("{t},{},{}\n", (2.0 * t).sin(), (3.0 * t).cos());
+    }
+    s
+}
+
+struct Case {
+    name: &'static str,
+    file: &'static str,
+    content: Vec<u8>,
+    extra: Vec<&'static str>,
+    needles: Vec<&'static str>,
+}
+
+fn case(name: &'static str, content: impl Into<Vec<u8>>, needles: &[&'static str]) -> Case {
+    Case {
+        name,
+        file: "log.csv",
+        content: content.into(),
+        extra: vec![],
+        needles: needles.to_vec(),
+    }
+}
+
+fn cases() -> Vec<Case> {
+    let t: Vec<f64> = (0..50).map(|k| k as f64 * 1e-3).collect();
+    let good_mat = |extra: Vec<(&'static str, usize, usize, Vec<f64>, bool)>| {
+        let mut v = vec![
+            ("t", 50, 1, t.clone(), false),
+            ("position", 50, 1, t.clone(), false),
+            ("input", 50, 1, t.clone(), false),
+        ];
+        for e in extra {
+            v.retain(|x| x.0 != e.0);
+            v.push(e);
+        }
+        mat_file(&v)
+    };
+    let full = good_mat(vec![]);
+    let mut m = vec![
+        case("empty file", "", &["empty"]),
+        case("header only", "t,position,input\n", &["no data rows"]),
+        case(
+            "misnamed column",
+            "t,pos,input\n0,1,2\n",
+            &["'position'", "t, pos, input"],
+        ),
+        case(
+            "text in a number",
+            "t,position,input\n0,1,2\n0.001,1.2.3,2\n",
+            &["line 3", "'position'", "1.2.3"],
+        ),
+        case(
+            "NaN",
+            "t,position,input\n0,1,2\n0.001,1,NaN\n",
+            &["line 3", "'input'", "not a finite number"],
+        ),
+        case(
+            "infinity",
+            "t,position,input\n0,1,2\n0.001,inf,1\n",
+            &["line 3", "'position'", "not a finite number"],
+        ),
+        case(
+            "overflow",
+            "t,position,input\n0,1,2\n0.001,1e400,1\n",
+            &["line 3", "'position'", "not a finite number"],
+        ),
+        case(
+            "short row",
+            "t,position,input\n0,1,2\n0.001,1\n",
+            &["line 3", "'input'"],
+        ),
+        case(
+            "unsorted time",
+            "t,position,input\n0,1,2\n0.002,1,2\n0.001,1,2\n",
+            &["line 4", "'t'", "does not increase"],
+        ),
+        case(
+            "repeated time",
+            "t,position,input\n0,1,2\n0.001,1,2\n0.001,1,2\n",
+            &["line 4", "does not increase"],
+        ),
+        case(
+            "NaN time",
+            "t,position,input\n0,1,2\nNaN,1,2\n",
+            &["line 3", "'t'", "not a finite number"],
+        ),
+        case(
+            "gap",
+            "t,position,input\n0,1,2\n0.001,1,2\n0.002,1,2\n0.010,1,2\n0.011,1,2\n",
+            &["line 5", "gap"],
+        ),
+        case(
+            "not a MAT-file",
+            "this is not a MAT-file",
+            &["not a readable MATLAB"],
+        ),
+        case(
+            "truncated MAT-file",
+            full[..full.len() - 100].to_vec(),
+            &["truncated"],
+        ),
+        case(
+            "MAT without the variables",
+            mat_file(&[("x", 50, 1, t.clone(), false)]),
+            &["'t'", "the columns found are: x"],
+        ),
+        case(
+            "MAT variable of the wrong shape",
+            good_mat(vec![("position", 10, 5, t.clone(), false)]),
+            &["'position'", "wrong shape", "10x5"],
+        ),
+        case(
+            "MAT variable of the wrong length",
+            good_mat(vec![("input", 40, 1, t[..40].to_vec(), false)]),
+            &["'input'", "wrong shape"],
+        ),
+        case(
+            "MAT variable of the wrong type",
+            good_mat(vec![("input", 50, 1, t.clone(), true)]),
+            &["'input'", "not a real numeric"],
+        ),
+        case(
+            "MAT with NaN",
+            good_mat(vec![(
+                "position",
+                50,
+                1,
+                t.iter()
+                    .map(|&x| if x > 0.02 { f64::NAN } else { x })
+                    .collect(),
+                false,
+            )]),
+            &["line 22", "'position'", "not a finite"],
+        ),
+    ];
+    for c in m.iter_mut().filter(|c| c.name.contains("MAT")) {
+        c.file = "log.mat";
+    }
+    m
+}
+
+fn check(cmd: &str, c: &Case) {
+    let dir = tempfile::tempdir().unwrap();
+    let inp = dir.path().join(c.file);
+    std::fs::write(&inp, &c.content).unwrap();
+    let out = dir.path().join("out.csv");
+    let p = inp.to_str().unwrap();
+    let mut args: Vec<&str> = match cmd {
+        "estimate" => vec![
+            "estimate",
+            "--input",
+            p,
+            "--a",
+            "61.14",
+            "--b",
+            "15.14",
+            "--window",
+            "0.01",
+            "--output",
+            out.to_str().unwrap(),
+        ],
+        _ => vec!["identify", "--input", p],
+    };
+    args.extend(&c.extra);
+    let o = run(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{cmd} {}: should fail", c.name);
+    assert!(!err.contains("panicked"), "{cmd} {}: {err}", c.name);
+    for n in &c.needles {
+        assert!(
+            err.contains(n),
+            "{cmd} {}: expected '{n}' in: {err}",
+            c.name
+        );
+    }
+    assert!(!out.exists(), "{cmd} {}: partial output", c.name);
+    assert_eq!(
+        std::fs::read(&inp).unwrap(),
+        c.content,
+        "{cmd} {}: input modified",
+        c.name
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "{cmd} {}: a temporary file was left",
+        c.name
+    );
+}
+
+#[test]
+fn estimate_refuses_every_bad_log() {
+    for c in cases() {
+        check("estimate", &c);
+    }
+}
+
+#[test]
+fn identify_refuses_every_bad_log() {
+    for c in cases() {
+        check("identify", &c);
+    }
+}
+
+#[test]
+fn stream_reports_every_bad_line() {
+    // The line-level cases: each bad line is named and skipped, the good ones come out.
+    for (line, needle) in [
+        ("0.003,abc,1", "not a number"),
+        ("0.003,NaN,1", "not a finite"),
+        ("0.003,1", "'input' is missing"),
+        ("0.001,1,1", "does not increase"),
+        ("0.003,1e400,1", "not a finite"),
+    ] {
+        let text = format!("t,position,input\n0,0,1\n0.001,0,1\n0.002,0,1\n{line}\n0.004,0,1\n");
+        let o = run_stdin(
+            &[
+                "stream",
+                "--a",
+                "1",
+                "--b",
+                "1",
+                "--estimator",
+                "backward-difference",
+            ],
+            text.as_bytes(),
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.success()
+                && err.contains("line 5")
+                && err.contains(needle)
+                && !err.contains("panicked"),
+            "{line}: {err}"
+        );
+        assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 5);
+        let o = run_stdin(
+            &["stream", "--a", "1", "--b", "1", "--strict"],
+            text.as_bytes(),
+        );
+        assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("line 5"));
+    }
+    // A header without the columns, and empty input.
+    let o = run_stdin(&["stream", "--a", "1", "--b", "1"], b"time,x\n0,1\n");
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("the columns found are: time, x")
+    );
+    let o = run_stdin(&["stream", "--a", "1", "--b", "1"], b"");
+    assert!(o.status.success() && o.stdout.is_empty());
+}
+
+#[test]
+fn absurd_parameters_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let inp = dir.path().join("log.csv");
+    std::fs::write(&inp, csv_log(200)).unwrap();
+    let p = inp.to_str().unwrap();
+    for (extra, needle) in [
+        (vec!["--a", "0", "--b", "1"], "A"),
+        (vec!["--a", "-3", "--b", "1"], "A"),
+        (vec!["--a", "NaN", "--b", "1"], "A"),
+        (vec!["--a", "1", "--b", "-1"], "B"),
+        (vec!["--a", "1", "--b", "inf"], "B"),
+        (vec!["--a", "1", "--b", "1", "--window", "0"], "--window"),
+        (vec!["--a", "1", "--b", "1", "--window", "-1"], "--window"),
+        (vec!["--a", "1", "--b", "1", "--window", "inf"], "--window"),
+        (
+            vec!["--a", "1", "--b", "1", "--window", "5"],
+            "longer than the log",
+        ),
+        (
+            vec![
+                "--a",
+                "1",
+                "--b",
+                "1",
+                "--estimator",
+                "algebraic",
+                "--startup",
+                "-1",
+            ],
+            "--startup",
+        ),
+        (vec!["--a", "1", "--b", "1", "--mu", "-1"], "--mu"),
+        (vec!["--a", "1"], "--b"),
+    ] {
+        let mut args = vec!["estimate", "--input", p];
+        args.extend(&extra);
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(needle) && !err.contains("panicked"),
+            "{extra:?}: {err}"
+        );
+    }
+    for (extra, needle) in [
+        (vec!["--gain", "0"], "--gain"),
+        (vec!["--gain", "-2"], "--gain"),
+        (vec!["--mf-window", "0"], "window"),
+    ] {
+        let mut args = vec!["identify", "--input", p];
+        args.extend(&extra);
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(needle),
+            "{extra:?}: {err}"
+        );
+    }
+    let o = run(&["identify", "--input", p]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("too short"));
+}
+
+fn restart_log() -> String {
+    // 6 s of a motor with reversals, a NaN at 2 s and a gap at 4 s.
+    let mut s = String::from("t,position,input\n");
+    let (a, b, mu) = (61.14, 15.14, 2.0);
+    let mut x = [0.0f64, 0.0];
+    let h = 1e-5;
+    for k in 0..=600_000usize {
+        let t = k as f64 * h;
+        let v = 0.5 * (2.0 * std::f64::consts::PI * t).sin();
+        if k % 100 == 0 {
+            let ms = k / 100;
+            if (4000..4020).contains(&ms) {
+                // the gap: 20 ms missing
+            } else if ms == 2000 {
+                s += &format!("{t},NaN,{v}\n");
+            } else {
+                s += &format!("{t},{},{v}\n", x[0]);
+            }
+        }
+        let f = if x[1] > 0.0 {
+            mu
+        } else if x[1] < 0.0 {
+            -mu
+        } else {
+            0.0
+        };
+        let acc = a * v - b * x[1] - f;
+        x = [x[0] + h * x[1] + 0.5 * h * h * acc, x[1] + h * acc];
+    }
+    s
+}
+
+#[test]
+fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let inp = dir.path().join("log.csv");
+    std::fs::write(&inp, restart_log()).unwrap();
+    let p = inp.to_str().unwrap();
+    // Default: an error naming the row.
+    let o = run(&["estimate", "--input", p, "--a", "61.14", "--b", "15.14"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("line 2002"));
+    for est in ["finite-memory", "algebraic", "backward-difference"] {
+        let out = dir.path().join(format!("{est}.csv"));
+        let o = run(&[
+            "estimate",
+            "--input",
+            p,
+            "--a",
+            "61.14",
+            "--b",
+            "15.14",
+            "--mu",
+            "2",
+            "--estimator",
+            est,
+            "--on-bad-sample",
+            "restart",
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{est}: {err}");
+        assert!(
+            err.contains("1 bad sample(s) and 1 gap(s)") && err.contains("2 place(s)"),
+            "{err}"
+        );
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        assert!(lines.next().unwrap().ends_with(",restarted"));
+        let mut flagged = 0;
+        let mut ready_after = 0;
+        for (i, l) in lines.enumerate() {
+            let f: Vec<&str> = l.split(',').collect();
+            if f[7] == "1" {
+                flagged += 1;
+            }
+            // No NaN in any estimate, before or after the bad sample.
+            assert!(
+                !f[3].contains("NaN") && !f[4].contains("NaN") && !f[6].contains("NaN"),
+                "{l}"
+            );
+            if i > 4500 && f[5] == "1" {
+                ready_after += 1;
+            }
+        }
+        assert_eq!(flagged, 3, "{est}: the bad row and the two restarts");
+        assert!(ready_after > 1000, "{est}: estimates resume after the gap");
+    }
+    let o = run(&[
+        "identify",
+        "--input",
+        p,
+        "--on-bad-sample",
+        "restart",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["A"].as_f64().unwrap() / 61.14 - 1.0).abs() < 0.02, "{v}");
+}
+
+#[test]
+fn outputs_never_replace_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let inp = dir.path().join("log.csv");
+    let content = csv_log(300);
+    std::fs::write(&inp, &content).unwrap();
+    let p = inp.to_str().unwrap();
+    let alias: PathBuf = Path::new(dir.path()).join(".").join("log.csv");
+    for out in [p, alias.to_str().unwrap()] {
+        let o = run(&[
+            "estimate", "--input", p, "--a", "1", "--b", "1", "--output", out,
+        ]);
+        assert!(
+            !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("is the input file")
+        );
+        let o = run(&[
+            "estimate", "--input", p, "--a", "1", "--b", "1", "--plot", out,
+        ]);
+        assert!(!o.status.success());
+    }
+    assert_eq!(std::fs::read_to_string(&inp).unwrap(), content);
+    // An unwritable output: error, and nothing left behind.
+    let o = run(&[
+        "estimate",
+        "--input",
+        p,
+        "--a",
+        "1",
+        "--b",
+        "1",
+        "--output",
+        "/proc/algobs/out.csv",
+    ]);
+    assert!(!o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("panicked"));
+}
