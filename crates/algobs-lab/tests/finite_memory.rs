@@ -169,3 +169,125 @@ fn centred_smoother_is_exact_and_less_noisy() {
         }
     }
 }
+
+#[test]
+fn another_motor_at_2_khz_attains_the_bound() {
+    let p = MotorParams::new(30.0, 5.0, 1.0).unwrap();
+    let plant = Plant::new(p);
+    let input = Signal::Sine {
+        offset: 1.0,
+        amplitude: 0.5,
+        frequency: 1.3,
+        phase: 0.0,
+    };
+    let kern = FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, 0.1, 5e-4)).unwrap();
+    let bound = kern.bound(1e-3)[0];
+    let (mut sum2, mut count) = (0.0, 0usize);
+    for seed in 0..20 {
+        let spec = RunSpec {
+            step: 5e-4,
+            duration: 1.0,
+            initial: [-3.0, 2.0],
+            noise: 1e-3,
+            seed,
+        };
+        let traj = open_loop(&plant, &input, &spec);
+        let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
+        for (k, s) in traj.samples().into_iter().enumerate() {
+            let e = obs.update(s);
+            if e.ready {
+                sum2 += (e.velocity - traj.omega[k]).powi(2);
+                count += 1;
+            }
+        }
+    }
+    let rms = (sum2 / count as f64).sqrt();
+    println!(
+        "2 kHz motor: RMS {rms:.4e}, bound {bound:.4e}, ratio {:.3}",
+        rms / bound
+    );
+    assert!(rms <= 1.15 * bound);
+}
+
+/// The three shortcomings of the paper's observer that the finite-memory observer fixes,
+/// each shown on the paper's observer itself.
+#[test]
+fn the_papers_observer_loses_reversals_precision_and_accuracy() {
+    let p = PaperConfig::default().params().unwrap();
+    // 1. After a reversal its estimates are wrong for good.
+    let (_, traj) = sine_traj(4.0, 0.0, 1);
+    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+    let est: Vec<_> = traj.samples().into_iter().map(|s| obs.update(s)).collect();
+    let late = state_errors(&traj, &est, 3.0, 4.0).0;
+    println!(
+        "paper's observer after reversals, no noise: velocity RMS {:.3e}",
+        late.rms
+    );
+    assert!(late.rms > 0.1);
+    // 2. Over a long run its t^3-weighted integrals lose precision (one-way motion, no noise).
+    let plant = Plant::new(p);
+    let spec = RunSpec {
+        step: 1e-3,
+        duration: 1800.0,
+        initial: [0.0, 0.0],
+        noise: 0.0,
+        seed: 1,
+    };
+    let long = open_loop(&plant, &Signal::Constant(0.8), &spec);
+    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+    let est: Vec<_> = long.samples().into_iter().map(|s| obs.update(s)).collect();
+    let early = state_errors(&long, &est, 1.0, 2.0).0.max_abs;
+    let end = state_errors(&long, &est, 1790.0, 1800.0).0.max_abs;
+    let fm = run(FiniteMemoryConfig::new(p, 0.1, 1e-3), &long);
+    let fm_end = state_errors(&long, &fm, 1790.0, 1800.0).0.max_abs;
+    println!("30 min: paper's observer error {early:.3e} at 1-2 s, {end:.3e} at the end; finite memory {fm_end:.3e}");
+    assert!(end > 100.0 * early && end > 100.0 * fm_end);
+    // 3. Its instantaneous terms pass the noise through: far above the bound of its own data.
+    let c = PaperConfig::default();
+    let noisy = paper_traj(1e-3, 3);
+    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(c.params().unwrap()));
+    let est: Vec<_> = noisy.samples().into_iter().map(|s| obs.update(s)).collect();
+    for t in [1.0, 2.0] {
+        let err = state_errors(&noisy, &est, t - 0.05, t + 0.0).0.rms;
+        let mut cfg = FiniteMemoryConfig::new(p, t, 1e-3);
+        cfg.input_model = algobs::InputModel::Smooth;
+        let bound = FiniteMemoryKernels::new(cfg).unwrap().bound(1e-3)[0];
+        println!("t = {t}: paper's observer RMS {err:.3e}, bound of all data since 0: {bound:.3e} ({:.0}x)", err / bound);
+        assert!(err > 30.0 * bound);
+    }
+}
+
+#[test]
+fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
+    let (p, traj) = sine_traj(600.0, 1e-3, 9);
+    for (window, hold, mu) in [(0.1, false, 2.0), (0.05, true, 0.0), (0.2, false, 0.0)] {
+        let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
+        cfg.coulomb = mu;
+        cfg.direction_threshold = 0.05;
+        if hold {
+            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+        }
+        let kern = FiniteMemoryKernels::new(cfg).unwrap();
+        let mut fast = FiniteMemoryObserver::with_kernels(kern.clone());
+        assert!(fast.is_sliding(), "T = {window}");
+        let mut slow = FiniteMemoryObserver::with_kernels(kern).force_direct();
+        let (mut worst, mut worst_late) = (0f64, 0f64);
+        // An encoder offset far from zero must not matter either.
+        for (k, mut s) in traj.samples().into_iter().enumerate() {
+            s.position += 1e4;
+            let (a, b) = (fast.update(s), slow.update(s));
+            assert_eq!(a.ready, b.ready, "sample {k}");
+            if a.ready {
+                let d = (a.velocity - b.velocity)
+                    .abs()
+                    .max((a.acceleration - b.acceleration).abs() / 10.0);
+                worst = worst.max(d);
+                if traj.t[k] > 590.0 {
+                    worst_late = worst_late.max(d);
+                }
+            }
+        }
+        println!("T = {window}: sliding vs direct, max difference {worst:.3e} (last 10 s {worst_late:.3e})");
+        assert!(worst < 1e-6, "T = {window}: {worst}");
+    }
+}

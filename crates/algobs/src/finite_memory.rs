@@ -64,6 +64,7 @@ use alloc::vec::Vec;
 use crate::algebraic::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, positive, MotorParams, ParamError};
+use crate::sliding::{SlidingKernels, SlidingState};
 
 /// `phi_k(-x) = sum_j (-x)^j / (j + k)!`, the functions of exponential integrators at `-x`.
 pub fn phi(k: u32, x: f64) -> f64 {
@@ -169,37 +170,6 @@ pub struct FiniteMemoryKernels {
     variance_factor: [f64; 3],
 }
 
-fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
-    // Gaussian elimination with partial pivoting on a symmetric positive definite 3x3 system.
-    let mut a = [
-        [m[0][0], m[0][1], m[0][2], b[0]],
-        [m[1][0], m[1][1], m[1][2], b[1]],
-        [m[2][0], m[2][1], m[2][2], b[2]],
-    ];
-    for c in 0..3 {
-        let p = (c..3)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap_or(c);
-        a.swap(c, p);
-        let pivot = a[c];
-        for row in a.iter_mut().skip(c + 1) {
-            let f = row[c] / pivot[c];
-            for (x, p) in row.iter_mut().zip(pivot).skip(c) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut x = [0.0; 3];
-    for r in (0..3).rev() {
-        let mut s = a[r][3];
-        for k in r + 1..3 {
-            s -= a[r][k] * x[k];
-        }
-        x[r] = s / a[r][r];
-    }
-    x
-}
-
 impl FiniteMemoryKernels {
     /// Compute the kernels (allocates `6 N` numbers).
     pub fn new(config: FiniteMemoryConfig) -> Result<Self, ParamError> {
@@ -239,7 +209,7 @@ impl FiniteMemoryKernels {
         let mut position: [Vec<f64>; 3] = [vec![0.0; n1], vec![0.0; n1], vec![0.0; n1]];
         let mut variance_factor = [0.0; 3];
         for (q, g) in gs.iter().enumerate() {
-            let coef = solve3(xtx, *g);
+            let coef = crate::sliding::solve(xtx, *g).ok_or(ParamError::NotFinite("window (its regression is singular)", config.window))?;
             variance_factor[q] = g[0] * coef[0] + g[1] * coef[1] + g[2] * coef[2];
             for (j, k) in position[q].iter_mut().enumerate() {
                 let x = col(j);
@@ -368,6 +338,9 @@ pub struct FiniteMemoryObserver {
     u: Vec<f64>,
     /// Direction used for each sample's friction-switch model, same layout.
     dir: Vec<f64>,
+    /// The O(1) form of the kernels, when they admit it (see [`crate::sliding`]).
+    sliding: Option<SlidingKernels>,
+    sliding_state: SlidingState,
     /// Next write index in `0..N`.
     head: usize,
     /// Samples since the last (re)start.
@@ -385,12 +358,23 @@ impl FiniteMemoryObserver {
 
     /// An observer on precomputed kernels.
     pub fn with_kernels(kernels: FiniteMemoryKernels) -> Self {
+        let sliding = if kernels.config.lag == 0 {
+            SlidingKernels::fit(
+                &kernels.position,
+                &kernels.input,
+                libm::exp(-kernels.config.params.b() * kernels.config.step),
+            )
+        } else {
+            None
+        };
         let n = kernels.len();
         Self {
             kernels,
             y: vec![0.0; 2 * n],
             u: vec![0.0; 2 * n],
             dir: vec![0.0; 2 * n],
+            sliding,
+            sliding_state: SlidingState::default(),
             head: 0,
             filled: 0,
             last_t: 0.0,
@@ -413,6 +397,19 @@ impl FiniteMemoryObserver {
         self.head = 0;
         self.filled = 0;
         self.direction = 0.0;
+        self.sliding_state.reset();
+    }
+
+    /// Whether the observer runs the O(1) sliding update (else the direct FIR, `2 N`
+    /// multiply-adds per output).
+    pub fn is_sliding(&self) -> bool {
+        self.sliding.is_some()
+    }
+
+    /// Use the direct FIR even where the sliding update applies (for comparisons).
+    pub fn force_direct(mut self) -> Self {
+        self.sliding = None;
+        self
     }
 }
 
@@ -456,6 +453,8 @@ impl FiniteMemoryObserver {
         // into the input.
         let direction = given_direction.unwrap_or(self.direction);
         let u = s.input - cfg.coulomb / cfg.params.a() * direction;
+        // The sample this one replaces in the ring leaves the window (when it was full).
+        let leaving = (self.filled >= n).then(|| (self.y[self.head], self.u[self.head]));
         self.y[self.head] = s.position;
         self.y[self.head + n] = s.position;
         self.u[self.head] = u;
@@ -464,24 +463,37 @@ impl FiniteMemoryObserver {
         self.dir[self.head + n] = direction;
         self.head = (self.head + 1) % n;
         self.filled = self.filled.saturating_add(1);
-        if self.filled < n {
-            return Estimate::NOT_READY;
-        }
-        // The window, oldest first, is y[head .. head + N]; positions relative to the newest.
-        // (With a lag, the estimate is for the sample `lag` steps before the newest.)
-        let ys = &self.y[self.head..self.head + n];
-        let us = &self.u[self.head..self.head + n];
-        let reference = ys[n - 1];
-        let mut out = [0.0; 3];
-        for (q, o) in out.iter_mut().enumerate() {
-            let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
-            *o = kp
-                .iter()
-                .zip(ys)
-                .zip(ki.iter().zip(us))
-                .map(|((k, y), (m, u))| k * (y - reference) + m * u)
-                .sum();
-        }
+        let out = if let Some(k) = &self.sliding {
+            // O(1): the accumulators see every sample, the window or not.
+            let oldest_u = self.u[self.head];
+            match self
+                .sliding_state
+                .update(k, s.position, u, leaving, oldest_u)
+            {
+                Some(out) if self.filled >= n => out,
+                _ => return Estimate::NOT_READY,
+            }
+        } else {
+            if self.filled < n {
+                return Estimate::NOT_READY;
+            }
+            // The window, oldest first, is y[head .. head + N]; positions relative to the
+            // newest. (With a lag, the estimate is for the sample `lag` steps before the newest.)
+            let ys = &self.y[self.head..self.head + n];
+            let us = &self.u[self.head..self.head + n];
+            let reference = ys[n - 1];
+            let mut out = [0.0; 3];
+            for (q, o) in out.iter_mut().enumerate() {
+                let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
+                *o = kp
+                    .iter()
+                    .zip(ys)
+                    .zip(ki.iter().zip(us))
+                    .map(|((k, y), (m, u))| k * (y - reference) + m * u)
+                    .sum();
+            }
+            out
+        };
         let [velocity, acceleration, constant] = out;
         self.direction = if velocity.abs() > cfg.direction_threshold && velocity != 0.0 {
             velocity.signum()

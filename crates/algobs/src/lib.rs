@@ -41,6 +41,8 @@ pub mod finite_memory;
 pub mod friction;
 pub mod params;
 pub mod quadrature;
+#[cfg(feature = "alloc")]
+pub mod sliding;
 
 pub use algebraic::{AlgebraicConfig, AlgebraicObserver, InputModel};
 pub use backward_difference::BackwardDifference;

@@ -1,0 +1,396 @@
+//! Exact O(1) sliding update of the finite-memory kernels.
+//!
+//! ## Why it works
+//! The position kernels are exact combinations of `1, i, s^i` over the window index `i`
+//! (`0` the oldest sample, `s = e^(-B h)`): the columns of the regression are `1`,
+//! `(1 - s^i)/B` and `r(i h)`. The input kernels, `m = l - L'k`, are (from the sampled model's
+//! two modes `1` and `s`) combinations of `1, i, i^2, s^i, s^(n-i), i s^(n-i)` away from the
+//! two ends, plus one correction tap at each end. So every output is a combination of nine
+//! sliding sums, `sum_i b(i) x[i]` for those basis functions, each updated in O(1) when the
+//! window moves by one sample (`P` are the polynomial sums, `E1 = sum s^i x`,
+//! `E2 = sum s^(n-i) x`, `F = sum i s^(n-i) x`):
+//!
+//! ```text
+//! P0' = P0 - x_old + x_new
+//! P1' = P1 - P0 + x_old + n x_new
+//! P2' = P2 - 2 P1 + P0 - x_old + n^2 x_new
+//! E1' = (E1 - x_old)/s + s^n x_new
+//! E2' = s E2 - s^(n+1) x_old + x_new
+//! F'  = s (F - E2 + s^n x_old) + n x_new
+//! ```
+//!
+//! ## Why it stays exact
+//! The polynomial sums accumulate rounding errors additively and `E1` multiplies them by `1/s`
+//! per step: left alone, any sliding recursion drifts. Here two accumulators take turns: each
+//! starts empty, fills for one window, serves for one window, and is then thrown away and
+//! started again, so no accumulator lives longer than two windows; errors grow by at most
+//! `e^(2 B T)` from rounding level and never accumulate over a run (the tests compare with the
+//! direct FIR over ten minutes). Positions enter relative to the accumulator's first sample.
+//! The fit of the kernels on the basis is checked at construction (relative residual below
+//! `1e-8`, coefficients at most `1e6` times the kernel); when it fails (`B T` tiny or huge, a
+//! lag) the observer keeps the direct FIR.
+
+use alloc::vec::Vec;
+
+/// Basis functions per channel: position (3), input (6).
+const POS: usize = 3;
+const INP: usize = 6;
+
+/// Solve a small dense system by Gaussian elimination with partial pivoting.
+pub(crate) fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
+    for c in 0..N {
+        let p = (c..N).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        a.swap(c, p);
+        b.swap(c, p);
+        let pivot = a[c][c];
+        if pivot == 0.0 || !pivot.is_finite() {
+            return None;
+        }
+        for r in c + 1..N {
+            let f = a[r][c] / pivot;
+            let row = a[c];
+            for (x, y) in a[r].iter_mut().zip(row).skip(c) {
+                *x -= f * y;
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; N];
+    for r in (0..N).rev() {
+        let mut s = b[r];
+        for k in r + 1..N {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = s / a[r][r];
+    }
+    Some(x)
+}
+
+/// Least-squares coefficients of `kernel[i]` on `basis(i)` for `i` in `range`, by modified
+/// Gram-Schmidt (the normal equations would square the basis' condition number).
+fn fit<const N: usize>(
+    kernel: &[f64],
+    range: core::ops::Range<usize>,
+    basis: impl Fn(usize) -> [f64; N],
+) -> Option<[f64; N]> {
+    let rows: Vec<usize> = range.collect();
+    let mut q: Vec<[f64; N]> = rows.iter().map(|&i| basis(i)).collect();
+    let mut r = [[0.0; N]; N];
+    for j in 0..N {
+        for k in 0..j {
+            let d: f64 = q.iter().map(|v| v[k] * v[j]).sum();
+            r[k][j] = d;
+            for v in q.iter_mut() {
+                v[j] -= d * v[k];
+            }
+        }
+        let norm = libm::sqrt(q.iter().map(|v| v[j] * v[j]).sum::<f64>());
+        if norm.is_nan() || norm <= 0.0 {
+            return None;
+        }
+        r[j][j] = norm;
+        for v in q.iter_mut() {
+            v[j] /= norm;
+        }
+    }
+    // Solve R c = Q' kernel.
+    let mut qt = [0.0; N];
+    for (v, &i) in q.iter().zip(&rows) {
+        for j in 0..N {
+            qt[j] += v[j] * kernel[i];
+        }
+    }
+    let mut c = [0.0; N];
+    for j in (0..N).rev() {
+        let mut x = qt[j];
+        for k in j + 1..N {
+            x -= r[j][k] * c[k];
+        }
+        c[j] = x / r[j][j];
+    }
+    Some(c)
+}
+
+/// The kernels as coefficients of the sliding sums (immutable, computed once).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlidingKernels {
+    n: usize,
+    s: f64,
+    /// `s^i` for `i = 0..=n+1`.
+    pow: Vec<f64>,
+    /// Per output: position coefficients on `(P0, P1, E1)`.
+    pos: [[f64; POS]; 3],
+    /// Per output: input coefficients on `(P0, P1, P2, E1, E2, F)`.
+    inp: [[f64; INP]; 3],
+    /// Per output: input correction taps at the oldest and the newest sample.
+    taps: [[f64; 2]; 3],
+}
+
+impl SlidingKernels {
+    /// Fit the FIR kernels (oldest first) of a window of `n + 1` samples with `s = e^(-B h)`;
+    /// `None` when they are not (to `1e-10` relative) in the basis.
+    pub fn fit(position: &[Vec<f64>; 3], input: &[Vec<f64>; 3], s: f64) -> Option<Self> {
+        let n = position[0].len() - 1;
+        if n < 8 || !(s > 0.0 && s < 1.0 - 1e-6) {
+            return None;
+        }
+        let nf = n as f64;
+        // Error growth of E1 over two windows: keep it below 1e4.
+        if libm::pow(1.0 / s, 2.0 * nf) > 1e4 {
+            return None;
+        }
+        let pow: Vec<f64> = (0..=n + 1).map(|i| libm::pow(s, i as f64)).collect();
+        let pb = |i: usize| [1.0, i as f64 / nf, pow[i]];
+        let ib = |i: usize| {
+            let x = i as f64 / nf;
+            [1.0, x, x * x, pow[i], pow[n - i], x * pow[n - i]]
+        };
+        let mut out = SlidingKernels {
+            n,
+            s,
+            pos: [[0.0; POS]; 3],
+            inp: [[0.0; INP]; 3],
+            taps: [[0.0; 2]; 3],
+            pow: pow.clone(),
+        };
+        for q in 0..3 {
+            let cp = fit(&position[q], 0..n + 1, pb)?;
+            let ci = fit(&input[q], 1..n, ib)?;
+            let eval_p = |i: usize| pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>();
+            let eval_i = |i: usize| ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>();
+            out.taps[q] = [input[q][0] - eval_i(0), input[q][n] - eval_i(n)];
+            let scale_p = position[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let scale_i = input[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..=n {
+                let fit_i = eval_i(i)
+                    + if i == 0 {
+                        out.taps[q][0]
+                    } else if i == n {
+                        out.taps[q][1]
+                    } else {
+                        0.0
+                    };
+                if (eval_p(i) - position[q][i]).abs() > 1e-8 * scale_p
+                    || (fit_i - input[q][i]).abs() > 1e-8 * scale_i.max(f64::MIN_POSITIVE)
+                {
+                    return None;
+                }
+            }
+            // Cancellation: the basis terms must not be much larger than the kernel they sum to
+            // (the basis degenerates as B T goes to 0), or the sums' rounding would show.
+            let amplification = ci.iter().map(|c| c.abs()).sum::<f64>()
+                / scale_i.max(f64::MIN_POSITIVE)
+                + cp.iter().map(|c| c.abs()).sum::<f64>() / scale_p;
+            if amplification > 1e6 {
+                return None;
+            }
+            // Raw sums use i, i^2, i s^(n-i): scale the coefficients of x = i/n back.
+            out.pos[q] = [cp[0], cp[1] / nf, cp[2]];
+            out.inp[q] = [
+                ci[0],
+                ci[1] / nf,
+                ci[2] / (nf * nf),
+                ci[3],
+                ci[4],
+                ci[5] / nf,
+            ];
+        }
+        Some(out)
+    }
+}
+
+/// One accumulator: its age and its nine sums, positions relative to its first sample.
+#[derive(Clone, Copy, Debug, Default)]
+struct Accumulator {
+    /// Samples added since it started.
+    age: usize,
+    reference: f64,
+    /// (P0, P1, E1) of positions.
+    y: [f64; POS],
+    /// (P0, P1, P2, E1, E2, F) of inputs.
+    u: [f64; INP],
+}
+
+impl Accumulator {
+    fn start(reference: f64) -> Self {
+        Self {
+            reference,
+            ..Self::default()
+        }
+    }
+
+    /// Add a sample while filling (it gets index `i = age`).
+    fn fill(&mut self, k: &SlidingKernels, y: f64, u: f64) {
+        let i = self.age;
+        let fi = i as f64;
+        let (si, sni) = (k.pow[i], k.pow[k.n - i]);
+        let yr = y - self.reference;
+        self.y[0] += yr;
+        self.y[1] += fi * yr;
+        self.y[2] += si * yr;
+        self.u[0] += u;
+        self.u[1] += fi * u;
+        self.u[2] += fi * fi * u;
+        self.u[3] += si * u;
+        self.u[4] += sni * u;
+        self.u[5] += fi * sni * u;
+        self.age += 1;
+    }
+
+    /// Slide a full window by one sample: `(old_y, old_u)` leaves, `(y, u)` enters.
+    fn slide(&mut self, k: &SlidingKernels, y: f64, u: f64, old_y: f64, old_u: f64) {
+        let nf = k.n as f64;
+        let (s, sn, sn1) = (k.s, k.pow[k.n], k.pow[k.n + 1]);
+        let (yr, oy) = (y - self.reference, old_y - self.reference);
+        let [p0, p1, e1] = self.y;
+        self.y = [
+            p0 - oy + yr,
+            p1 - p0 + oy + nf * yr,
+            (e1 - oy) / s + sn * yr,
+        ];
+        let [q0, q1, q2, f1, f2, ff] = self.u;
+        let ou = old_u;
+        self.u = [
+            q0 - ou + u,
+            q1 - q0 + ou + nf * u,
+            q2 - 2.0 * q1 + q0 - ou + nf * nf * u,
+            (f1 - ou) / s + sn * u,
+            s * f2 - sn1 * ou + u,
+            s * (ff - f2 + sn * ou) + nf * u,
+        ];
+        self.age += 1;
+    }
+
+    fn outputs(&self, k: &SlidingKernels, oldest_u: f64, newest_u: f64) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for (q, o) in out.iter_mut().enumerate() {
+            let (p, m, t) = (&k.pos[q], &k.inp[q], &k.taps[q]);
+            let py = p[0] * self.y[0] + p[1] * self.y[1] + p[2] * self.y[2];
+            let pu = m[0] * self.u[0]
+                + m[1] * self.u[1]
+                + m[2] * self.u[2]
+                + m[3] * self.u[3]
+                + m[4] * self.u[4]
+                + m[5] * self.u[5];
+            *o = py + pu + t[0] * oldest_u + t[1] * newest_u;
+        }
+        out
+    }
+}
+
+/// The mutable part: two accumulators taking turns (see the module documentation).
+#[derive(Clone, Debug, Default)]
+pub struct SlidingState {
+    acc: [Option<Accumulator>; 2],
+}
+
+impl SlidingState {
+    /// Forget everything.
+    pub fn reset(&mut self) {
+        self.acc = [None, None];
+    }
+
+    /// Add the sample `(y, u)`. When the window before it was full, `leaving` is the sample that
+    /// leaves it; `oldest_u` is the input of the oldest sample of the new window. Returns the
+    /// three outputs once an accumulator holds a full window.
+    pub fn update(
+        &mut self,
+        k: &SlidingKernels,
+        y: f64,
+        u: f64,
+        leaving: Option<(f64, f64)>,
+        oldest_u: f64,
+    ) -> Option<[f64; 3]> {
+        let win = k.n + 1;
+        // Start an empty slot: the first at the very start, the other right after its partner
+        // has filled a window.
+        for a in 0..2 {
+            let other_age = self.acc[1 - a].map(|x| x.age);
+            if self.acc[a].is_none() && (other_age.is_none() || other_age == Some(win)) {
+                self.acc[a] = Some(Accumulator::start(y));
+                break;
+            }
+        }
+        let mut result = None;
+        for slot in self.acc.iter_mut() {
+            let Some(acc) = slot else { continue };
+            if acc.age < win {
+                acc.fill(k, y, u);
+            } else {
+                let (oy, ou) = leaving.expect("a full window has a leaving sample");
+                acc.slide(k, y, u, oy, ou);
+            }
+            if acc.age >= win && result.is_none() {
+                result = Some(acc.outputs(k, oldest_u, u));
+            }
+            if acc.age >= 2 * win - 1 {
+                *slot = None; // served its window: it starts again later
+            }
+        }
+        result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels};
+    use crate::{InputModel, MotorParams};
+
+    #[test]
+    fn kernels_lie_in_the_basis() {
+        // The paper's motor (B = 15): the basis holds for T from 0.05 s (B T = 0.76) to 0.3 s
+        // (above, e^(2 B T) > 1e4 and the direct FIR is kept).
+        for (model, window) in [
+            (InputModel::Smooth, 0.1),
+            (InputModel::ZeroOrderHold, 0.1),
+            (InputModel::ZeroOrderHold, 0.05),
+            (InputModel::Smooth, 0.2),
+            (InputModel::Smooth, 0.3),
+        ] {
+            let mut c = FiniteMemoryConfig::new(MotorParams::PAPER, window, 1e-3);
+            c.input_model = model;
+            let k = FiniteMemoryKernels::new(c).unwrap();
+            let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
+            let (pos, inp) = (k.position_kernels(), k.input_kernels());
+            let n = pos[0].len() - 1;
+            let nf = n as f64;
+            let pow: Vec<f64> = (0..=n + 1).map(|i| libm::pow(s, i as f64)).collect();
+            let pb = |i: usize| [1.0, i as f64 / nf, pow[i]];
+            let ib = |i: usize| {
+                let x = i as f64 / nf;
+                [1.0, x, x * x, pow[i], pow[n - i], x * pow[n - i]]
+            };
+            for q in 0..3 {
+                let cp = fit(&pos[q], 0..n + 1, pb).unwrap();
+                let ci = fit(&inp[q], 1..n, ib).unwrap();
+                let rp = (0..=n)
+                    .map(|i| {
+                        (pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>() - pos[q][i]).abs()
+                    })
+                    .fold(0.0, f64::max);
+                let ri = (1..n)
+                    .map(|i| {
+                        (ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>() - inp[q][i]).abs()
+                    })
+                    .fold(0.0, f64::max);
+                let sp = pos[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let si = inp[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                std::println!(
+                    "{model:?} {window} q{q}: position residual {:.2e}, input residual {:.2e}",
+                    rp / sp,
+                    ri / si
+                );
+            }
+            assert!(
+                SlidingKernels::fit(pos, inp, s).is_some(),
+                "{model:?} {window}"
+            );
+        }
+        // B T = 0.3: the basis is too degenerate for the sums; the direct FIR is kept.
+        let k = FiniteMemoryKernels::new(FiniteMemoryConfig::new(MotorParams::PAPER, 0.02, 1e-3))
+            .unwrap();
+        let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
+        assert!(SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s).is_none());
+    }
+}
