@@ -50,6 +50,15 @@ enum Command {
     /// Estimate line by line: CSV with a header on stdin, the columns of `estimate` on stdout.
     #[command(allow_negative_numbers = true)]
     Stream(StreamArgs),
+    /// Batch throughput of every estimator on one synthetic log (best of several runs).
+    Bench {
+        /// Samples in the log.
+        #[arg(long, default_value_t = 1_000_000)]
+        samples: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -205,6 +214,7 @@ fn main() {
         Command::Estimate(args) => run_estimate(&args),
         Command::Identify(args) => run_identify(&args),
         Command::Stream(args) => run_stream(&args),
+        Command::Bench { samples, json } => run_bench(samples, json),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -624,6 +634,28 @@ fn run_stream(args: &StreamArgs) -> Result<()> {
     }
     if skipped > 0 {
         eprintln!("warning: {skipped} bad line(s) skipped");
+    }
+    Ok(())
+}
+
+fn run_bench(samples: usize, json: bool) -> Result<()> {
+    if samples < 1000 {
+        bail!("--samples {samples}: use at least 1000");
+    }
+    let rows = algobs_lab::bench::run(samples, 5);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        println!(
+            "{:58} {:>14} {:>10}",
+            "estimator (batch, one core, f64)", "samples/s", "ns/sample"
+        );
+        for r in &rows {
+            println!(
+                "{:58} {:>14.4e} {:>10.2}",
+                r.name, r.samples_per_second, r.ns_per_sample
+            );
+        }
     }
     Ok(())
 }

@@ -13,6 +13,7 @@
 //! - [`paper`]: the paper's experiments as data, their summary and figures.
 #![forbid(unsafe_code)]
 
+pub mod bench;
 pub mod emps;
 pub mod identify;
 pub mod idim;

@@ -209,7 +209,10 @@ impl FiniteMemoryKernels {
         let mut position: [Vec<f64>; 3] = [vec![0.0; n1], vec![0.0; n1], vec![0.0; n1]];
         let mut variance_factor = [0.0; 3];
         for (q, g) in gs.iter().enumerate() {
-            let coef = crate::sliding::solve(xtx, *g).ok_or(ParamError::NotFinite("window (its regression is singular)", config.window))?;
+            let coef = crate::sliding::solve(xtx, *g).ok_or(ParamError::NotFinite(
+                "window (its regression is singular)",
+                config.window,
+            ))?;
             variance_factor[q] = g[0] * coef[0] + g[1] * coef[1] + g[2] * coef[2];
             for (j, k) in position[q].iter_mut().enumerate() {
                 let x = col(j);

@@ -116,6 +116,8 @@ fn fit<const N: usize>(
 pub struct SlidingKernels {
     n: usize,
     s: f64,
+    /// `1/s`.
+    inv_s: f64,
     /// `s^i` for `i = 0..=n+1`.
     pow: Vec<f64>,
     /// Per output: position coefficients on `(P0, P1, E1)`.
@@ -148,6 +150,7 @@ impl SlidingKernels {
         let mut out = SlidingKernels {
             n,
             s,
+            inv_s: 1.0 / s,
             pos: [[0.0; POS]; 3],
             inp: [[0.0; INP]; 3],
             taps: [[0.0; 2]; 3],
@@ -240,13 +243,13 @@ impl Accumulator {
     /// Slide a full window by one sample: `(old_y, old_u)` leaves, `(y, u)` enters.
     fn slide(&mut self, k: &SlidingKernels, y: f64, u: f64, old_y: f64, old_u: f64) {
         let nf = k.n as f64;
-        let (s, sn, sn1) = (k.s, k.pow[k.n], k.pow[k.n + 1]);
+        let (s, inv_s, sn, sn1) = (k.s, k.inv_s, k.pow[k.n], k.pow[k.n + 1]);
         let (yr, oy) = (y - self.reference, old_y - self.reference);
         let [p0, p1, e1] = self.y;
         self.y = [
             p0 - oy + yr,
             p1 - p0 + oy + nf * yr,
-            (e1 - oy) / s + sn * yr,
+            (e1 - oy) * inv_s + sn * yr,
         ];
         let [q0, q1, q2, f1, f2, ff] = self.u;
         let ou = old_u;
@@ -254,7 +257,7 @@ impl Accumulator {
             q0 - ou + u,
             q1 - q0 + ou + nf * u,
             q2 - 2.0 * q1 + q0 - ou + nf * nf * u,
-            (f1 - ou) / s + sn * u,
+            (f1 - ou) * inv_s + sn * u,
             s * f2 - sn1 * ou + u,
             s * (ff - f2 + sn * ou) + nf * u,
         ];

@@ -1,0 +1,117 @@
+//! Speed of the streaming update and of batch estimation, against baselines in the same run.
+//!
+//! `cargo bench -p algobs`: ns per sample for the finite-memory observer (window 0.1 s at
+//! 1 kHz: velocity, acceleration and disturbance together) with its O(1) sliding update and
+//! with the direct FIR (2 x 101 multiply-adds per output), the paper's observer and the
+//! backward difference; and samples per second over a 1e6-sample log.
+#![allow(missing_docs)] // criterion's macros generate undocumented items
+
+use algobs::{
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
+    FiniteMemoryKernels, FiniteMemoryObserver, MotorParams, Sample, StateEstimator,
+};
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+
+fn log(n: usize) -> Vec<Sample> {
+    (0..n)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            Sample::new(
+                t,
+                (2.0 * t).sin() + 1e-3 * ((k * 7919) % 1000) as f64 / 1000.0,
+                (3.0 * t).cos(),
+            )
+        })
+        .collect()
+}
+
+fn kernels() -> FiniteMemoryKernels {
+    FiniteMemoryKernels::new(FiniteMemoryConfig::new(MotorParams::PAPER, 0.1, 1e-3)).unwrap()
+}
+
+fn streaming(c: &mut Criterion) {
+    let samples = log(10_000);
+    let mut g = c.benchmark_group("update");
+    g.throughput(Throughput::Elements(1));
+    let mut run = |name: &str, mut est: Box<dyn StateEstimator>| {
+        // Warm the estimator up past its window, then time one update at a time.
+        for s in &samples[..1000] {
+            est.update(*s);
+        }
+        let mut k = 1000;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                k = if k + 1 < samples.len() { k + 1 } else { 1000 };
+                black_box(est.update(black_box(samples[k])))
+            })
+        });
+    };
+    let fm = FiniteMemoryObserver::with_kernels(kernels());
+    assert!(fm.is_sliding());
+    run("finite_memory_sliding", Box::new(Monotone::new(fm)));
+    run(
+        "finite_memory_direct_fir",
+        Box::new(Monotone::new(
+            FiniteMemoryObserver::with_kernels(kernels()).force_direct(),
+        )),
+    );
+    run(
+        "paper_algebraic",
+        Box::new(Monotone::new(AlgebraicObserver::new(AlgebraicConfig::new(
+            MotorParams::PAPER,
+        )))),
+    );
+    run(
+        "backward_difference",
+        Box::new(Monotone::new(BackwardDifference::new())),
+    );
+    g.finish();
+}
+
+/// Gives an estimator strictly increasing times whatever the sample's own.
+struct Monotone<E> {
+    inner: E,
+    t: f64,
+}
+
+impl<E> Monotone<E> {
+    fn new(inner: E) -> Self {
+        Self { inner, t: 0.0 }
+    }
+}
+
+impl<E: StateEstimator> StateEstimator for Monotone<E> {
+    fn update(&mut self, s: Sample) -> Estimate {
+        self.t += 1e-3;
+        self.inner.update(Sample { t: self.t, ..s })
+    }
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+}
+
+fn batch(c: &mut Criterion) {
+    let samples = log(1_000_000);
+    let mut out = vec![Estimate::NOT_READY; samples.len()];
+    let mut g = c.benchmark_group("batch_1e6");
+    g.throughput(Throughput::Elements(samples.len() as u64));
+    g.sample_size(10);
+    g.bench_function("finite_memory_sliding", |b| {
+        b.iter_batched(
+            || FiniteMemoryObserver::with_kernels(kernels()),
+            |mut o| o.block(&samples, &mut out),
+            BatchSize::LargeInput,
+        )
+    });
+    g.bench_function("finite_memory_direct_fir", |b| {
+        b.iter_batched(
+            || FiniteMemoryObserver::with_kernels(kernels()).force_direct(),
+            |mut o| o.block(&samples, &mut out),
+            BatchSize::LargeInput,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(benches, streaming, batch);
+criterion_main!(benches);
