@@ -138,7 +138,8 @@ struct EstimatorArgs {
     /// Which estimator.
     #[arg(long, value_enum, default_value = "finite-memory")]
     estimator: EstimatorArg,
-    /// Window of the finite-memory observer (s).
+    /// Window of the finite-memory observer (s); `inf`: the growing window (all data since the
+    /// last restart, which happens at each reversal).
     #[arg(long, default_value_t = 0.1)]
     window: f64,
     /// Coulomb coefficient mu (1/s^2) for the finite-memory observer's friction-switch model;
@@ -283,8 +284,11 @@ fn estimate_options(
             args.startup
         );
     }
-    if !(args.window.is_finite() && args.window > 0.0) {
-        bail!("--window {} must be a finite number of seconds > 0 (the growing window, inf, is not available yet)", args.window);
+    if args.window.is_nan() || args.window <= 0.0 {
+        bail!(
+            "--window {} must be a number of seconds > 0, or inf for the growing window",
+            args.window
+        );
     }
     let finite_non_negative = |x: f64| x.is_finite() && x >= 0.0;
     if !finite_non_negative(mu) || !finite_non_negative(args.direction_threshold) {

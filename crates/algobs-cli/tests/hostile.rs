@@ -340,7 +340,6 @@ fn absurd_parameters_are_refused() {
         (vec!["--a", "1", "--b", "inf"], "B"),
         (vec!["--a", "1", "--b", "1", "--window", "0"], "--window"),
         (vec!["--a", "1", "--b", "1", "--window", "-1"], "--window"),
-        (vec!["--a", "1", "--b", "1", "--window", "inf"], "--window"),
         (
             vec!["--a", "1", "--b", "1", "--window", "5"],
             "longer than the log",

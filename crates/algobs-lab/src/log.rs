@@ -481,10 +481,12 @@ fn check_mat_elements(bytes: &[u8]) -> Result<(), String> {
                 bytes.len() - at
             ));
         }
+        let kind = word(&bytes[at..at + 4]);
         let size = word(&bytes[at + 4..at + 8]) as usize;
         let end = at.checked_add(8).and_then(|x| x.checked_add(size));
         match end {
-            Some(e) if e <= bytes.len() => at = e.div_ceil(8) * 8,
+            // Compressed elements (miCOMPRESSED, 15) are not padded to 8 bytes; others are.
+            Some(e) if e <= bytes.len() => at = if kind == 15 { e } else { e.div_ceil(8) * 8 },
             _ => {
                 return Err(format!(
                     "it is truncated: the element at offset {at} declares {size} bytes, {} remain",
@@ -665,7 +667,8 @@ fn parse_number(text: &str, allow_non_finite: bool) -> Result<f64, bool> {
 /// The estimators `estimate` can run on a log.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EstimatorKind {
-    /// The sliding-window observer ([`FiniteMemoryObserver`]) with this window (s).
+    /// The sliding-window observer ([`FiniteMemoryObserver`]) with this window (s); an infinite
+    /// window is the growing-window observer ([`algobs::GrowingWindowObserver`]).
     FiniteMemory {
         /// Window length (s).
         window: f64,
@@ -725,6 +728,13 @@ impl EstimateOptions {
     /// The streaming estimator these options describe (`step` must be set for finite memory).
     pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
         Ok(match self.kind {
+            EstimatorKind::FiniteMemory { window } if window == f64::INFINITY => {
+                let mut c = algobs::GrowingWindowConfig::new(self.params);
+                c.input_model = self.input_model;
+                c.direction_threshold = self.direction_threshold;
+                c.startup = self.startup;
+                Box::new(algobs::GrowingWindowObserver::new(c)?)
+            }
             EstimatorKind::FiniteMemory { window } => {
                 let mut c = FiniteMemoryConfig::new(self.params, window, self.step);
                 c.input_model = self.input_model;
@@ -783,7 +793,7 @@ pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, P
     }
     if let EstimatorKind::FiniteMemory { window } = options.kind {
         let span = log.t.last().copied().unwrap_or(0.0) - log.t.first().copied().unwrap_or(0.0);
-        if window > span {
+        if window.is_finite() && window > span {
             return Err(ParamError::NotPositive(
                 "log duration - window (the window is longer than the log)",
                 span - window,

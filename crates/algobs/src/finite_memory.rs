@@ -66,33 +66,7 @@ use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, positive, MotorParams, ParamError};
 use crate::sliding::{SlidingKernels, SlidingState};
 
-/// `phi_k(-x) = sum_j (-x)^j / (j + k)!`, the functions of exponential integrators at `-x`.
-pub fn phi(k: u32, x: f64) -> f64 {
-    if x.abs() < 0.5 {
-        let mut fact = 1.0;
-        for i in 1..=k {
-            fact *= i as f64;
-        }
-        let mut term = 1.0 / fact;
-        let mut sum = term;
-        for j in 1..18 {
-            term *= -x / (j + k) as f64;
-            sum += term;
-        }
-        sum
-    } else {
-        // phi_0(-x) = e^-x, phi_(k+1)(-x) = (1/k! - phi_k(-x)) / x.
-        let mut p = libm::exp(-x);
-        let mut fact = 1.0;
-        for i in 0..k {
-            if i > 0 {
-                fact *= i as f64;
-            }
-            p = (1.0 / fact - p) / x;
-        }
-        p
-    }
-}
+pub use crate::phi::phi;
 
 /// Configuration of a [`FiniteMemoryObserver`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -39,7 +39,9 @@ pub mod estimator;
 #[cfg(feature = "alloc")]
 pub mod finite_memory;
 pub mod friction;
+pub mod growing_window;
 pub mod params;
+pub mod phi;
 pub mod quadrature;
 #[cfg(feature = "alloc")]
 pub mod sliding;
@@ -51,4 +53,5 @@ pub use estimator::{Estimate, Sample, StateEstimator};
 #[cfg(feature = "alloc")]
 pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};
+pub use growing_window::{GrowingWindowConfig, GrowingWindowObserver};
 pub use params::{MotorParams, ParamError};
