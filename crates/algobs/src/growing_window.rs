@@ -28,6 +28,9 @@
 //! friction follows the input); the estimate is biased until the next restart. For motion with
 //! many reversals or stops, the finite-memory observer is the one to use.
 
+// 3x3 matrix algebra reads best with indices.
+#![allow(clippy::needless_range_loop)]
+
 use crate::algebraic::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, MotorParams, ParamError};
