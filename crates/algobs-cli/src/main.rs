@@ -50,6 +50,13 @@ enum Command {
     /// Estimate line by line: CSV with a header on stdin, the columns of `estimate` on stdout.
     #[command(allow_negative_numbers = true)]
     Stream(StreamArgs),
+    /// Compare every estimator (finite-memory, growing window, the paper's, Kalman, Jacobi,
+    /// backward difference) on several scenarios and noise levels, next to the bound.
+    Compare {
+        /// Output directory.
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+    },
     /// Batch throughput of every estimator on one synthetic log (best of several runs).
     Bench {
         /// Samples in the log.
@@ -216,6 +223,7 @@ fn main() {
         Command::Identify(args) => run_identify(&args),
         Command::Stream(args) => run_stream(&args),
         Command::Bench { samples, json } => run_bench(samples, json),
+        Command::Compare { out } => run_compare(&out),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -639,6 +647,32 @@ fn run_stream(args: &StreamArgs) -> Result<()> {
     if skipped > 0 {
         eprintln!("warning: {skipped} bad line(s) skipped");
     }
+    Ok(())
+}
+
+fn run_compare(out: &Path) -> Result<()> {
+    let start = Instant::now();
+    let bar = indicatif::ProgressBar::new_spinner();
+    let c = algobs_lab::compare::run(|s| bar.set_message(format!("comparing: {s}")));
+    bar.finish_and_clear();
+    let md = format!(
+        "# algobs compare\n\nThe paper's motor at 1 kHz; errors from 0.25 s on. See `crates/algobs-lab/src/compare.rs` for the scenarios and the tuning.\n{}",
+        algobs_lab::compare::markdown(&c.rows)
+    );
+    algobs_lab::output::write_bytes(&out.join("compare.md"), md.as_bytes())?;
+    algobs_lab::output::write_bytes(
+        &out.join("compare.json"),
+        serde_json::to_string_pretty(&c.rows)?.as_bytes(),
+    )?;
+    for f in &c.figures {
+        f.write(out, true)?;
+    }
+    println!("{md}");
+    println!(
+        "Outputs in {} ({:.1} s).",
+        out.display(),
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

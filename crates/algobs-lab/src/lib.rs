@@ -13,7 +13,9 @@
 //! - [`paper`]: the paper's experiments as data, their summary and figures.
 #![forbid(unsafe_code)]
 
+pub mod baselines;
 pub mod bench;
+pub mod compare;
 pub mod emps;
 pub mod identify;
 pub mod idim;

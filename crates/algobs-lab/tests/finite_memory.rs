@@ -291,3 +291,29 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
         assert!(worst < 1e-6, "T = {window}: {worst}");
     }
 }
+
+/// A start in motion with the friction-switch model: the first window's samples are given the
+/// first estimate's direction, so the estimate is as good as without the switch model (the
+/// motor never reverses here) instead of biased for two windows.
+#[test]
+fn switch_model_starting_in_motion_is_not_biased() {
+    let p = PaperConfig::default().params().unwrap();
+    let traj = paper_traj(1e-4, 7);
+    let mut rms = Vec::new();
+    for (mu, direct) in [(0.0, false), (2.0, false), (2.0, true)] {
+        let mut cfg = FiniteMemoryConfig::new(p, 0.2, 1e-3);
+        cfg.coulomb = mu;
+        cfg.direction_threshold = 0.05;
+        let mut o = FiniteMemoryObserver::new(cfg).unwrap();
+        if direct {
+            o = o.force_direct();
+        }
+        let est: Vec<_> = traj.samples().into_iter().map(|s| o.update(s)).collect();
+        rms.push(state_errors(&traj, &est, 0.2, 2.0).0.rms);
+    }
+    println!(
+        "T = 0.2, noise 1e-4: RMS without switch model {:.3e}, with {:.3e} (direct FIR {:.3e})",
+        rms[0], rms[1], rms[2]
+    );
+    assert!(rms[1] < 1.1 * rms[0] && rms[2] < 1.1 * rms[0]);
+}

@@ -409,6 +409,34 @@ impl FiniteMemoryObserver {
         self.update_with(s, Some(direction.clamp(-1.0, 1.0)))
     }
 
+    /// The outputs for the current full window, from scratch (direct FIR, or a replay of the
+    /// window through fresh accumulators).
+    fn recompute_window(&mut self) -> [f64; 3] {
+        let n = self.kernels.len();
+        let ys: Vec<f64> = self.y[self.head..self.head + n].to_vec();
+        let us: Vec<f64> = self.u[self.head..self.head + n].to_vec();
+        if let Some(k) = &self.sliding {
+            self.sliding_state.reset();
+            let mut out = [0.0; 3];
+            for j in 0..n {
+                if let Some(o) = self.sliding_state.update(k, ys[j], us[j], None, us[0]) {
+                    out = o;
+                }
+            }
+            out
+        } else {
+            let reference = ys[n - 1];
+            core::array::from_fn(|q| {
+                let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
+                kp.iter()
+                    .zip(&ys)
+                    .zip(ki.iter().zip(&us))
+                    .map(|((k, y), (m, u))| k * (y - reference) + m * u)
+                    .sum()
+            })
+        }
+    }
+
     fn update_with(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
         if !s.is_finite() {
             return Estimate::NOT_READY;
@@ -471,6 +499,28 @@ impl FiniteMemoryObserver {
             }
             out
         };
+        let mut out = out;
+        if self.filled == n && cfg.coulomb > 0.0 && given_direction.is_none() {
+            // The first window since the (re)start was stored with direction 0 (unknown): give
+            // its samples the direction of the first estimate and estimate again, so that a
+            // start in motion is not biased for two windows.
+            let v = out[0];
+            let d1 = if v.abs() > cfg.direction_threshold && v != 0.0 {
+                v.signum()
+            } else {
+                0.0
+            };
+            if d1 != 0.0 {
+                let shift = -cfg.coulomb / cfg.params.a() * d1;
+                for i in 0..2 * n {
+                    if self.dir[i] == 0.0 {
+                        self.dir[i] = d1;
+                        self.u[i] += shift;
+                    }
+                }
+                out = self.recompute_window();
+            }
+        }
         let [velocity, acceleration, constant] = out;
         self.direction = if velocity.abs() > cfg.direction_threshold && velocity != 0.0 {
             velocity.signum()
