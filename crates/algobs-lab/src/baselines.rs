@@ -10,6 +10,9 @@
 //!   window with the Jacobi weight `u^kappa (1-u)^mu`, differentiated at the window's end
 //!   (causal, no delay). It uses no model: no input, no parameters.
 
+// Small-matrix algebra reads best with indices.
+#![allow(clippy::needless_range_loop)]
+
 use algobs::phi::phi;
 use algobs::{Estimate, InputModel, MotorParams, Sample, StateEstimator};
 
