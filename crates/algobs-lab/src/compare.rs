@@ -211,13 +211,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
                             traj.t.clone(),
                             est.iter()
                                 .zip(&traj.omega)
-                                .map(|(e, o)| {
-                                    if e.ready && traj.t.len() > 0 {
-                                        e.velocity - o
-                                    } else {
-                                        f64::NAN
-                                    }
-                                })
+                                .map(|(e, o)| if e.ready { e.velocity - o } else { f64::NAN })
                                 .collect(),
                         )],
                     ));
