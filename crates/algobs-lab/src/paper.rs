@@ -19,7 +19,8 @@ use crate::signal::Signal;
 use crate::simulate::{closed_loop, open_loop, ClosedLoopRun, RunSpec, Trajectory};
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, CoulombEstimate, CoulombEstimator,
-    Estimate, InputModel, MotorParams, PdConfig, PdController, StateEstimator,
+    Estimate, FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver, GrowingWindowConfig,
+    GrowingWindowObserver, InputModel, MotorParams, PdConfig, PdController, StateEstimator,
 };
 use serde::Serialize;
 
@@ -114,6 +115,24 @@ pub struct OpenLoopRun {
     pub coulomb_algebraic: Vec<Option<CoulombEstimate>>,
     /// Coulomb estimate (eq. 21) from the backward-difference states.
     pub coulomb_backward: Vec<Option<CoulombEstimate>>,
+    /// Beyond the paper: the finite-memory observer ([`FINITE_MEMORY_WINDOW`], no switch model,
+    /// so that its disturbance estimate is an estimate of `mu`).
+    pub finite_memory: Vec<Estimate>,
+    /// Beyond the paper: the growing-window observer (all data since the start).
+    pub growing_window: Vec<Estimate>,
+}
+
+/// Window of the finite-memory observer in the paper's experiments (s).
+pub const FINITE_MEMORY_WINDOW: f64 = 0.1;
+
+fn finite_memory(
+    params: MotorParams,
+    step: f64,
+    input_model: InputModel,
+) -> Result<FiniteMemoryObserver, algobs::ParamError> {
+    let mut c = FiniteMemoryConfig::new(params, FINITE_MEMORY_WINDOW, step);
+    c.input_model = input_model;
+    FiniteMemoryObserver::new(c)
 }
 
 /// Run the open-loop scenario from `initial` with position noise `noise`.
@@ -133,7 +152,14 @@ pub fn open_loop_run(
     let mut bd = BackwardDifference::new();
     let mut ca = CoulombEstimator::new(params);
     let mut cb = CoulombEstimator::new(params);
+    let mut fm = finite_memory(params, cfg.step, InputModel::Smooth)?;
+    let mut gw = GrowingWindowObserver::new(GrowingWindowConfig {
+        startup: cfg.startup,
+        ..GrowingWindowConfig::new(params)
+    })?;
     let mut run = OpenLoopRun {
+        growing_window: Vec::with_capacity(traj.t.len()),
+        finite_memory: Vec::with_capacity(traj.t.len()),
         algebraic: Vec::with_capacity(traj.t.len()),
         backward: Vec::with_capacity(traj.t.len()),
         coulomb_algebraic: Vec::with_capacity(traj.t.len()),
@@ -146,6 +172,8 @@ pub fn open_loop_run(
         run.coulomb_backward.push(cb.update(s.input, &eb));
         run.algebraic.push(ea);
         run.backward.push(eb);
+        run.finite_memory.push(fm.update(s));
+        run.growing_window.push(gw.update(s));
     }
     run.trajectory = traj;
     Ok(run)
@@ -167,6 +195,8 @@ pub enum LoopEstimator {
     Algebraic,
     /// The backward difference.
     BackwardDifference,
+    /// Beyond the paper: the finite-memory observer (input held between samples).
+    FiniteMemory,
 }
 
 /// Run the closed loop with `estimator`, noise `noise`, and the Coulomb compensation `coulomb`.
@@ -188,6 +218,9 @@ pub fn control_run(
                 .with_input_model(InputModel::ZeroOrderHold),
         )),
         LoopEstimator::BackwardDifference => Box::new(BackwardDifference::new()),
+        LoopEstimator::FiniteMemory => {
+            Box::new(finite_memory(params, cfg.step, InputModel::ZeroOrderHold)?)
+        }
     };
     let run = closed_loop(
         &plant,
@@ -245,6 +278,8 @@ pub struct PaperResults {
     pub open_noisy: OpenLoopRun,
     /// Closed loops: `[noiseless, noisy]` x `[algebraic, backward difference]`.
     pub control: [[ControlRun; 2]; 2],
+    /// Beyond the paper: the loop closed on the finite-memory observer, `[noiseless, noisy]`.
+    pub control_finite_memory: [ControlRun; 2],
     /// The same noiseless loops without Coulomb compensation (to show its sign is right).
     pub control_uncompensated: [ControlRun; 2],
     /// Coulomb value used by the controllers' compensation: the algebraic open-loop estimate.
@@ -306,6 +341,22 @@ pub fn run(
         control_run(cfg, params, LoopEstimator::Algebraic, 0.0, 0.0)?,
         control_run(cfg, params, LoopEstimator::BackwardDifference, 0.0, 0.0)?,
     ];
+    let control_finite_memory = [
+        control_run(
+            cfg,
+            params,
+            LoopEstimator::FiniteMemory,
+            0.0,
+            compensation_mu,
+        )?,
+        control_run(
+            cfg,
+            params,
+            LoopEstimator::FiniteMemory,
+            cfg.noise,
+            compensation_mu,
+        )?,
+    ];
     progress("initial conditions");
     let mut initial_conditions = Vec::new();
     for (theta0, omega0, mu) in [
@@ -332,6 +383,7 @@ pub fn run(
         open_noiseless,
         open_noisy,
         control,
+        control_finite_memory,
         control_uncompensated,
         compensation_mu,
         initial_conditions,
@@ -524,6 +576,33 @@ pub struct Summary {
     pub control: ControlSummary,
     /// Claim 5: noiseless velocity errors for other initial states and disturbances.
     pub initial_conditions: Vec<InitialConditionCase>,
+    /// Beyond the paper: the finite-memory observer on the same experiments.
+    pub finite_memory: FiniteMemorySummary,
+}
+
+/// `finite_memory` of `summary.json`: the finite-memory observer on the paper's experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FiniteMemorySummary {
+    /// Window (s).
+    pub window: f64,
+    /// Open loop without noise: max velocity error after the first window (rad/s).
+    pub noiseless_velocity_max_abs_error: f64,
+    /// Open loop with noise: velocity RMS error on `[0.1, 2] s`.
+    pub noisy_velocity_rms_error: f64,
+    /// Its Cramer-Rao bound (velocity).
+    pub noisy_velocity_bound: f64,
+    /// Open loop with noise: acceleration RMS error on `[0.1, 2] s`.
+    pub noisy_acceleration_rms_error: f64,
+    /// Open loop with noise: RMS error of its disturbance estimate as `mu`, on `[0.1, 2] s`.
+    pub noisy_mu_rms_error: f64,
+    /// The growing-window observer: velocity RMS error with noise on `[0.1, 2] s`.
+    pub growing_window_noisy_velocity_rms_error: f64,
+    /// The growing-window observer: acceleration RMS error with noise on `[0.1, 2] s`.
+    pub growing_window_noisy_acceleration_rms_error: f64,
+    /// Closed loop on it, without noise.
+    pub control_noiseless: ControlMetrics,
+    /// Closed loop on it, with noise.
+    pub control_noisy: ControlMetrics,
 }
 
 fn level(runs: &[ControlRun; 2]) -> ControlLevel {
@@ -632,6 +711,38 @@ impl Summary {
                 ),
             },
             initial_conditions: r.initial_conditions.clone(),
+            finite_memory: {
+                let w = FINITE_MEMORY_WINDOW;
+                let (v0, _) = state_errors(&n.trajectory, &n.finite_memory, w, end);
+                let (v1, a1) = state_errors(&y.trajectory, &y.finite_memory, 0.1, end);
+                let mu: Vec<Option<f64>> = y.finite_memory.iter().map(|e| e.disturbance).collect();
+                let mu_err = crate::metrics::error_stats(
+                    &y.trajectory.t,
+                    &mu,
+                    &vec![c.mu; mu.len()],
+                    0.1,
+                    end,
+                );
+                let bound = FiniteMemoryKernels::new(FiniteMemoryConfig::new(
+                    c.params().expect("validated"),
+                    w,
+                    c.step,
+                ))
+                .map_or(f64::NAN, |k| k.bound(c.noise)[0]);
+                let (gv, ga) = state_errors(&y.trajectory, &y.growing_window, 0.1, end);
+                FiniteMemorySummary {
+                    growing_window_noisy_velocity_rms_error: gv.rms,
+                    growing_window_noisy_acceleration_rms_error: ga.rms,
+                    window: w,
+                    noiseless_velocity_max_abs_error: v0.max_abs,
+                    noisy_velocity_rms_error: v1.rms,
+                    noisy_velocity_bound: bound,
+                    noisy_acceleration_rms_error: a1.rms,
+                    noisy_mu_rms_error: mu_err.rms,
+                    control_noiseless: r.control_finite_memory[0].metrics,
+                    control_noisy: r.control_finite_memory[1].metrics,
+                }
+            },
         }
     }
 }
@@ -941,6 +1052,36 @@ pub fn figures(r: &PaperResults) -> Vec<Figure> {
             ],
         },
     ];
+    figs.push(Figure {
+        name: "fig04b_finite_memory_noisy".into(),
+        panels: vec![
+            Panel::new(
+                format!("Beyond the paper: finite-memory velocity, window {FINITE_MEMORY_WINDOW} s (noise 1e-3)"),
+                "rad/s",
+                vec![s("finite memory", vel(&y.finite_memory)), s("true", y.trajectory.omega.clone())],
+            ),
+            Panel::new(
+                "Beyond the paper: finite-memory acceleration (noise 1e-3)",
+                "rad/s^2",
+                vec![s("finite memory", acc(&y.finite_memory)), s("true", y.trajectory.alpha.clone())],
+            ),
+        ],
+    });
+    {
+        let fr = &r.control_finite_memory[1].run;
+        figs.push(Figure {
+            name: "fig14b_voltage_finite_memory_noisy".into(),
+            panels: vec![Panel::new(
+                "Beyond the paper: control voltage, PD on the finite-memory observer (noise 1e-3)",
+                "V [V]",
+                vec![Series::new(
+                    "finite-memory PD",
+                    fr.trajectory.t.clone(),
+                    fr.command.clone(),
+                )],
+            )],
+        });
+    }
     for (i, (label, runs)) in [("no noise", &r.control[0]), ("noise 1e-3", &r.control[1])]
         .into_iter()
         .enumerate()

@@ -157,10 +157,75 @@ fn report_markdown(s: &Summary, claims: &[Claim], seconds: Option<f64>) -> Strin
     for cl in claims {
         md += &format!("{}. *{}* {}\n", cl.id, cl.statement, cl.justification);
     }
+    md += &beyond_markdown(s);
     if let Some(sec) = seconds {
         md += &format!("\nSimulation and analysis took {sec:.3} s.\n");
     }
     md += "\nAll numbers: `summary.json`; data: `open_loop_*.csv`, `closed_loop_*.csv`.\n";
+    md
+}
+
+/// The finite-memory observer on the same experiments, next to the paper's two estimators.
+pub fn beyond_markdown(s: &Summary) -> String {
+    let f = &s.finite_memory;
+    let o = &s.open_loop.noisy;
+    let c = &s.control.noisy;
+    let mut md = format!(
+        "\n## Beyond the paper: the finite-memory observer (window {} s)\n\n\
+         Same samples, same experiments (`finite_memory` in `summary.json`; figures fig04b and fig14b).\n\n\
+         | noise 1e-3 | finite memory | paper's algebraic | backward difference |\n|---|---|---|---|\n",
+        f.window
+    );
+    let row = |name: &str, a: f64, b: f64, c: f64| {
+        format!("| {name} | {} | {} | {} |\n", fmt(a), fmt(b), fmt(c))
+    };
+    md += &row(
+        "velocity RMS error (rad/s), open loop",
+        f.noisy_velocity_rms_error,
+        o.velocity_rms_error.algebraic,
+        o.velocity_rms_error.backward_difference,
+    );
+    md += &row(
+        "acceleration RMS error (rad/s^2), open loop",
+        f.noisy_acceleration_rms_error,
+        o.acceleration_rms_error.algebraic,
+        o.acceleration_rms_error.backward_difference,
+    );
+    md += &row(
+        "mu RMS error, open loop",
+        f.noisy_mu_rms_error,
+        s.friction.noisy.mu_rms_error.algebraic,
+        s.friction.noisy.mu_rms_error.backward_difference,
+    );
+    md += &row(
+        "tracking RMS error (rad), closed loop",
+        f.control_noisy.tracking_rms_error,
+        c.tracking_rms_error.algebraic,
+        c.tracking_rms_error.backward_difference,
+    );
+    md += &row(
+        "voltage total variation (V), closed loop",
+        f.control_noisy.voltage_total_variation,
+        c.voltage_total_variation.algebraic,
+        c.voltage_total_variation.backward_difference,
+    );
+    md += &row(
+        "saturated fraction, closed loop",
+        f.control_noisy.saturated_fraction,
+        c.saturated_fraction.algebraic,
+        c.saturated_fraction.backward_difference,
+    );
+    md += &format!(
+        "\nThe growing-window observer (all data since the start, the paper's observer made optimal) has velocity and acceleration RMS errors {} and {} on the same samples.\n",
+        fmt(f.growing_window_noisy_velocity_rms_error),
+        fmt(f.growing_window_noisy_acceleration_rms_error)
+    );
+    md += &format!(
+        "\nThe finite-memory velocity RMS error is {:.2} times its Cramer-Rao bound ({}); without noise its velocity error after the first window is {}.\n",
+        f.noisy_velocity_rms_error / f.noisy_velocity_bound,
+        fmt(f.noisy_velocity_bound),
+        fmt(f.noiseless_velocity_max_abs_error)
+    );
     md
 }
 
@@ -224,7 +289,28 @@ fn report_html(s: &Summary, claims: &[Claim], svgs: &[(String, String)]) -> Stri
             html_escape(c.justification)
         );
     }
-    h += "</ol><h2>Figures</h2>";
+    h += "</ol>";
+    // The markdown table of the finite-memory section, as HTML.
+    let beyond = beyond_markdown(s);
+    h += "<h2>Beyond the paper: the finite-memory observer</h2><table>";
+    for line in beyond
+        .lines()
+        .filter(|l| l.starts_with('|') && !l.starts_with("|---"))
+    {
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        h += &format!(
+            "<tr>{}</tr>",
+            cells
+                .iter()
+                .map(|c| format!("<td>{}</td>", html_escape(c)))
+                .collect::<String>()
+        );
+    }
+    h += "</table>";
+    if let Some(last) = beyond.lines().rev().find(|l| !l.is_empty()) {
+        h += &format!("<p>{}</p>", html_escape(last));
+    }
+    h += "<h2>Figures</h2>";
     for (name, svg) in svgs {
         // Inline SVG: the page needs no other file and opens offline.
         let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
