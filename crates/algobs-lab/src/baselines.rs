@@ -13,7 +13,7 @@
 // Small-matrix algebra reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
-use algobs::phi::phi;
+use algobs::phi::StepModel;
 use algobs::{Estimate, InputModel, MotorParams, Sample, StateEstimator};
 
 /// Kalman filter on `(theta, theta', Gamma)`; see the module documentation.
@@ -82,23 +82,8 @@ impl StateEstimator for KalmanFilter {
             }
             Some(prev) => {
                 let h = s.t - prev.t;
-                let x = b * h;
-                let (p1, p2, p3) = (phi(1, x), phi(2, x), phi(3, x));
-                let f = [
-                    [1.0, h * p1, -h * h * p2],
-                    [0.0, libm::exp(-x), -h * p1],
-                    [0.0, 0.0, 1.0],
-                ];
-                let g0 = [a * h * h * p2, a * h * p1];
-                let g1 = [a * h * h * p3, a * h * p2];
-                let w = match self.input_model {
-                    InputModel::ZeroOrderHold => [g0[0] * s.input, g0[1] * s.input, 0.0],
-                    InputModel::Smooth => [
-                        (g0[0] - g1[0]) * prev.input + g1[0] * s.input,
-                        (g0[1] - g1[1]) * prev.input + g1[1] * s.input,
-                        0.0,
-                    ],
-                };
+                let m = StepModel::new(a, b, h);
+                let (f, w) = (m.f, m.input_effect(self.input_model, prev.input, s.input));
                 let nx: [f64; 3] = core::array::from_fn(|i| {
                     (0..3).map(|j| f[i][j] * self.x[j]).sum::<f64>() + w[i]
                 });

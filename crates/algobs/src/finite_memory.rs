@@ -194,10 +194,9 @@ impl FiniteMemoryKernels {
             }
         }
         // Sampled model over one step.
-        let x = b * h;
-        let phi_m = [[1.0, h * phi(1, x)], [0.0, libm::exp(-x)]];
-        let g0 = [a * h * h * phi(2, x), a * h * phi(1, x)];
-        let g1 = [a * h * h * phi(3, x), a * h * phi(2, x)];
+        let step = crate::phi::StepModel::new(a, b, h);
+        let phi_m = [[step.f[0][0], step.f[0][1]], [0.0, step.f[1][1]]];
+        let (g0, g1) = (step.g0, step.g1);
         let gd = [g0[0] - g1[0], g0[1] - g1[1]];
         let dot = |p: [f64; 2], q: [f64; 2]| p[0] * q[0] + p[1] * q[1];
         let adj = |v: [f64; 2]| [phi_m[0][0] * v[0], phi_m[0][1] * v[0] + phi_m[1][1] * v[1]]; // Phi' v

@@ -34,7 +34,7 @@
 use crate::algebraic::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, MotorParams, ParamError};
-use crate::phi::phi;
+use crate::phi::StepModel;
 
 /// Configuration of a [`GrowingWindowObserver`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,37 +117,14 @@ impl GrowingWindowObserver {
         self.direction = 0.0;
     }
 
-    /// The transition over `h`: `F`, `F^-1` and the input's effect `w`.
-    fn transition(&self, h: f64, u_prev: f64, u: f64) -> ([[f64; 3]; 3], [[f64; 3]; 3], [f64; 3]) {
-        let (a, b) = (self.config.params.a(), self.config.params.b());
-        let x = b * h;
-        let (p1, p2, p3) = (phi(1, x), phi(2, x), phi(3, x));
-        let e = libm::exp(-x);
-        // F = [[1, h phi1, -h^2 phi2], [0, e, -h phi1], [0, 0, 1]] and its inverse.
-        let (fa, fb, fc) = (h * p1, -h * h * p2, -h * p1);
-        let f = [[1.0, fa, fb], [0.0, e, fc], [0.0, 0.0, 1.0]];
-        let inv = [
-            [1.0, -fa / e, fa * fc / e - fb],
-            [0.0, 1.0 / e, -fc / e],
-            [0.0, 0.0, 1.0],
-        ];
-        // Input effect: G0 = A h [h phi2, phi1], G1 = A h [h phi3, phi2].
-        let g0 = [a * h * h * p2, a * h * p1];
-        let g1 = [a * h * h * p3, a * h * p2];
-        let w = match self.config.input_model {
-            InputModel::ZeroOrderHold => [g0[0] * u, g0[1] * u, 0.0],
-            InputModel::Smooth => [
-                (g0[0] - g1[0]) * u_prev + g1[0] * u,
-                (g0[1] - g1[1]) * u_prev + g1[1] * u,
-                0.0,
-            ],
-        };
-        (f, inv, w)
-    }
-
     /// Move the estimate from the previous sample's time to this one's: `x' = F x + w`.
     fn predict(&mut self, h: f64, u_prev: f64, u: f64) {
-        let (f, inv, w) = self.transition(h, u_prev, u);
+        let m = StepModel::new(self.config.params.a(), self.config.params.b(), h);
+        let (f, inv, w) = (
+            m.f,
+            m.f_inv,
+            m.input_effect(self.config.input_model, u_prev, u),
+        );
         if let Some((x, p)) = &mut self.cov {
             let nx: [f64; 3] =
                 core::array::from_fn(|i| (0..3).map(|j| f[i][j] * x[j]).sum::<f64>() + w[i]);

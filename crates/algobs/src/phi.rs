@@ -29,6 +29,63 @@ pub fn phi(k: u32, x: f64) -> f64 {
     }
 }
 
+/// The exact sampled model over one step `h`, for the state `(theta, theta', Gamma)` with a
+/// constant `Gamma`:
+///
+/// ```text
+/// x[k+1] = F x[k] + w,   F = [[1, h phi1, -h^2 phi2], [0, e^(-B h), -h phi1], [0, 0, 1]]
+/// w = G0 u[k+1]                          (input held over the step, carried by sample k+1)
+/// w = (G0 - G1) u[k] + G1 u[k+1]         (input linear over the step)
+/// G0 = A h (h phi2, phi1, 0),   G1 = A h (h phi3, phi2, 0)
+/// ```
+///
+/// with `phi_k = phi_k(B h)` as above: one source for the finite-memory kernels, the
+/// growing-window observer and the Kalman baseline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepModel {
+    /// `F`.
+    pub f: [[f64; 3]; 3],
+    /// `F^-1` (upper triangular, in closed form).
+    pub f_inv: [[f64; 3]; 3],
+    /// `G0` (position and velocity parts).
+    pub g0: [f64; 2],
+    /// `G1` (position and velocity parts).
+    pub g1: [f64; 2],
+}
+
+impl StepModel {
+    /// The model of `theta'' + B theta' + Gamma = A u` over a step `h`.
+    pub fn new(a: f64, b: f64, h: f64) -> Self {
+        let x = b * h;
+        let (p1, p2, p3) = (phi(1, x), phi(2, x), phi(3, x));
+        let e = libm::exp(-x);
+        let (fa, fb, fc) = (h * p1, -h * h * p2, -h * p1);
+        Self {
+            f: [[1.0, fa, fb], [0.0, e, fc], [0.0, 0.0, 1.0]],
+            f_inv: [
+                [1.0, -fa / e, fa * fc / e - fb],
+                [0.0, 1.0 / e, -fc / e],
+                [0.0, 0.0, 1.0],
+            ],
+            g0: [a * h * h * p2, a * h * p1],
+            g1: [a * h * h * p3, a * h * p2],
+        }
+    }
+
+    /// The input's effect `w` over the step from the sample with input `u_prev` to the one with
+    /// input `u`.
+    pub fn input_effect(&self, model: crate::InputModel, u_prev: f64, u: f64) -> [f64; 3] {
+        match model {
+            crate::InputModel::ZeroOrderHold => [self.g0[0] * u, self.g0[1] * u, 0.0],
+            crate::InputModel::Smooth => [
+                (self.g0[0] - self.g1[0]) * u_prev + self.g1[0] * u,
+                (self.g0[1] - self.g1[1]) * u_prev + self.g1[1] * u,
+                0.0,
+            ],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -52,6 +109,28 @@ mod tests {
                 assert!((phi(2, x) - (0.5 - x / 6.0 + x * x / 24.0)).abs() < 1e-6 * x * x * x);
             }
         }
+        // F^-1 F = I, and the step model matches a fine integration of a constant input.
+        let m = StepModel::new(61.14, 15.14, 1e-3);
+        for i in 0..3 {
+            for j in 0..3 {
+                let v: f64 = (0..3).map(|k| m.f_inv[i][k] * m.f[k][j]).sum();
+                assert!((v - if i == j { 1.0 } else { 0.0 }).abs() < 1e-12);
+            }
+        }
+        let (mut th, mut om, n) = (0.0f64, 0.0f64, 100_000);
+        let dt = 1e-3 / n as f64;
+        for _ in 0..n {
+            let acc = 61.14 * 1.0 - 15.14 * om - 2.0;
+            th += om * dt + 0.5 * acc * dt * dt;
+            om += acc * dt;
+        }
+        let w = m.input_effect(crate::InputModel::ZeroOrderHold, 0.0, 1.0);
+        // From rest with Gamma = 2: x = F (0, 0, 2) + w.
+        let x = [m.f[0][2] * 2.0 + w[0], m.f[1][2] * 2.0 + w[1]];
+        assert!(
+            (x[0] - th).abs() < 1e-9 && (x[1] - om).abs() < 1e-6,
+            "{x:?} vs {th} {om}"
+        );
         // Continuity across the switch from series to closed form at x = 0.5.
         for k in 1..4 {
             assert!((phi(k, 0.5 - 1e-12) - phi(k, 0.5 + 1e-12)).abs() < 1e-12);
