@@ -113,3 +113,47 @@ fn corrected_eq_13_is_exact_and_the_printed_one_is_not() {
         omega(t)
     );
 }
+
+/// The quadrature holds the part-1 accuracy at any rate from 200 Hz to 10 kHz (the plant is
+/// integrated at 0.1 ms and sampled at the rate under test).
+#[test]
+fn any_rate_from_200_hz_to_10_khz() {
+    use algobs::{AlgebraicConfig, AlgebraicObserver, StateEstimator};
+    use algobs_lab::plant::Plant;
+    use algobs_lab::signal::Signal;
+    use algobs_lab::simulate::{open_loop, RunSpec};
+    let cfg = PaperConfig::default();
+    let p = cfg.params().unwrap();
+    let fine = open_loop(
+        &Plant::new(p),
+        &Signal::paper_input(1.0),
+        &RunSpec {
+            step: 1e-4,
+            duration: 2.0,
+            initial: [100.0, 0.0],
+            noise: 0.0,
+            seed: 1,
+        },
+    );
+    for every in [50usize, 20, 5, 2, 1] {
+        let rate = 1e4 / every as f64;
+        let mut obs = AlgebraicObserver::new(AlgebraicConfig::new(p));
+        let (mut worst, mut worst_late) = (0f64, 0f64);
+        for k in (0..fine.t.len()).step_by(every) {
+            let s = algobs::Sample::new(fine.t[k], fine.measured[k], fine.input[k]);
+            let e = obs.update(s);
+            if fine.t[k] >= 0.05 {
+                assert!(e.ready);
+                let err = (e.velocity - fine.omega[k]).abs();
+                worst = worst.max(err);
+                if fine.t[k] >= 0.5 {
+                    worst_late = worst_late.max(err);
+                }
+            }
+        }
+        println!(
+            "{rate} Hz: velocity error {worst:.2e} on [0.05, 2] s, {worst_late:.2e} after 0.5 s"
+        );
+        assert!(worst <= 2e-3 && worst_late <= 1e-4, "{rate} Hz");
+    }
+}
