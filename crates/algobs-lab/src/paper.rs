@@ -864,7 +864,7 @@ pub fn claims(s: &Summary) -> Vec<Claim> {
             justification: "Issue acceptance: noiseless tracking RMS within 10 %; with noise within 1.5x, backward-difference voltage total variation >= 10x the algebraic one, algebraic voltage never at the limit, and (Fig. 14a) the backward-difference voltage reaches the limit. Compensation must reduce the tracking error (sign check).",
             checks: vec![
                 at_most(
-                    "noiseless tracking RMS: |algebraic / backward - 1|",
+                    "noiseless tracking RMS: abs(algebraic / backward - 1)",
                     (c.noiseless.tracking_rms_error.algebraic / c.noiseless.tracking_rms_error.backward_difference - 1.0).abs(),
                     0.1,
                 ),
