@@ -106,7 +106,7 @@ impl FiniteMemoryConfig {
 
     /// Number of samples in a window, `round(T/h) + 1`.
     pub fn samples(&self) -> usize {
-        (self.window / self.step).round() as usize + 1
+        libm::round(self.window / self.step) as usize + 1
     }
 
     /// Check the configuration.
