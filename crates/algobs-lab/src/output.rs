@@ -77,9 +77,15 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     })
 }
 
-/// A number as CSV text that parses back to the same `f64` (Rust's shortest round-trip form).
+/// A number as CSV text that parses back to the same `f64` (Rust's shortest round-trip form,
+/// in exponent notation for very small or very large magnitudes).
 pub fn number(x: f64) -> String {
-    format!("{x}")
+    let a = x.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 #[cfg(test)]
@@ -112,8 +118,13 @@ mod tests {
             -2.5e-300,
             123456789.12345679,
             f64::MIN_POSITIVE,
+            1e-6,
+            -3.7e22,
+            5e-324,
         ] {
             assert_eq!(number(x).parse::<f64>().unwrap(), x);
+            assert!(number(x).len() < 30, "{}", number(x));
         }
+        assert_eq!(number(0.001), "0.001");
     }
 }
