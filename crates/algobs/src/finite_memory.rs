@@ -199,29 +199,35 @@ impl FiniteMemoryKernels {
         let (g0, g1) = (step.g0, step.g1);
         let gd = [g0[0] - g1[0], g0[1] - g1[1]];
         let dot = |p: [f64; 2], q: [f64; 2]| p[0] * q[0] + p[1] * q[1];
-        let adj = |v: [f64; 2]| [phi_m[0][0] * v[0], phi_m[0][1] * v[0] + phi_m[1][1] * v[1]]; // Phi' v
-                                                                                               // Input weight of sample i on a linear functional of the state at the end, from the
-                                                                                               // backward (adjoint) recursion: w[i] = G' (Phi')^(n-i) d, split by input model.
+        // Phi' v.
+        let adj = |v: [f64; 2]| [phi_m[0][0] * v[0], phi_m[0][1] * v[0] + phi_m[1][1] * v[1]];
+        // Weight of input sample i on a functional whose adjoint vectors are `cur` at i and
+        // `next` at i + 1, `last` its last sample: a held input carries sample i over the step
+        // ending at i (G0); a linear one splits it between the step ending at i (G1) and the
+        // step starting at i (G0 - G1).
+        let weight = |i: usize, last: usize, cur: [f64; 2], next: [f64; 2]| match config.input_model
+        {
+            InputModel::ZeroOrderHold => {
+                if i >= 1 {
+                    dot(g0, cur)
+                } else {
+                    0.0
+                }
+            }
+            InputModel::Smooth => {
+                (if i >= 1 { dot(g1, cur) } else { 0.0 })
+                    + if i < last { dot(gd, next) } else { 0.0 }
+            }
+        };
+        // Input weights on a linear functional d of the state at sample `at`, from the backward
+        // (adjoint) recursion: cur = (Phi')^(at-i) d.
         let end_weights = |d: [f64; 2]| {
             let mut w = vec![0.0; n1];
-            let mut mu = d; // (Phi')^(at-i) d at i = at
-            let mut next = [0.0; 2]; // (Phi')^(at-i-1) d, for the FOH's G0 - G1 part
+            let (mut cur, mut next) = (d, [0.0; 2]);
             for i in (0..=at).rev() {
-                w[i] = match config.input_model {
-                    InputModel::ZeroOrderHold => {
-                        if i >= 1 {
-                            dot(g0, mu)
-                        } else {
-                            0.0
-                        }
-                    }
-                    InputModel::Smooth => {
-                        (if i >= 1 { dot(g1, mu) } else { 0.0 })
-                            + if i < at { dot(gd, next) } else { 0.0 }
-                    }
-                };
-                next = mu;
-                mu = adj(mu);
+                w[i] = weight(i, at, cur, next);
+                next = cur;
+                cur = adj(cur);
             }
             w
         };
@@ -240,19 +246,7 @@ impl FiniteMemoryKernels {
                 if i < n {
                     lam_next = prev;
                 }
-                ltk[i] = match config.input_model {
-                    InputModel::ZeroOrderHold => {
-                        if i >= 1 {
-                            dot(g0, lam)
-                        } else {
-                            0.0
-                        }
-                    }
-                    InputModel::Smooth => {
-                        (if i >= 1 { dot(g1, lam) } else { 0.0 })
-                            + if i < n { dot(gd, lam_next) } else { 0.0 }
-                    }
-                };
+                ltk[i] = weight(i, n, lam, lam_next);
             }
             for i in 0..n1 {
                 let l = match q {
