@@ -43,5 +43,7 @@ for name, sps in ours.items():
     print(f"{name:58} {sps:14.4g} {1e9 / sps:10.2f}")
 for name, t in [("scipy.signal.lfilter, 6 FIRs of 101 taps (3 outputs)", t_lf), ("scipy.signal.fftconvolve, same FIRs", t_fft)]:
     print(f"{name:58} {n / t:14.4g} {t * 1e9 / n:10.2f}")
-sliding = ours["finite-memory, sliding O(1) update"]
-print(f"\nalgobs sliding / scipy lfilter: {sliding / (n / t_lf):.1f}x; / scipy fftconvolve: {sliding / (n / t_fft):.1f}x")
+for name in ["finite-memory, batch (arrays, 8 lanes)", "finite-memory, sliding O(1) update"]:
+    ours_sps = ours[name]
+    print(f"\n{name} / scipy lfilter: {ours_sps / (n / t_lf):.1f}x; / scipy fftconvolve: {ours_sps / (n / t_fft):.1f}x", end="")
+print()

@@ -57,7 +57,20 @@ pub fn run(n: usize, repeats: usize) -> Vec<BenchRow> {
     let samples = synthetic_log(n);
     let kern = FiniteMemoryKernels::new(FiniteMemoryConfig::new(MotorParams::PAPER, 0.1, 1e-3))
         .expect("valid window");
+    // The batch path on structure-of-arrays slices.
+    let (y, u): (Vec<f64>, Vec<f64>) = samples.iter().map(|s| (s.position, s.input)).unzip();
+    let fm = FiniteMemoryObserver::with_kernels(kern.clone());
+    let (mut o0, mut o1, mut o2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats {
+        let start = Instant::now();
+        fm.batch(&y, &u, [&mut o0, &mut o1, &mut o2])
+            .expect("the 0.1 s kernels have a sliding form");
+        best = best.min(start.elapsed().as_secs_f64());
+        std::hint::black_box((&o0, &o1, &o2));
+    }
     let rows: Vec<(&str, f64)> = vec![
+        ("finite-memory, batch (arrays, 8 lanes)", best),
         (
             "finite-memory, sliding O(1) update",
             time(&samples, repeats, || {

@@ -317,3 +317,38 @@ fn switch_model_starting_in_motion_is_not_biased() {
     );
     assert!(rms[1] < 1.1 * rms[0] && rms[2] < 1.1 * rms[0]);
 }
+
+#[test]
+fn batch_path_equals_the_streaming_fir() {
+    let (p, traj) = sine_traj(120.0, 1e-3, 11);
+    for hold in [false, true] {
+        let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+        if hold {
+            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+        }
+        let obs = FiniteMemoryObserver::new(cfg).unwrap();
+        let y: Vec<f64> = traj.measured.iter().map(|v| v + 1e3).collect();
+        let len = y.len();
+        let (mut v, mut a, mut d) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
+        let first = obs
+            .batch(&y, &traj.input, [&mut v, &mut a, &mut d])
+            .unwrap();
+        let mut direct = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
+        let mut worst: f64 = 0.0;
+        for (k, s) in traj.samples().into_iter().enumerate() {
+            let e = direct.update(algobs::Sample {
+                position: s.position + 1e3,
+                ..s
+            });
+            assert_eq!(e.ready, k >= first);
+            if e.ready {
+                worst = worst
+                    .max((e.velocity - v[k]).abs())
+                    .max((e.acceleration - a[k]).abs() / 10.0)
+                    .max((e.disturbance.unwrap() - d[k]).abs() / 10.0);
+            }
+        }
+        println!("batch vs streaming FIR (hold {hold}): max difference {worst:.3e}");
+        assert!(worst < 1e-8);
+    }
+}

@@ -96,6 +96,12 @@ fn batch(c: &mut Criterion) {
     let mut g = c.benchmark_group("batch_1e6");
     g.throughput(Throughput::Elements(samples.len() as u64));
     g.sample_size(10);
+    let (y, u): (Vec<f64>, Vec<f64>) = samples.iter().map(|s| (s.position, s.input)).unzip();
+    let (mut o0, mut o1, mut o2) = (vec![0.0; y.len()], vec![0.0; y.len()], vec![0.0; y.len()]);
+    let fm = FiniteMemoryObserver::with_kernels(kernels());
+    g.bench_function("finite_memory_batch_arrays", |b| {
+        b.iter(|| fm.batch(black_box(&y), black_box(&u), [&mut o0, &mut o1, &mut o2]))
+    });
     g.bench_function("finite_memory_sliding", |b| {
         b.iter_batched(
             || FiniteMemoryObserver::with_kernels(kernels()),

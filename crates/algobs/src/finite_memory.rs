@@ -333,6 +333,8 @@ impl FiniteMemoryObserver {
                 &kernels.position,
                 &kernels.input,
                 libm::exp(-kernels.config.params.b() * kernels.config.step),
+                kernels.config.params.a(),
+                kernels.config.params.b(),
             )
         } else {
             None
@@ -374,6 +376,15 @@ impl FiniteMemoryObserver {
     /// multiply-adds per output).
     pub fn is_sliding(&self) -> bool {
         self.sliding.is_some()
+    }
+
+    /// Batch estimation of a uniformly sampled log at the kernels' step (structure of arrays,
+    /// no friction-switch model, no restarts): see [`SlidingKernels::batch`]. `None` when the
+    /// kernels have no sliding form (then run [`StateEstimator::block`]).
+    pub fn batch(&self, positions: &[f64], inputs: &[f64], out: [&mut [f64]; 3]) -> Option<usize> {
+        self.sliding
+            .as_ref()
+            .map(|k| k.batch(positions, inputs, out))
     }
 
     /// Use the direct FIR even where the sliding update applies (for comparisons).
@@ -434,13 +445,21 @@ impl FiniteMemoryObserver {
         if !s.is_finite() {
             return Estimate::NOT_READY;
         }
-        let cfg = *self.kernels.config();
+        let cfg = &self.kernels.config;
+        let (step, coulomb, a, threshold, lag) = (
+            cfg.step,
+            cfg.coulomb,
+            cfg.params.a(),
+            cfg.direction_threshold,
+            cfg.lag,
+        );
+        let coulomb_over_a = coulomb / a;
         if self.filled > 0 {
             let dt = s.t - self.last_t;
             if dt <= 0.0 {
                 return Estimate::NOT_READY;
             }
-            if (dt - cfg.step).abs() > 0.1 * cfg.step {
+            if (dt - step).abs() > 0.1 * step {
                 self.restart();
                 self.restarts += 1;
             }
@@ -450,7 +469,13 @@ impl FiniteMemoryObserver {
         // Friction-switch model: the Coulomb friction of the latest estimated direction moves
         // into the input.
         let direction = given_direction.unwrap_or(self.direction);
-        let u = s.input - cfg.coulomb / cfg.params.a() * direction;
+        // (Without a switch model the input is used as given: no dependence on the last
+        // estimate, so consecutive updates can overlap in the processor.)
+        let u = if coulomb == 0.0 {
+            s.input
+        } else {
+            s.input - coulomb_over_a * direction
+        };
         // The sample this one replaces in the ring leaves the window (when it was full).
         let leaving = (self.filled >= n).then(|| (self.y[self.head], self.u[self.head]));
         self.y[self.head] = s.position;
@@ -493,18 +518,18 @@ impl FiniteMemoryObserver {
             out
         };
         let mut out = out;
-        if self.filled == n && cfg.coulomb > 0.0 && given_direction.is_none() {
+        if self.filled == n && coulomb > 0.0 && given_direction.is_none() {
             // The first window since the (re)start was stored with direction 0 (unknown): give
             // its samples the direction of the first estimate and estimate again, so that a
             // start in motion is not biased for two windows.
             let v = out[0];
-            let d1 = if v.abs() > cfg.direction_threshold && v != 0.0 {
+            let d1 = if v.abs() > threshold && v != 0.0 {
                 v.signum()
             } else {
                 0.0
             };
             if d1 != 0.0 {
-                let shift = -cfg.coulomb / cfg.params.a() * d1;
+                let shift = -coulomb_over_a * d1;
                 for i in 0..2 * n {
                     if self.dir[i] == 0.0 {
                         self.dir[i] = d1;
@@ -515,15 +540,14 @@ impl FiniteMemoryObserver {
             }
         }
         let [velocity, acceleration, constant] = out;
-        self.direction = if velocity.abs() > cfg.direction_threshold && velocity != 0.0 {
+        self.direction = if velocity.abs() > threshold && velocity != 0.0 {
             velocity.signum()
         } else {
             0.0
         };
         // Total disturbance: the switch model's friction at the estimate's sample plus the
         // estimated constant part.
-        let at_direction = self.dir[self.head + n - 1 - cfg.lag];
-        Estimate::ready(velocity, acceleration)
-            .with_disturbance(constant + cfg.coulomb * at_direction)
+        let at_direction = self.dir[self.head + n - 1 - lag];
+        Estimate::ready(velocity, acceleration).with_disturbance(constant + coulomb * at_direction)
     }
 }

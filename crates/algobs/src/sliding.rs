@@ -126,12 +126,21 @@ pub struct SlidingKernels {
     inp: [[f64; INP]; 3],
     /// Per output: input correction taps at the oldest and the newest sample.
     taps: [[f64; 2]; 3],
+    /// The model's `A` and `B` (the batch path derives the acceleration from them).
+    a: f64,
+    b: f64,
 }
 
 impl SlidingKernels {
     /// Fit the FIR kernels (oldest first) of a window of `n + 1` samples with `s = e^(-B h)`;
     /// `None` when they are not (to `1e-10` relative) in the basis.
-    pub fn fit(position: &[Vec<f64>; 3], input: &[Vec<f64>; 3], s: f64) -> Option<Self> {
+    pub fn fit(
+        position: &[Vec<f64>; 3],
+        input: &[Vec<f64>; 3],
+        s: f64,
+        a: f64,
+        b: f64,
+    ) -> Option<Self> {
         let n = position[0].len() - 1;
         if n < 8 || !(s > 0.0 && s < 1.0 - 1e-6) {
             return None;
@@ -154,6 +163,8 @@ impl SlidingKernels {
             pos: [[0.0; POS]; 3],
             inp: [[0.0; INP]; 3],
             taps: [[0.0; 2]; 3],
+            a,
+            b,
             pow: pow.clone(),
         };
         for q in 0..3 {
@@ -334,6 +345,134 @@ impl SlidingState {
     }
 }
 
+/// Lanes of the batch path: independent stretches of the log processed in lockstep, so that
+/// the compiler can keep the nine sums of several stretches in vector registers.
+const LANES: usize = 8;
+
+impl SlidingKernels {
+    /// Batch estimation over a uniformly sampled log (structure of arrays): the outputs
+    /// (velocity, acceleration, disturbance) for every sample `k >= n`, equal to the direct FIR
+    /// on the window ending at `k`; `out[q][k]` for `k < n` is set to 0. Returns `n`, the first
+    /// index with an estimate.
+    ///
+    /// The log is cut into eight stretches handled in lockstep; each stretch's sums are rebuilt
+    /// from the window before `E1`'s rounding can grow by more than 100 (and at least every
+    /// two windows), so nothing drifts.
+    /// No friction-switch model (the inputs are used as given) and no restart: for logs with
+    /// gaps or reversals use the streaming observer. Panics if the slices' lengths differ.
+    pub fn batch(&self, y: &[f64], u: &[f64], out: [&mut [f64]; 3]) -> usize {
+        let len = y.len();
+        assert!(
+            u.len() == len && out.iter().all(|o| o.len() == len),
+            "slices of equal length"
+        );
+        let n = self.n;
+        let [o0, o1, o2] = out;
+        for o in [&mut *o0, &mut *o1, &mut *o2] {
+            for v in o.iter_mut().take(n.min(len)) {
+                *v = 0.0;
+            }
+        }
+        if len <= n {
+            return n;
+        }
+        // Outputs n..len, split into LANES stretches of `seg` outputs.
+        let total = len - n;
+        let seg = total.div_ceil(LANES);
+        let start: [usize; LANES] = core::array::from_fn(|l| n + l * seg);
+        let nf = n as f64;
+        let (s, inv_s, sn, sn1) = (self.s, self.inv_s, self.pow[n], self.pow[n + 1]);
+        // Rebuild the sums when the unstable E1 recursion could have grown rounding errors by
+        // 100 (s^-period <= 100), and at least every two windows.
+        let period = ((libm::log(1e2) / -libm::log(s)) as usize).max(2 * (n + 1));
+        // Sums as [component][lane], so that each update is one operation across the lanes.
+        let mut ys = [[0.0f64; LANES]; POS];
+        let mut us = [[0.0f64; LANES]; INP];
+        let mut reference = [0.0f64; LANES];
+        // Acceleration from the other two outputs (the kernels satisfy it exactly, lag 0):
+        // theta'' = A u_newest - B theta' - Gamma.
+        let (ka, kb) = (self.a, self.b);
+        for k in 0..seg {
+            // Global index of each lane's output (clamped for the last, shorter lane).
+            let g: [usize; LANES] = core::array::from_fn(|l| (start[l] + k).min(len - 1));
+            if k % period == 0 {
+                // Rebuild the sums of the window [g - n, g] from scratch.
+                for l in 0..LANES {
+                    let w0 = g[l] - n;
+                    reference[l] = y[w0];
+                    let (mut yl, mut ul) = ([0.0; POS], [0.0; INP]);
+                    for i in 0..=n {
+                        let (yi, ui) = (y[w0 + i] - reference[l], u[w0 + i]);
+                        let (fi, si, sni) = (i as f64, self.pow[i], self.pow[n - i]);
+                        yl[0] += yi;
+                        yl[1] += fi * yi;
+                        yl[2] += si * yi;
+                        ul[0] += ui;
+                        ul[1] += fi * ui;
+                        ul[2] += fi * fi * ui;
+                        ul[3] += si * ui;
+                        ul[4] += sni * ui;
+                        ul[5] += fi * sni * ui;
+                    }
+                    for c in 0..POS {
+                        ys[c][l] = yl[c];
+                    }
+                    for c in 0..INP {
+                        us[c][l] = ul[c];
+                    }
+                }
+            } else {
+                let yn: [f64; LANES] = core::array::from_fn(|l| y[g[l]] - reference[l]);
+                let un: [f64; LANES] = core::array::from_fn(|l| u[g[l]]);
+                let oy: [f64; LANES] = core::array::from_fn(|l| y[g[l] - n - 1] - reference[l]);
+                let ou: [f64; LANES] = core::array::from_fn(|l| u[g[l] - n - 1]);
+                for l in 0..LANES {
+                    let (p0, p1, e1) = (ys[0][l], ys[1][l], ys[2][l]);
+                    ys[0][l] = p0 - oy[l] + yn[l];
+                    ys[1][l] = p1 - p0 + oy[l] + nf * yn[l];
+                    ys[2][l] = (e1 - oy[l]) * inv_s + sn * yn[l];
+                    let (q0, q1, q2, f1, f2, ff) =
+                        (us[0][l], us[1][l], us[2][l], us[3][l], us[4][l], us[5][l]);
+                    us[0][l] = q0 - ou[l] + un[l];
+                    us[1][l] = q1 - q0 + ou[l] + nf * un[l];
+                    us[2][l] = q2 - 2.0 * q1 + q0 - ou[l] + nf * nf * un[l];
+                    us[3][l] = (f1 - ou[l]) * inv_s + sn * un[l];
+                    us[4][l] = s * f2 - sn1 * ou[l] + un[l];
+                    us[5][l] = s * (ff - f2 + sn * ou[l]) + nf * un[l];
+                }
+            }
+            let oldest: [f64; LANES] = core::array::from_fn(|l| u[g[l] - n]);
+            let newest: [f64; LANES] = core::array::from_fn(|l| u[g[l]]);
+            let mut r = [[0.0f64; LANES]; 2];
+            for (q, rq) in [0usize, 2].into_iter().zip(r.iter_mut()) {
+                let (p, m, t) = (&self.pos[q], &self.inp[q], &self.taps[q]);
+                for l in 0..LANES {
+                    rq[l] = p[0] * ys[0][l]
+                        + p[1] * ys[1][l]
+                        + p[2] * ys[2][l]
+                        + m[0] * us[0][l]
+                        + m[1] * us[1][l]
+                        + m[2] * us[2][l]
+                        + m[3] * us[3][l]
+                        + m[4] * us[4][l]
+                        + m[5] * us[5][l]
+                        + t[0] * oldest[l]
+                        + t[1] * newest[l];
+                }
+            }
+            for l in 0..LANES {
+                if start[l] + k < len {
+                    let (v, d) = (r[0][l], r[1][l]);
+                    o0[g[l]] = v;
+                    o1[g[l]] = ka * newest[l] - kb * v - d;
+                    o2[g[l]] = d;
+                }
+            }
+        }
+        n
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -386,7 +525,7 @@ mod tests {
                 );
             }
             assert!(
-                SlidingKernels::fit(pos, inp, s).is_some(),
+                SlidingKernels::fit(pos, inp, s, 61.14, 15.14).is_some(),
                 "{model:?} {window}"
             );
         }
@@ -394,6 +533,8 @@ mod tests {
         let k = FiniteMemoryKernels::new(FiniteMemoryConfig::new(MotorParams::PAPER, 0.02, 1e-3))
             .unwrap();
         let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
-        assert!(SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s).is_none());
+        assert!(
+            SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, 15.14).is_none()
+        );
     }
 }
