@@ -170,8 +170,9 @@ struct EstimateArgs {
     columns: ColumnArgs,
     #[command(flatten)]
     estimator: EstimatorArgs,
-    /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed); adds the
-    /// column `friction` (the identified friction at the estimated direction).
+    /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed, and they are
+    /// ignored if given); adds the column `friction` (the identified friction at the estimated
+    /// direction) and uses the identified Coulomb coefficient for the switch model.
     #[arg(long)]
     identify: bool,
     /// Output CSV file (written only if everything succeeds); stdout when absent.

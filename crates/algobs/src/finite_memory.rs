@@ -484,7 +484,8 @@ impl FiniteMemoryObserver {
         self.u[self.head + n] = u;
         self.dir[self.head] = direction;
         self.dir[self.head + n] = direction;
-        self.head = (self.head + 1) % n;
+        // (A compare, not `% n`: an integer division would cost more than the rest.)
+        self.head = if self.head + 1 == n { 0 } else { self.head + 1 };
         self.filled = self.filled.saturating_add(1);
         let out = if let Some(k) = &self.sliding {
             // O(1): the accumulators see every sample, the window or not.
