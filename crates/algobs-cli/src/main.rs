@@ -614,6 +614,9 @@ fn run_identify(args: &IdentifyArgs) -> Result<()> {
 }
 
 fn run_stream(args: &StreamArgs) -> Result<()> {
+    if args.columns.on_bad_sample == BadSampleArg::Restart {
+        bail!("stream reports and skips bad lines (or stops at the first with --strict); --on-bad-sample restart is for estimate and identify");
+    }
     let mut options = estimate_options(&args.estimator, args.columns.input_model.model(), None)?;
     if let Some(h) = args.step {
         if !(h.is_finite() && h > 0.0) {
