@@ -9,7 +9,11 @@ fuzz_target!(|data: &[u8]| {
     bytes.extend([0u8; 8]);
     bytes.extend([0x00, 0x01, b'I', b'M']);
     bytes.extend_from_slice(data);
-    let cols = Columns { time: "t".into(), position: "qm".into(), input: "vir".into() };
+    let cols = Columns {
+        time: "t".into(),
+        position: "qm".into(),
+        input: "vir".into(),
+    };
     for policy in [BadSamples::Error, BadSamples::Restart] {
         if let Ok(log) = parse_mat_with("fuzz.mat", &bytes, &cols, policy) {
             assert!(log.t.windows(2).all(|w| w[1] > w[0]));

@@ -1,7 +1,10 @@
 //! Every estimator's `update` on arbitrary sample streams: never a panic, never NaN or infinity
 //! out, whatever comes in (non-finite samples included).
 #![no_main]
-use algobs::{AlgebraicConfig, AlgebraicObserver, BackwardDifference, FiniteMemoryConfig, FiniteMemoryObserver, InputModel, MotorParams, Sample, StateEstimator};
+use algobs::{
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, FiniteMemoryConfig,
+    FiniteMemoryObserver, InputModel, MotorParams, Sample, StateEstimator,
+};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -12,14 +15,20 @@ fuzz_target!(|data: &[u8]| {
     let a = 0.01 + head[0] as f64;
     let b = head[1] as f64 / 4.0;
     let n = 3 + (head[2] % 40) as usize;
-    let model = if head[3] & 1 == 0 { InputModel::Smooth } else { InputModel::ZeroOrderHold };
+    let model = if head[3] & 1 == 0 {
+        InputModel::Smooth
+    } else {
+        InputModel::ZeroOrderHold
+    };
     let p = MotorParams::new(a, b, 0.0).unwrap();
     let mut fm = FiniteMemoryConfig::new(p, n as f64 * 1e-3, 1e-3);
     fm.input_model = model;
     fm.coulomb = (head[3] >> 1) as f64 / 16.0;
     fm.lag = (head[3] as usize >> 2) % n;
     let mut ests: Vec<Box<dyn StateEstimator>> = vec![
-        Box::new(AlgebraicObserver::new(AlgebraicConfig::new(p).with_input_model(model))),
+        Box::new(AlgebraicObserver::new(
+            AlgebraicConfig::new(p).with_input_model(model),
+        )),
         Box::new(BackwardDifference::new()),
         Box::new(FiniteMemoryObserver::new(fm).unwrap()),
     ];
@@ -27,7 +36,11 @@ fuzz_target!(|data: &[u8]| {
     for c in rest.chunks_exact(17) {
         let f = |i: usize| f64::from_le_bytes(c[i..i + 8].try_into().unwrap());
         // Mostly regular steps, sometimes the raw bytes as time.
-        t = if c[16] & 1 == 0 { t + 1e-3 } else { f64::from_le_bytes(c[0..8].try_into().unwrap()) };
+        t = if c[16] & 1 == 0 {
+            t + 1e-3
+        } else {
+            f64::from_le_bytes(c[0..8].try_into().unwrap())
+        };
         let s = Sample::new(t, f(0) % 1e6, f(8));
         for e in ests.iter_mut() {
             let r = e.update(s);
