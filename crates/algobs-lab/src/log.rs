@@ -533,22 +533,13 @@ pub fn read_csv(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     parse_csv(&name, file, columns)
 }
 
-/// [`parse_csv`] with a policy for bad samples (NaN or infinite positions or inputs).
-pub fn parse_csv_with(
-    source_name: &str,
-    reader: impl Read,
-    columns: &Columns,
-    policy: BadSamples,
-) -> Result<Log, LogError> {
-    parse_csv_impl(source_name, reader, columns, policy)
-}
-
 /// Read a CSV log from any reader; `source_name` names it in errors.
 pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Result<Log, LogError> {
-    parse_csv_impl(source_name, reader, columns, BadSamples::Error)
+    parse_csv_with(source_name, reader, columns, BadSamples::Error)
 }
 
-fn parse_csv_impl(
+/// [`parse_csv`] with a policy for bad samples (NaN or infinite positions or inputs).
+pub fn parse_csv_with(
     source_name: &str,
     reader: impl Read,
     columns: &Columns,

@@ -417,27 +417,23 @@ impl FiniteMemoryObserver {
     /// window through fresh accumulators).
     fn recompute_window(&mut self) -> [f64; 3] {
         let n = self.kernels.len();
-        let ys: Vec<f64> = self.y[self.head..self.head + n].to_vec();
-        let us: Vec<f64> = self.u[self.head..self.head + n].to_vec();
-        if let Some(k) = &self.sliding {
-            self.sliding_state.reset();
-            let mut out = [0.0; 3];
-            for j in 0..n {
-                if let Some(o) = self.sliding_state.update(k, ys[j], us[j], None, us[0]) {
-                    out = o;
+        // Disjoint field borrows: no copy of the window, no allocation.
+        let (ys, us) = (
+            &self.y[self.head..self.head + n],
+            &self.u[self.head..self.head + n],
+        );
+        match &self.sliding {
+            Some(k) => {
+                self.sliding_state.reset();
+                let mut out = [0.0; 3];
+                for j in 0..n {
+                    if let Some(o) = self.sliding_state.update(k, ys[j], us[j], None, us[0]) {
+                        out = o;
+                    }
                 }
+                out
             }
-            out
-        } else {
-            let reference = ys[n - 1];
-            core::array::from_fn(|q| {
-                let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
-                kp.iter()
-                    .zip(&ys)
-                    .zip(ki.iter().zip(&us))
-                    .map(|((k, y), (m, u))| k * (y - reference) + m * u)
-                    .sum()
-            })
+            None => direct_fir(&self.kernels, ys, us),
         }
     }
 
@@ -501,22 +497,12 @@ impl FiniteMemoryObserver {
             if self.filled < n {
                 return Estimate::NOT_READY;
             }
-            // The window, oldest first, is y[head .. head + N]; positions relative to the
-            // newest. (With a lag, the estimate is for the sample `lag` steps before the newest.)
-            let ys = &self.y[self.head..self.head + n];
-            let us = &self.u[self.head..self.head + n];
-            let reference = ys[n - 1];
-            let mut out = [0.0; 3];
-            for (q, o) in out.iter_mut().enumerate() {
-                let (kp, ki) = (&self.kernels.position[q], &self.kernels.input[q]);
-                *o = kp
-                    .iter()
-                    .zip(ys)
-                    .zip(ki.iter().zip(us))
-                    .map(|((k, y), (m, u))| k * (y - reference) + m * u)
-                    .sum();
-            }
-            out
+            // The window, oldest first, is y[head .. head + N].
+            direct_fir(
+                &self.kernels,
+                &self.y[self.head..self.head + n],
+                &self.u[self.head..self.head + n],
+            )
         };
         let mut out = out;
         if self.filled == n && coulomb > 0.0 && given_direction.is_none() {
@@ -551,4 +537,19 @@ impl FiniteMemoryObserver {
         let at_direction = self.dir[self.head + n - 1 - lag];
         Estimate::ready(velocity, acceleration).with_disturbance(constant + coulomb * at_direction)
     }
+}
+
+/// The direct FIR over a full window (oldest first): positions relative to the newest, so that
+/// a constant added to them changes nothing. (With a lag, the estimate is for the sample `lag`
+/// steps before the newest.)
+fn direct_fir(kernels: &FiniteMemoryKernels, ys: &[f64], us: &[f64]) -> [f64; 3] {
+    let reference = ys[ys.len() - 1];
+    core::array::from_fn(|q| {
+        let (kp, ki) = (&kernels.position[q], &kernels.input[q]);
+        kp.iter()
+            .zip(ys)
+            .zip(ki.iter().zip(us))
+            .map(|((k, y), (m, u))| k * (y - reference) + m * u)
+            .sum()
+    })
 }
