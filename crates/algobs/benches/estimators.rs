@@ -33,39 +33,74 @@ fn streaming(c: &mut Criterion) {
     let samples = log(10_000);
     let mut g = c.benchmark_group("update");
     g.throughput(Throughput::Elements(1));
-    let mut run = |name: &str, mut est: Box<dyn StateEstimator>| {
-        // Warm the estimator up past its window, then time one update at a time.
-        for s in &samples[..1000] {
-            est.update(*s);
-        }
-        let mut k = 1000;
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                k = if k + 1 < samples.len() { k + 1 } else { 1000 };
-                black_box(est.update(black_box(samples[k])))
-            })
-        });
-    };
     let fm = FiniteMemoryObserver::with_kernels(kernels());
     assert!(fm.is_sliding());
-    run("finite_memory_sliding", Box::new(Monotone::new(fm)));
+    run(&mut g, &samples, "finite_memory_sliding", fm);
+    // With the friction-switch model each sample's input depends on the previous estimate's
+    // direction, so consecutive updates overlap less.
+    let mut switch = FiniteMemoryConfig::new(MotorParams::PAPER, 0.1, 1e-3);
+    switch.coulomb = 2.0;
+    switch.direction_threshold = 0.05;
+    let fm_switch = FiniteMemoryObserver::new(switch).unwrap();
+    assert!(fm_switch.is_sliding());
     run(
+        &mut g,
+        &samples,
+        "finite_memory_sliding_switch_model",
+        fm_switch,
+    );
+    run(
+        &mut g,
+        &samples,
         "finite_memory_direct_fir",
-        Box::new(Monotone::new(
-            FiniteMemoryObserver::with_kernels(kernels()).force_direct(),
-        )),
+        FiniteMemoryObserver::with_kernels(kernels()).force_direct(),
     );
     run(
+        &mut g,
+        &samples,
         "paper_algebraic",
-        Box::new(Monotone::new(AlgebraicObserver::new(AlgebraicConfig::new(
-            MotorParams::PAPER,
-        )))),
+        AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER)),
     );
     run(
+        &mut g,
+        &samples,
         "backward_difference",
-        Box::new(Monotone::new(BackwardDifference::new())),
+        BackwardDifference::new(),
     );
+    run(&mut g, &samples, "harness_only", PassThrough);
     g.finish();
+}
+
+/// Time one update at a time, statically dispatched as in a user's loop, after warming the
+/// estimator up past its window.
+fn run<E: StateEstimator>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    samples: &[Sample],
+    name: &str,
+    est: E,
+) {
+    let mut est = Monotone::new(est);
+    for s in &samples[..1000] {
+        est.update(*s);
+    }
+    let mut k = 1000;
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            k = if k + 1 < samples.len() { k + 1 } else { 1000 };
+            black_box(est.update(black_box(samples[k])))
+        })
+    });
+}
+
+/// The harness alone: an "estimator" that returns its sample, so that its time is what the
+/// loop, the sample's load and the time stamp cost around every other estimator.
+struct PassThrough;
+
+impl StateEstimator for PassThrough {
+    fn update(&mut self, s: Sample) -> Estimate {
+        Estimate::ready(s.position, s.input)
+    }
+    fn reset(&mut self) {}
 }
 
 /// Gives an estimator strictly increasing times whatever the sample's own.

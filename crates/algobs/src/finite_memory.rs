@@ -302,7 +302,7 @@ impl FiniteMemoryKernels {
 #[derive(Clone, Debug)]
 pub struct FiniteMemoryObserver {
     kernels: FiniteMemoryKernels,
-    /// Positions, each stored at `i` and `i + N`.
+    /// Positions, a ring of `N` (the direct FIR also stores each at `i + N`).
     y: Vec<f64>,
     /// Effective inputs, same layout.
     u: Vec<f64>,
@@ -317,6 +317,8 @@ pub struct FiniteMemoryObserver {
     filled: usize,
     last_t: f64,
     direction: f64,
+    /// `mu / A`: the switch model's shift of the input per unit of direction.
+    coulomb_over_a: f64,
     restarts: u64,
 }
 
@@ -340,6 +342,7 @@ impl FiniteMemoryObserver {
             None
         };
         let n = kernels.len();
+        let coulomb_over_a = kernels.config.coulomb / kernels.config.params.a();
         Self {
             kernels,
             y: vec![0.0; 2 * n],
@@ -351,6 +354,7 @@ impl FiniteMemoryObserver {
             filled: 0,
             last_t: 0.0,
             direction: 0.0,
+            coulomb_over_a,
             restarts: 0,
         }
     }
@@ -365,6 +369,7 @@ impl FiniteMemoryObserver {
         self.restarts
     }
 
+    #[cold]
     fn restart(&mut self) {
         self.head = 0;
         self.filled = 0;
@@ -413,43 +418,63 @@ impl FiniteMemoryObserver {
         self.update_with(s, Some(direction.clamp(-1.0, 1.0)))
     }
 
-    /// The outputs for the current full window, from scratch (direct FIR, or a replay of the
-    /// window through fresh accumulators).
+    /// Give the samples stored with direction 0 the direction `d1` (their inputs shift by the
+    /// switch model's friction) and estimate the window again. (Once per start: kept out of the
+    /// per-sample path.)
+    #[cold]
+    #[inline(never)]
+    fn backfill_direction(&mut self, d1: f64) -> [f64; 3] {
+        let shift = -self.coulomb_over_a * d1;
+        for (d, u) in self.dir.iter_mut().zip(self.u.iter_mut()) {
+            if *d == 0.0 {
+                *d = d1;
+                *u += shift;
+            }
+        }
+        self.recompute_window()
+    }
+
+    /// The outputs for the current full window, from scratch (a replay of the window through
+    /// fresh accumulators, or the direct FIR).
     fn recompute_window(&mut self) -> [f64; 3] {
         let n = self.kernels.len();
-        // Disjoint field borrows: no copy of the window, no allocation.
-        let (ys, us) = (
-            &self.y[self.head..self.head + n],
-            &self.u[self.head..self.head + n],
-        );
+        let start = self.head; // the oldest sample
         match &self.sliding {
             Some(k) => {
+                // The sliding path keeps no mirror: the window wraps around the ring.
                 self.sliding_state.reset();
                 let mut out = [0.0; 3];
+                let oldest_u = self.u[start];
                 for j in 0..n {
-                    if let Some(o) = self.sliding_state.update(k, ys[j], us[j], None, us[0]) {
+                    let i = if start + j < n {
+                        start + j
+                    } else {
+                        start + j - n
+                    };
+                    let (y, u) = (self.y[i], self.u[i]);
+                    if let Some(o) = self.sliding_state.update(k, y, u, (0.0, 0.0), oldest_u) {
                         out = o;
                     }
                 }
                 out
             }
-            None => direct_fir(&self.kernels, ys, us),
+            // Disjoint field borrows: no copy of the window, no allocation.
+            None => direct_fir(
+                &self.kernels,
+                &self.y[start..start + n],
+                &self.u[start..start + n],
+            ),
         }
     }
 
+    #[inline(always)] // (into `update` and `update_with_direction`: no call in between)
     fn update_with(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
         if !s.is_finite() {
             return Estimate::NOT_READY;
         }
         let cfg = &self.kernels.config;
-        let (step, coulomb, a, threshold, lag) = (
-            cfg.step,
-            cfg.coulomb,
-            cfg.params.a(),
-            cfg.direction_threshold,
-            cfg.lag,
-        );
-        let coulomb_over_a = coulomb / a;
+        let (step, coulomb, threshold, lag) =
+            (cfg.step, cfg.coulomb, cfg.direction_threshold, cfg.lag);
         if self.filled > 0 {
             let dt = s.t - self.last_t;
             if dt <= 0.0 {
@@ -463,79 +488,84 @@ impl FiniteMemoryObserver {
         self.last_t = s.t;
         let n = self.kernels.len();
         // Friction-switch model: the Coulomb friction of the latest estimated direction moves
-        // into the input.
-        let direction = given_direction.unwrap_or(self.direction);
-        // (Without a switch model the input is used as given: no dependence on the last
+        // into the input. (Without one the input is used as given: no dependence on the last
         // estimate, so consecutive updates can overlap in the processor.)
+        let direction = given_direction.unwrap_or(self.direction);
         let u = if coulomb == 0.0 {
             s.input
         } else {
-            s.input - coulomb_over_a * direction
+            s.input - self.coulomb_over_a * direction
         };
-        // The sample this one replaces in the ring leaves the window (when it was full).
-        let leaving = (self.filled >= n).then(|| (self.y[self.head], self.u[self.head]));
-        self.y[self.head] = s.position;
-        self.y[self.head + n] = s.position;
-        self.u[self.head] = u;
-        self.u[self.head + n] = u;
-        self.dir[self.head] = direction;
-        self.dir[self.head + n] = direction;
-        // (A compare, not `% n`: an integer division would cost more than the rest.)
-        self.head = if self.head + 1 == n { 0 } else { self.head + 1 };
+        // The ring: the sample at `head` leaves the window (when it was full; before, it is
+        // stale and the sliding state ignores it) and the new one takes its place.
+        let head = self.head;
+        let next = if head + 1 == n { 0 } else { head + 1 }; // (a compare: `%` costs more)
+        let leaving = (self.y[head], self.u[head]);
+        self.y[head] = s.position;
+        self.u[head] = u;
+        if coulomb != 0.0 {
+            // (Without a switch model the directions are never read.)
+            self.dir[head] = direction;
+        }
+        self.head = next;
         self.filled = self.filled.saturating_add(1);
-        let out = if let Some(k) = &self.sliding {
+        let mut out = if let Some(k) = &self.sliding {
             // O(1): the accumulators see every sample, the window or not.
-            let oldest_u = self.u[self.head];
+            let oldest_u = self.u[next];
             match self
                 .sliding_state
                 .update(k, s.position, u, leaving, oldest_u)
             {
-                Some(out) if self.filled >= n => out,
-                _ => return Estimate::NOT_READY,
+                Some(out) => out,
+                None => return Estimate::NOT_READY,
             }
         } else {
+            // The direct FIR reads the window as one slice: every sample is also stored at
+            // `i + N`, and the window, oldest first, is `next .. next + N`.
+            self.y[head + n] = s.position;
+            self.u[head + n] = u;
+            self.dir[head + n] = direction;
             if self.filled < n {
                 return Estimate::NOT_READY;
             }
-            // The window, oldest first, is y[head .. head + N].
             direct_fir(
                 &self.kernels,
-                &self.y[self.head..self.head + n],
-                &self.u[self.head..self.head + n],
+                &self.y[next..next + n],
+                &self.u[next..next + n],
             )
         };
-        let mut out = out;
         if self.filled == n && coulomb > 0.0 && given_direction.is_none() {
             // The first window since the (re)start was stored with direction 0 (unknown): give
             // its samples the direction of the first estimate and estimate again, so that a
             // start in motion is not biased for two windows.
-            let v = out[0];
-            let d1 = if v.abs() > threshold && v != 0.0 {
-                v.signum()
-            } else {
-                0.0
-            };
+            let d1 = direction_of(out[0], threshold);
             if d1 != 0.0 {
-                let shift = -coulomb_over_a * d1;
-                for i in 0..2 * n {
-                    if self.dir[i] == 0.0 {
-                        self.dir[i] = d1;
-                        self.u[i] += shift;
-                    }
-                }
-                out = self.recompute_window();
+                out = self.backfill_direction(d1);
             }
         }
         let [velocity, acceleration, constant] = out;
-        self.direction = if velocity.abs() > threshold && velocity != 0.0 {
-            velocity.signum()
-        } else {
-            0.0
-        };
+        self.direction = direction_of(velocity, threshold);
         // Total disturbance: the switch model's friction at the estimate's sample plus the
         // estimated constant part.
-        let at_direction = self.dir[self.head + n - 1 - lag];
-        Estimate::ready(velocity, acceleration).with_disturbance(constant + coulomb * at_direction)
+        let friction = if coulomb == 0.0 {
+            0.0
+        } else {
+            let at = next + n - 1 - lag;
+            coulomb * self.dir[if at < n { at } else { at - n }]
+        };
+        Estimate::ready(velocity, acceleration).with_disturbance(constant + friction)
+    }
+}
+
+/// The direction of motion for the switch model: the sign of `velocity` beyond `threshold`
+/// (`>= 0`), else 0 (standstill, or not sure).
+fn direction_of(velocity: f64, threshold: f64) -> f64 {
+    if velocity > threshold && velocity > 0.0 {
+        1.0
+    } else if velocity < -threshold && velocity < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 

@@ -35,6 +35,8 @@ use alloc::vec::Vec;
 /// Basis functions per channel: position (3), input (6).
 const POS: usize = 3;
 const INP: usize = 6;
+/// Terms of an output: the sums, the oldest and the newest input.
+const TERMS: usize = POS + INP + 2;
 
 /// Solve a small dense system by Gaussian elimination with partial pivoting.
 pub(crate) fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
@@ -120,15 +122,26 @@ pub struct SlidingKernels {
     inv_s: f64,
     /// `s^i` for `i = 0..=n+1`.
     pow: Vec<f64>,
+    /// Weights of the sample at index `i = 0..=n` while filling:
+    /// `(i, i^2, s^i, s^(n-i), i s^(n-i))`.
+    weights: Vec<[f64; 5]>,
     /// Per output: position coefficients on `(P0, P1, E1)`.
     pos: [[f64; POS]; 3],
     /// Per output: input coefficients on `(P0, P1, P2, E1, E2, F)`.
     inp: [[f64; INP]; 3],
     /// Per output: input correction taps at the oldest and the newest sample.
     taps: [[f64; 2]; 3],
-    /// The model's `A` and `B` (the batch path derives the acceleration from them).
+    /// The model's `A` and `B` (the acceleration is derived from them).
     a: f64,
     b: f64,
+    /// Velocity and constant-disturbance coefficients side by side on each of the [`TERMS`]
+    /// terms (so that both outputs are one pass of paired multiply-adds).
+    vd: [[f64; 2]; TERMS],
+    /// `n`, `n^2`, `s^n`, `s^(n+1)` as floats (for the slide).
+    nf: f64,
+    nf2: f64,
+    sn: f64,
+    sn1: f64,
 }
 
 impl SlidingKernels {
@@ -165,6 +178,17 @@ impl SlidingKernels {
             taps: [[0.0; 2]; 3],
             a,
             b,
+            vd: [[0.0; 2]; TERMS],
+            nf,
+            nf2: nf * nf,
+            sn: pow[n],
+            sn1: pow[n + 1],
+            weights: (0..=n)
+                .map(|i| {
+                    let fi = i as f64;
+                    [fi, fi * fi, pow[i], pow[n - i], fi * pow[n - i]]
+                })
+                .collect(),
             pow: pow.clone(),
         };
         for q in 0..3 {
@@ -209,15 +233,20 @@ impl SlidingKernels {
                 ci[5] / nf,
             ];
         }
+        for (o, q) in [0, 2].into_iter().enumerate() {
+            let terms = out.pos[q].iter().chain(&out.inp[q]).chain(&out.taps[q]);
+            for (slot, &c) in out.vd.iter_mut().zip(terms) {
+                slot[o] = c;
+            }
+        }
         Some(out)
     }
 }
 
-/// One accumulator: its age and its nine sums, positions relative to its first sample.
+/// The nine sums of one window (see the module documentation), positions relative to
+/// `reference`.
 #[derive(Clone, Copy, Debug, Default)]
-struct Accumulator {
-    /// Samples added since it started.
-    age: usize,
+struct Sums {
     reference: f64,
     /// (P0, P1, E1) of positions.
     y: [f64; POS],
@@ -225,7 +254,7 @@ struct Accumulator {
     u: [f64; INP],
 }
 
-impl Accumulator {
+impl Sums {
     fn start(reference: f64) -> Self {
         Self {
             reference,
@@ -233,115 +262,132 @@ impl Accumulator {
         }
     }
 
-    /// Add a sample while filling (it gets index `i = age`).
-    fn fill(&mut self, k: &SlidingKernels, y: f64, u: f64) {
-        let i = self.age;
-        let fi = i as f64;
-        let (si, sni) = (k.pow[i], k.pow[k.n - i]);
+    /// Add a sample at window index `i` while filling.
+    #[inline(always)]
+    fn fill(&mut self, k: &SlidingKernels, i: usize, y: f64, u: f64) {
+        let [fi, fi2, si, sni, fsni] = k.weights[i];
         let yr = y - self.reference;
         self.y[0] += yr;
         self.y[1] += fi * yr;
         self.y[2] += si * yr;
         self.u[0] += u;
         self.u[1] += fi * u;
-        self.u[2] += fi * fi * u;
+        self.u[2] += fi2 * u;
         self.u[3] += si * u;
         self.u[4] += sni * u;
-        self.u[5] += fi * sni * u;
-        self.age += 1;
+        self.u[5] += fsni * u;
     }
 
-    /// Slide a full window by one sample: `(old_y, old_u)` leaves, `(y, u)` enters.
+    /// Slide a full window by one sample: `(old_y, old_u)` leaves, `(y, u)` enters (the
+    /// recursions of the module documentation).
+    #[inline(always)]
     fn slide(&mut self, k: &SlidingKernels, y: f64, u: f64, old_y: f64, old_u: f64) {
-        let nf = k.n as f64;
-        let (s, inv_s, sn, sn1) = (k.s, k.inv_s, k.pow[k.n], k.pow[k.n + 1]);
+        let nf = k.nf;
+        let (s, inv_s, sn, sn1) = (k.s, k.inv_s, k.sn, k.sn1);
         let (yr, oy) = (y - self.reference, old_y - self.reference);
         let [p0, p1, e1] = self.y;
+        // Each polynomial sum's own old value enters last, so that the chain carried from one
+        // update to the next is one addition (the rest can run ahead).
         self.y = [
-            p0 - oy + yr,
-            p1 - p0 + oy + nf * yr,
+            (yr - oy) + p0,
+            (oy + nf * yr - p0) + p1,
             (e1 - oy) * inv_s + sn * yr,
         ];
         let [q0, q1, q2, f1, f2, ff] = self.u;
         let ou = old_u;
         self.u = [
-            q0 - ou + u,
-            q1 - q0 + ou + nf * u,
-            q2 - 2.0 * q1 + q0 - ou + nf * nf * u,
+            (u - ou) + q0,
+            (ou + nf * u - q0) + q1,
+            (q0 - 2.0 * q1 - ou + k.nf2 * u) + q2,
             (f1 - ou) * inv_s + sn * u,
-            s * f2 - sn1 * ou + u,
+            (u - sn1 * ou) + s * f2,
             s * (ff - f2 + sn * ou) + nf * u,
         ];
-        self.age += 1;
     }
 
+    /// Velocity, acceleration and constant disturbance of the window (`oldest_u`,
+    /// `newest_u` for the end taps). The acceleration follows from the other two by the model,
+    /// `theta'' = A u_newest - B theta' - Gamma`, which the kernels satisfy exactly at lag 0.
+    #[inline(always)]
     fn outputs(&self, k: &SlidingKernels, oldest_u: f64, newest_u: f64) -> [f64; 3] {
-        let mut out = [0.0; 3];
-        for (q, o) in out.iter_mut().enumerate() {
-            let (p, m, t) = (&k.pos[q], &k.inp[q], &k.taps[q]);
-            let py = p[0] * self.y[0] + p[1] * self.y[1] + p[2] * self.y[2];
-            let pu = m[0] * self.u[0]
-                + m[1] * self.u[1]
-                + m[2] * self.u[2]
-                + m[3] * self.u[3]
-                + m[4] * self.u[4]
-                + m[5] * self.u[5];
-            *o = py + pu + t[0] * oldest_u + t[1] * newest_u;
+        let c = &k.vd;
+        let x = [
+            self.y[0], self.y[1], self.y[2], self.u[0], self.u[1], self.u[2], self.u[3], self.u[4],
+            self.u[5], oldest_u, newest_u,
+        ];
+        // Two partial sums per output (shorter chains), each a pair (velocity, disturbance):
+        // one paired multiply-add per term.
+        let (mut a, mut b) = ([0.0f64; 2], [0.0f64; 2]);
+        for j in 0..6 {
+            a[0] += c[j][0] * x[j];
+            a[1] += c[j][1] * x[j];
         }
-        out
+        for j in 6..TERMS {
+            b[0] += c[j][0] * x[j];
+            b[1] += c[j][1] * x[j];
+        }
+        let (v, d) = (a[0] + b[0], a[1] + b[1]);
+        [v, k.a * newest_u - k.b * v - d, d]
     }
 }
 
-/// The mutable part: two accumulators taking turns (see the module documentation).
+/// The mutable part: two accumulators taking turns (see the module documentation). While
+/// warming up, `serving` fills; afterwards `serving` slides and answers while `filling` fills
+/// the next window from scratch, and when it is full it takes over.
 #[derive(Clone, Debug, Default)]
 pub struct SlidingState {
-    acc: [Option<Accumulator>; 2],
+    serving: Sums,
+    filling: Sums,
+    /// Samples in `filling` (in `serving` while not `warm`).
+    age: usize,
+    warm: bool,
 }
 
 impl SlidingState {
     /// Forget everything.
     pub fn reset(&mut self) {
-        self.acc = [None, None];
+        *self = Self::default();
     }
 
-    /// Add the sample `(y, u)`. When the window before it was full, `leaving` is the sample that
-    /// leaves it; `oldest_u` is the input of the oldest sample of the new window. Returns the
-    /// three outputs once an accumulator holds a full window.
+    /// Add the sample `(y, u)`. `leaving` is the sample that leaves the window (ignored until
+    /// a full window has been seen); `oldest_u` is the input of the oldest sample of the new
+    /// window. Returns the three outputs once a full window has been seen.
+    #[inline(always)]
     pub fn update(
         &mut self,
         k: &SlidingKernels,
         y: f64,
         u: f64,
-        leaving: Option<(f64, f64)>,
+        leaving: (f64, f64),
         oldest_u: f64,
     ) -> Option<[f64; 3]> {
-        let win = k.n + 1;
-        // Start an empty slot: the first at the very start, the other right after its partner
-        // has filled a window.
-        for a in 0..2 {
-            let other_age = self.acc[1 - a].map(|x| x.age);
-            if self.acc[a].is_none() && (other_age.is_none() || other_age == Some(win)) {
-                self.acc[a] = Some(Accumulator::start(y));
-                break;
+        if self.warm {
+            self.serving.slide(k, y, u, leaving.0, leaving.1);
+            self.filling.fill(k, self.age, y, u);
+            self.age += 1;
+            let out = self.serving.outputs(k, oldest_u, u);
+            if self.age > k.n {
+                // The fresh sums hold the same window: they serve from now on, and the old
+                // ones (two windows old) are dropped.
+                self.serving = self.filling;
+                self.filling = Sums::start(y);
+                self.age = 0;
             }
+            Some(out)
+        } else {
+            if self.age == 0 {
+                self.serving = Sums::start(y);
+            }
+            self.serving.fill(k, self.age, y, u);
+            self.age += 1;
+            if self.age <= k.n {
+                return None;
+            }
+            self.warm = true;
+            self.filling = Sums::start(y);
+            self.age = 0;
+            Some(self.serving.outputs(k, oldest_u, u))
         }
-        let mut result = None;
-        for slot in self.acc.iter_mut() {
-            let Some(acc) = slot else { continue };
-            if acc.age < win {
-                acc.fill(k, y, u);
-            } else {
-                let (oy, ou) = leaving.expect("a full window has a leaving sample");
-                acc.slide(k, y, u, oy, ou);
-            }
-            if acc.age >= win && result.is_none() {
-                result = Some(acc.outputs(k, oldest_u, u));
-            }
-            if acc.age >= 2 * win - 1 {
-                *slot = None; // served its window: it starts again later
-            }
-        }
-        result
     }
 }
 
