@@ -260,7 +260,12 @@ fn the_papers_observer_loses_reversals_precision_and_accuracy() {
 #[test]
 fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
     let (p, traj) = sine_traj(600.0, 1e-3, 9);
-    for (window, hold, mu) in [(0.1, false, 2.0), (0.05, true, 0.0), (0.2, false, 0.0)] {
+    for (window, hold, mu) in [
+        (0.1, false, 2.0),
+        (0.05, true, 0.0),
+        (0.2, false, 0.0),
+        (0.02, false, 2.0),
+    ] {
         let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
         cfg.coulomb = mu;
         cfg.direction_threshold = 0.05;
@@ -271,24 +276,29 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
         let mut fast = FiniteMemoryObserver::with_kernels(kern.clone());
         assert!(fast.is_sliding(), "T = {window}");
         let mut slow = FiniteMemoryObserver::with_kernels(kern).force_direct();
-        let (mut worst, mut worst_late) = (0f64, 0f64);
+        let (mut worst, mut worst_early, mut worst_late) = (0f64, 0f64, 0f64);
         // An encoder offset far from zero must not matter either.
         for (k, mut s) in traj.samples().into_iter().enumerate() {
             s.position += 1e4;
             let (a, b) = (fast.update(s), slow.update(s));
             assert_eq!(a.ready, b.ready, "sample {k}");
             if a.ready {
+                let disturbance = a.disturbance.unwrap() - b.disturbance.unwrap();
                 let d = (a.velocity - b.velocity)
                     .abs()
-                    .max((a.acceleration - b.acceleration).abs() / 10.0);
+                    .max((a.acceleration - b.acceleration).abs() / 10.0)
+                    .max(disturbance.abs() / 10.0);
                 worst = worst.max(d);
                 if traj.t[k] > 590.0 {
                     worst_late = worst_late.max(d);
                 }
+                if traj.t[k] < 10.0 {
+                    worst_early = worst_early.max(d);
+                }
             }
         }
-        println!("T = {window}: sliding vs direct, max difference {worst:.3e} (last 10 s {worst_late:.3e})");
-        assert!(worst < 1e-6, "T = {window}: {worst}");
+        println!("T = {window}: sliding vs direct, max difference {worst:.3e} (first 10 s {worst_early:.3e}, last 10 s {worst_late:.3e})");
+        assert!(worst < 1e-9, "T = {window}: {worst}");
     }
 }
 

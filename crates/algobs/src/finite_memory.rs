@@ -39,9 +39,12 @@
 //! ## Floating point
 //! `k` sums to zero (`1'k = g_0 = 0`), so the newest position is subtracted before the dot
 //! product: a constant added to `theta` (an encoder offset, or hours of turning one way) leaves
-//! the estimate unchanged in floating point as well. The ring buffer stores every sample twice
-//! so that the window is always one contiguous slice; each output costs `2 N` multiply-adds,
-//! nothing accumulates from one sample to the next, so nothing drifts.
+//! the estimate unchanged in floating point as well. Where the kernels admit it (lag 0, `B T`
+//! neither tiny nor huge) the update is the exact O(1) sliding form of [`crate::sliding`]:
+//! eight sums per accumulator, two accumulators taking turns so that nothing drifts. Otherwise
+//! the direct FIR runs: the ring stores every sample twice so that the window is one
+//! contiguous slice, each output costs `2 N` multiply-adds and nothing accumulates from one
+//! sample to the next.
 //!
 //! ## Friction reversals and standstill
 //! With [`FiniteMemoryConfig::coulomb`] set (`mu > 0`), the Coulomb friction `mu sign(theta')`
@@ -444,7 +447,6 @@ impl FiniteMemoryObserver {
                 // The sliding path keeps no mirror: the window wraps around the ring.
                 self.sliding_state.reset();
                 let mut out = [0.0; 3];
-                let oldest_u = self.u[start];
                 for j in 0..n {
                     let i = if start + j < n {
                         start + j
@@ -452,7 +454,7 @@ impl FiniteMemoryObserver {
                         start + j - n
                     };
                     let (y, u) = (self.y[i], self.u[i]);
-                    if let Some(o) = self.sliding_state.update(k, y, u, (0.0, 0.0), oldest_u) {
+                    if let Some(o) = self.sliding_state.update(k, y, u, (0.0, 0.0)) {
                         out = o;
                     }
                 }
@@ -511,11 +513,7 @@ impl FiniteMemoryObserver {
         self.filled = self.filled.saturating_add(1);
         let mut out = if let Some(k) = &self.sliding {
             // O(1): the accumulators see every sample, the window or not.
-            let oldest_u = self.u[next];
-            match self
-                .sliding_state
-                .update(k, s.position, u, leaving, oldest_u)
-            {
+            match self.sliding_state.update(k, s.position, u, leaving) {
                 Some(out) => out,
                 None => return Estimate::NOT_READY,
             }

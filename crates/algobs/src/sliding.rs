@@ -2,13 +2,16 @@
 //!
 //! ## Why it works
 //! The position kernels are exact combinations of `1, i, s^i` over the window index `i`
-//! (`0` the oldest sample, `s = e^(-B h)`): the columns of the regression are `1`,
-//! `(1 - s^i)/B` and `r(i h)`. The input kernels, `m = l - L'k`, are (from the sampled model's
-//! two modes `1` and `s`) combinations of `1, i, i^2, s^i, s^(n-i), i s^(n-i)` away from the
-//! two ends, plus one correction tap at each end. So every output is a combination of nine
-//! sliding sums, `sum_i b(i) x[i]` for those basis functions, each updated in O(1) when the
-//! window moves by one sample (`P` are the polynomial sums, `E1 = sum s^i x`,
-//! `E2 = sum s^(n-i) x`, `F = sum i s^(n-i) x`):
+//! (`0` the oldest sample, `n` the newest, `s = e^(-B h)`): the columns of the regression are
+//! `1`, `(1 - s^i)/B` and `r(i h)`. The input kernels are `m_j = l_j - sum_(i >= j) k_i g(i - j)`
+//! with the sampled model's input response `g(d)` in the span of its modes, `1, d, s^d`. The
+//! sum over `i = j..n` of each product of a term of `k` and a term of `g` is a combination of
+//! `1, j, j^2, s^j, s^(n-j)`: the terms in `j s^(n-j)` that the pieces produce cancel (the
+//! `i` term of `k` against the `1` and `d` terms of `g`: `j s^(n-j+1) (-1/(1-s) + 1/(1-s))`).
+//! Only the newest sample, where the input model's interpolation is cut, needs its own tap.
+//! So every output is a combination of eight sliding sums, `sum_i b(i) x[i]` for those basis
+//! functions, and the newest input; each sum is updated in O(1) when the window moves by one
+//! sample (`P` are the polynomial sums, `E1 = sum s^i x`, `E2 = sum s^(n-i) x`):
 //!
 //! ```text
 //! P0' = P0 - x_old + x_new
@@ -16,8 +19,12 @@
 //! P2' = P2 - 2 P1 + P0 - x_old + n^2 x_new
 //! E1' = (E1 - x_old)/s + s^n x_new
 //! E2' = s E2 - s^(n+1) x_old + x_new
-//! F'  = s (F - E2 + s^n x_old) + n x_new
 //! ```
+//!
+//! The fit of the kernels on this basis is checked at construction (relative residual below
+//! `1e-8`; it is about `1e-10` for motors with `B` from 0.5 to 40 1/s, steps from 0.1 to 2 ms
+//! and windows from 0.05 to 1 s, for both input models); when it fails (`B T` tiny or huge, a
+//! lag) the observer keeps the direct FIR.
 //!
 //! ## Why it stays exact
 //! The polynomial sums accumulate rounding errors additively and `E1` multiplies them by `1/s`
@@ -26,17 +33,15 @@
 //! started again, so no accumulator lives longer than two windows; errors grow by at most
 //! `e^(2 B T)` from rounding level and never accumulate over a run (the tests compare with the
 //! direct FIR over ten minutes). Positions enter relative to the accumulator's first sample.
-//! The fit of the kernels on the basis is checked at construction (relative residual below
-//! `1e-8`, coefficients at most `1e6` times the kernel); when it fails (`B T` tiny or huge, a
-//! lag) the observer keeps the direct FIR.
+//! Coefficients may be at most `1e6` times the kernel they sum to (cancellation).
 
 use alloc::vec::Vec;
 
-/// Basis functions per channel: position (3), input (6).
+/// Basis functions per channel: position (3), input (5).
 const POS: usize = 3;
-const INP: usize = 6;
-/// Terms of an output: the sums, the oldest and the newest input.
-const TERMS: usize = POS + INP + 2;
+const INP: usize = 5;
+/// Terms of an output: the sums and the newest input.
+const TERMS: usize = POS + INP + 1;
 
 /// Solve a small dense system by Gaussian elimination with partial pivoting.
 pub(crate) fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
@@ -122,15 +127,14 @@ pub struct SlidingKernels {
     inv_s: f64,
     /// `s^i` for `i = 0..=n+1`.
     pow: Vec<f64>,
-    /// Weights of the sample at index `i = 0..=n` while filling:
-    /// `(i, i^2, s^i, s^(n-i), i s^(n-i))`.
-    weights: Vec<[f64; 5]>,
+    /// Weights of the sample at index `i = 0..=n` while filling: `(i, i^2, s^i, s^(n-i))`.
+    weights: Vec<[f64; 4]>,
     /// Per output: position coefficients on `(P0, P1, E1)`.
     pos: [[f64; POS]; 3],
-    /// Per output: input coefficients on `(P0, P1, P2, E1, E2, F)`.
+    /// Per output: input coefficients on `(P0, P1, P2, E1, E2)`.
     inp: [[f64; INP]; 3],
-    /// Per output: input correction taps at the oldest and the newest sample.
-    taps: [[f64; 2]; 3],
+    /// Per output: input correction tap at the newest sample.
+    taps: [f64; 3],
     /// The model's `A` and `B` (the acceleration is derived from them).
     a: f64,
     b: f64,
@@ -167,7 +171,7 @@ impl SlidingKernels {
         let pb = |i: usize| [1.0, i as f64 / nf, pow[i]];
         let ib = |i: usize| {
             let x = i as f64 / nf;
-            [1.0, x, x * x, pow[i], pow[n - i], x * pow[n - i]]
+            [1.0, x, x * x, pow[i], pow[n - i]]
         };
         let mut out = SlidingKernels {
             n,
@@ -175,7 +179,7 @@ impl SlidingKernels {
             inv_s: 1.0 / s,
             pos: [[0.0; POS]; 3],
             inp: [[0.0; INP]; 3],
-            taps: [[0.0; 2]; 3],
+            taps: [0.0; 3],
             a,
             b,
             vd: [[0.0; 2]; TERMS],
@@ -186,28 +190,21 @@ impl SlidingKernels {
             weights: (0..=n)
                 .map(|i| {
                     let fi = i as f64;
-                    [fi, fi * fi, pow[i], pow[n - i], fi * pow[n - i]]
+                    [fi, fi * fi, pow[i], pow[n - i]]
                 })
                 .collect(),
             pow: pow.clone(),
         };
         for q in 0..3 {
             let cp = fit(&position[q], 0..n + 1, pb)?;
-            let ci = fit(&input[q], 1..n, ib)?;
+            let ci = fit(&input[q], 0..n, ib)?;
             let eval_p = |i: usize| pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>();
             let eval_i = |i: usize| ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>();
-            out.taps[q] = [input[q][0] - eval_i(0), input[q][n] - eval_i(n)];
+            out.taps[q] = input[q][n] - eval_i(n);
             let scale_p = position[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let scale_i = input[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for i in 0..=n {
-                let fit_i = eval_i(i)
-                    + if i == 0 {
-                        out.taps[q][0]
-                    } else if i == n {
-                        out.taps[q][1]
-                    } else {
-                        0.0
-                    };
+                let fit_i = eval_i(i) + if i == n { out.taps[q] } else { 0.0 };
                 if (eval_p(i) - position[q][i]).abs() > 1e-8 * scale_p
                     || (fit_i - input[q][i]).abs() > 1e-8 * scale_i.max(f64::MIN_POSITIVE)
                 {
@@ -222,19 +219,12 @@ impl SlidingKernels {
             if amplification > 1e6 {
                 return None;
             }
-            // Raw sums use i, i^2, i s^(n-i): scale the coefficients of x = i/n back.
+            // Raw sums use i and i^2: scale the coefficients of x = i/n back.
             out.pos[q] = [cp[0], cp[1] / nf, cp[2]];
-            out.inp[q] = [
-                ci[0],
-                ci[1] / nf,
-                ci[2] / (nf * nf),
-                ci[3],
-                ci[4],
-                ci[5] / nf,
-            ];
+            out.inp[q] = [ci[0], ci[1] / nf, ci[2] / (nf * nf), ci[3], ci[4]];
         }
         for (o, q) in [0, 2].into_iter().enumerate() {
-            let terms = out.pos[q].iter().chain(&out.inp[q]).chain(&out.taps[q]);
+            let terms = out.pos[q].iter().chain(&out.inp[q]).chain([&out.taps[q]]);
             for (slot, &c) in out.vd.iter_mut().zip(terms) {
                 slot[o] = c;
             }
@@ -243,14 +233,14 @@ impl SlidingKernels {
     }
 }
 
-/// The nine sums of one window (see the module documentation), positions relative to
+/// The eight sums of one window (see the module documentation), positions relative to
 /// `reference`.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sums {
     reference: f64,
     /// (P0, P1, E1) of positions.
     y: [f64; POS],
-    /// (P0, P1, P2, E1, E2, F) of inputs.
+    /// (P0, P1, P2, E1, E2) of inputs.
     u: [f64; INP],
 }
 
@@ -265,7 +255,7 @@ impl Sums {
     /// Add a sample at window index `i` while filling.
     #[inline(always)]
     fn fill(&mut self, k: &SlidingKernels, i: usize, y: f64, u: f64) {
-        let [fi, fi2, si, sni, fsni] = k.weights[i];
+        let [fi, fi2, si, sni] = k.weights[i];
         let yr = y - self.reference;
         self.y[0] += yr;
         self.y[1] += fi * yr;
@@ -275,7 +265,6 @@ impl Sums {
         self.u[2] += fi2 * u;
         self.u[3] += si * u;
         self.u[4] += sni * u;
-        self.u[5] += fsni * u;
     }
 
     /// Slide a full window by one sample: `(old_y, old_u)` leaves, `(y, u)` enters (the
@@ -293,7 +282,7 @@ impl Sums {
             (oy + nf * yr - p0) + p1,
             (e1 - oy) * inv_s + sn * yr,
         ];
-        let [q0, q1, q2, f1, f2, ff] = self.u;
+        let [q0, q1, q2, f1, f2] = self.u;
         let ou = old_u;
         self.u = [
             (u - ou) + q0,
@@ -301,28 +290,27 @@ impl Sums {
             (q0 - 2.0 * q1 - ou + k.nf2 * u) + q2,
             (f1 - ou) * inv_s + sn * u,
             (u - sn1 * ou) + s * f2,
-            s * (ff - f2 + sn * ou) + nf * u,
         ];
     }
 
-    /// Velocity, acceleration and constant disturbance of the window (`oldest_u`,
-    /// `newest_u` for the end taps). The acceleration follows from the other two by the model,
+    /// Velocity, acceleration and constant disturbance of the window (`newest_u` for the
+    /// newest sample's tap). The acceleration follows from the other two by the model,
     /// `theta'' = A u_newest - B theta' - Gamma`, which the kernels satisfy exactly at lag 0.
     #[inline(always)]
-    fn outputs(&self, k: &SlidingKernels, oldest_u: f64, newest_u: f64) -> [f64; 3] {
+    fn outputs(&self, k: &SlidingKernels, newest_u: f64) -> [f64; 3] {
         let c = &k.vd;
         let x = [
             self.y[0], self.y[1], self.y[2], self.u[0], self.u[1], self.u[2], self.u[3], self.u[4],
-            self.u[5], oldest_u, newest_u,
+            newest_u,
         ];
         // Two partial sums per output (shorter chains), each a pair (velocity, disturbance):
         // one paired multiply-add per term.
         let (mut a, mut b) = ([0.0f64; 2], [0.0f64; 2]);
-        for j in 0..6 {
+        for j in 0..5 {
             a[0] += c[j][0] * x[j];
             a[1] += c[j][1] * x[j];
         }
-        for j in 6..TERMS {
+        for j in 5..TERMS {
             b[0] += c[j][0] * x[j];
             b[1] += c[j][1] * x[j];
         }
@@ -350,8 +338,8 @@ impl SlidingState {
     }
 
     /// Add the sample `(y, u)`. `leaving` is the sample that leaves the window (ignored until
-    /// a full window has been seen); `oldest_u` is the input of the oldest sample of the new
-    /// window. Returns the three outputs once a full window has been seen.
+    /// a full window has been seen). Returns the three outputs once a full window has been
+    /// seen.
     #[inline(always)]
     pub fn update(
         &mut self,
@@ -359,13 +347,12 @@ impl SlidingState {
         y: f64,
         u: f64,
         leaving: (f64, f64),
-        oldest_u: f64,
     ) -> Option<[f64; 3]> {
         if self.warm {
             self.serving.slide(k, y, u, leaving.0, leaving.1);
             self.filling.fill(k, self.age, y, u);
             self.age += 1;
-            let out = self.serving.outputs(k, oldest_u, u);
+            let out = self.serving.outputs(k, u);
             if self.age > k.n {
                 // The fresh sums hold the same window: they serve from now on, and the old
                 // ones (two windows old) are dropped.
@@ -386,13 +373,13 @@ impl SlidingState {
             self.warm = true;
             self.filling = Sums::start(y);
             self.age = 0;
-            Some(self.serving.outputs(k, oldest_u, u))
+            Some(self.serving.outputs(k, u))
         }
     }
 }
 
 /// Lanes of the batch path: independent stretches of the log processed in lockstep, so that
-/// the compiler can keep the nine sums of several stretches in vector registers.
+/// the compiler can keep the eight sums of several stretches in vector registers.
 const LANES: usize = 8;
 
 impl SlidingKernels {
@@ -449,16 +436,15 @@ impl SlidingKernels {
                     let (mut yl, mut ul) = ([0.0; POS], [0.0; INP]);
                     for i in 0..=n {
                         let (yi, ui) = (y[w0 + i] - reference[l], u[w0 + i]);
-                        let (fi, si, sni) = (i as f64, self.pow[i], self.pow[n - i]);
+                        let [fi, fi2, si, sni] = self.weights[i];
                         yl[0] += yi;
                         yl[1] += fi * yi;
                         yl[2] += si * yi;
                         ul[0] += ui;
                         ul[1] += fi * ui;
-                        ul[2] += fi * fi * ui;
+                        ul[2] += fi2 * ui;
                         ul[3] += si * ui;
                         ul[4] += sni * ui;
-                        ul[5] += fi * sni * ui;
                     }
                     for c in 0..POS {
                         ys[c][l] = yl[c];
@@ -477,21 +463,18 @@ impl SlidingKernels {
                     ys[0][l] = p0 - oy[l] + yn[l];
                     ys[1][l] = p1 - p0 + oy[l] + nf * yn[l];
                     ys[2][l] = (e1 - oy[l]) * inv_s + sn * yn[l];
-                    let (q0, q1, q2, f1, f2, ff) =
-                        (us[0][l], us[1][l], us[2][l], us[3][l], us[4][l], us[5][l]);
+                    let (q0, q1, q2, f1, f2) = (us[0][l], us[1][l], us[2][l], us[3][l], us[4][l]);
                     us[0][l] = q0 - ou[l] + un[l];
                     us[1][l] = q1 - q0 + ou[l] + nf * un[l];
                     us[2][l] = q2 - 2.0 * q1 + q0 - ou[l] + nf * nf * un[l];
                     us[3][l] = (f1 - ou[l]) * inv_s + sn * un[l];
                     us[4][l] = s * f2 - sn1 * ou[l] + un[l];
-                    us[5][l] = s * (ff - f2 + sn * ou[l]) + nf * un[l];
                 }
             }
-            let oldest: [f64; LANES] = core::array::from_fn(|l| u[g[l] - n]);
             let newest: [f64; LANES] = core::array::from_fn(|l| u[g[l]]);
             let mut r = [[0.0f64; LANES]; 2];
             for (q, rq) in [0usize, 2].into_iter().zip(r.iter_mut()) {
-                let (p, m, t) = (&self.pos[q], &self.inp[q], &self.taps[q]);
+                let (p, m, t) = (&self.pos[q], &self.inp[q], self.taps[q]);
                 for l in 0..LANES {
                     rq[l] = p[0] * ys[0][l]
                         + p[1] * ys[1][l]
@@ -501,9 +484,7 @@ impl SlidingKernels {
                         + m[2] * us[2][l]
                         + m[3] * us[3][l]
                         + m[4] * us[4][l]
-                        + m[5] * us[5][l]
-                        + t[0] * oldest[l]
-                        + t[1] * newest[l];
+                        + t * newest[l];
                 }
             }
             for l in 0..LANES {
@@ -525,10 +506,72 @@ mod tests {
     use crate::finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels};
     use crate::{InputModel, MotorParams};
 
+    /// Largest relative residual of the fit of the (velocity, acceleration, disturbance)
+    /// kernels on the basis of the module documentation: position on `1, i, s^i` over the
+    /// whole window, input on `1, i, i^2, s^i, s^(n-i)` over all samples but the newest.
+    fn basis_residual(k: &FiniteMemoryKernels, s: f64) -> f64 {
+        let (pos, inp) = (k.position_kernels(), k.input_kernels());
+        let n = pos[0].len() - 1;
+        let nf = n as f64;
+        let pow: Vec<f64> = (0..=n + 1).map(|i| libm::pow(s, i as f64)).collect();
+        let pb = |i: usize| [1.0, i as f64 / nf, pow[i]];
+        let ib = |i: usize| {
+            let x = i as f64 / nf;
+            [1.0, x, x * x, pow[i], pow[n - i]]
+        };
+        let mut worst = 0.0f64;
+        for q in 0..3 {
+            let cp = fit(&pos[q], 0..n + 1, pb).unwrap();
+            let ci = fit(&inp[q], 0..n, ib).unwrap();
+            let sp = pos[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let si = inp[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (i, kp) in pos[q].iter().enumerate() {
+                let e = pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>() - kp;
+                worst = worst.max(e.abs() / sp);
+            }
+            for (i, m) in inp[q].iter().enumerate().take(n) {
+                let e = ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>() - m;
+                worst = worst.max(e.abs() / si);
+            }
+        }
+        worst
+    }
+
     #[test]
     fn kernels_lie_in_the_basis() {
-        // The paper's motor (B = 15): the basis holds for T from 0.05 s (B T = 0.76) to 0.3 s
-        // (above, e^(2 B T) > 1e4 and the direct FIR is kept).
+        // The basis (no `i s^(n-i)` term, no tap at the oldest sample) holds to rounding for
+        // slow to fast motors, fine to coarse steps and short to long windows, for both input
+        // models; a wrong sign or power in the basis would leave residuals of order 1.
+        let mut worst = 0.0f64;
+        for b in [0.5, 2.0, 15.14, 40.0] {
+            for h in [1e-4, 1e-3, 2e-3] {
+                for window in [0.05, 0.1, 0.3, 1.0] {
+                    for model in [InputModel::Smooth, InputModel::ZeroOrderHold] {
+                        let params = MotorParams::new(61.14, b, 0.0).unwrap();
+                        let mut c = FiniteMemoryConfig::new(params, window, h);
+                        c.input_model = model;
+                        let Ok(k) = FiniteMemoryKernels::new(c) else {
+                            continue;
+                        };
+                        let s = libm::exp(-b * h);
+                        if SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, b)
+                            .is_none()
+                        {
+                            continue; // (the conditioning checks refused it: direct FIR)
+                        }
+                        let r = basis_residual(&k, s);
+                        assert!(
+                            r < 1e-9,
+                            "B {b} h {h} T {window} {model:?}: residual {r:.1e}"
+                        );
+                        worst = worst.max(r);
+                    }
+                }
+            }
+        }
+        std::println!("largest relative residual of the basis fit: {worst:.1e}");
+        // The paper's motor (B = 15): the sliding form exists for T from 0.05 s (B T = 0.76)
+        // to 0.3 s (above, e^(2 B T) > 1e4 and the direct FIR is kept).
         for (model, window) in [
             (InputModel::Smooth, 0.1),
             (InputModel::ZeroOrderHold, 0.1),
@@ -541,46 +584,21 @@ mod tests {
             let k = FiniteMemoryKernels::new(c).unwrap();
             let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
             let (pos, inp) = (k.position_kernels(), k.input_kernels());
-            let n = pos[0].len() - 1;
-            let nf = n as f64;
-            let pow: Vec<f64> = (0..=n + 1).map(|i| libm::pow(s, i as f64)).collect();
-            let pb = |i: usize| [1.0, i as f64 / nf, pow[i]];
-            let ib = |i: usize| {
-                let x = i as f64 / nf;
-                [1.0, x, x * x, pow[i], pow[n - i], x * pow[n - i]]
-            };
-            for q in 0..3 {
-                let cp = fit(&pos[q], 0..n + 1, pb).unwrap();
-                let ci = fit(&inp[q], 1..n, ib).unwrap();
-                let rp = (0..=n)
-                    .map(|i| {
-                        (pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>() - pos[q][i]).abs()
-                    })
-                    .fold(0.0, f64::max);
-                let ri = (1..n)
-                    .map(|i| {
-                        (ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>() - inp[q][i]).abs()
-                    })
-                    .fold(0.0, f64::max);
-                let sp = pos[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let si = inp[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                std::println!(
-                    "{model:?} {window} q{q}: position residual {:.2e}, input residual {:.2e}",
-                    rp / sp,
-                    ri / si
-                );
-            }
             assert!(
                 SlidingKernels::fit(pos, inp, s, 61.14, 15.14).is_some(),
                 "{model:?} {window}"
             );
         }
-        // B T = 0.3: the basis is too degenerate for the sums; the direct FIR is kept.
-        let k = FiniteMemoryKernels::new(FiniteMemoryConfig::new(MotorParams::PAPER, 0.02, 1e-3))
-            .unwrap();
-        let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
-        assert!(
-            SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, 15.14).is_none()
-        );
+        // Where the fit is refused, and why: B T = 0.03 (a slow motor on a short window) is too
+        // degenerate for the sums; e^(2 B T) > 1e4 (a fast motor on a long one) would let E1's
+        // rounding grow too much.
+        for (b, window, refused) in [(15.14, 0.02, false), (0.5, 0.05, true), (40.0, 0.3, true)] {
+            let params = MotorParams::new(61.14, b, 0.0).unwrap();
+            let k =
+                FiniteMemoryKernels::new(FiniteMemoryConfig::new(params, window, 1e-3)).unwrap();
+            let s = libm::exp(-b * 1e-3);
+            let fit = SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, b);
+            assert_eq!(fit.is_none(), refused, "B {b} T {window}");
+        }
     }
 }
