@@ -3,12 +3,17 @@
 //! ## Why it works
 //! The position kernels are exact combinations of `1, i, s^i` over the window index `i`
 //! (`0` the oldest sample, `n` the newest, `s = e^(-B h)`): the columns of the regression are
-//! `1`, `(1 - s^i)/B` and `r(i h)`. The input kernels are `m_j = l_j - sum_(i >= j) k_i g(i - j)`
-//! with the sampled model's input response `g(d)` in the span of its modes, `1, d, s^d`. The
-//! sum over `i = j..n` of each product of a term of `k` and a term of `g` is a combination of
-//! `1, j, j^2, s^j, s^(n-j)`: the terms in `j s^(n-j)` that the pieces produce cancel (the
-//! `i` term of `k` against the `1` and `d` terms of `g`: `j s^(n-j+1) (-1/(1-s) + 1/(1-s))`).
-//! Only the newest sample, where the input model's interpolation is cut, needs its own tap.
+//! `1`, `(1 - s^i)/B` and `r(i h)`. The input kernels are `m_j = l_j - sum_(i >= j) k_i g(i - j)`,
+//! with `g(d)` the position `d` samples after one sample's input has acted: a coast, in the
+//! span of `1, s^d` (and `l_j`, the target's own response, too). The sum over `i = j..n` of
+//! each product of a term of `k` and a term of `g` is a combination of `1, j, j^2, s^j,
+//! s^(n-j)`: the one product that could give `j s^(n-j)`, the `i` term of `k` with the `s^d`
+//! term of `g`, is `sum_(d=0..M) (j + d) s^d` (`M = n - j`), whose parts in `j s^(M+1)`,
+//! `-j/(1-s)` from `j (1 - s^(M+1))/(1-s)` and `+j/(1-s)` from `-M s^(M+1)/(1-s)`, cancel.
+//! The oldest sample needs no tap of its own (what its input did before the window is a change
+//! of the window's initial state, which the kernels annihilate); the newest one does where the
+//! input model's interpolation is cut by the window's end (smooth input; under zero-order hold
+//! that tap is zero).
 //! So every output is a combination of eight sliding sums, `sum_i b(i) x[i]` for those basis
 //! functions, and the newest input; each sum is updated in O(1) when the window moves by one
 //! sample (`P` are the polynomial sums, `E1 = sum s^i x`, `E2 = sum s^(n-i) x`):
@@ -22,9 +27,10 @@
 //! ```
 //!
 //! The fit of the kernels on this basis is checked at construction (relative residual below
-//! `1e-8`; it is about `1e-10` for motors with `B` from 0.5 to 40 1/s, steps from 0.1 to 2 ms
-//! and windows from 0.05 to 1 s, for both input models); when it fails (`B T` tiny or huge, a
-//! lag) the observer keeps the direct FIR.
+//! `1e-8`; it is at most `5e-10` for motors with `B` from 0.5 to 40 1/s, steps from 0.1 to
+//! 2 ms and windows from 0.05 to 1 s, for both input models, wherever the conditioning checks
+//! accept the window); when it fails (`B T` tiny or huge, a lag) the observer keeps the direct
+//! FIR.
 //!
 //! ## Why it stays exact
 //! The polynomial sums accumulate rounding errors additively and `E1` multiplies them by `1/s`
