@@ -576,7 +576,7 @@ mod tests {
             }
         }
         std::println!("largest relative residual of the basis fit: {worst:.1e}");
-        // The paper's motor (B = 15): the sliding form exists for T from 0.05 s (B T = 0.76)
+        // The paper's motor (B = 15): the sliding form exists for T from 0.02 s (B T = 0.3)
         // to 0.3 s (above, e^(2 B T) > 1e4 and the direct FIR is kept).
         for (model, window) in [
             (InputModel::Smooth, 0.1),
