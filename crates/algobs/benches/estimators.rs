@@ -1,9 +1,10 @@
 //! Speed of the streaming update and of batch estimation, against baselines in the same run.
 //!
 //! `cargo bench -p algobs`: ns per sample for the finite-memory observer (window 0.1 s at
-//! 1 kHz: velocity, acceleration and disturbance together) with its O(1) sliding update and
-//! with the direct FIR (2 x 101 multiply-adds per output), the paper's observer and the
-//! backward difference; and samples per second over a 1e6-sample log.
+//! 1 kHz: velocity, acceleration and disturbance together) with its O(1) sliding update (with
+//! and without the friction-switch model) and with the direct FIR (2 x 101 multiply-adds per
+//! output), the paper's observer, the backward difference and the benchmark loop alone; and
+//! samples per second over a 1e6-sample log.
 #![allow(missing_docs)] // criterion's macros generate undocumented items
 
 use algobs::{
