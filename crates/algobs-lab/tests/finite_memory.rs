@@ -82,6 +82,10 @@ fn noisy_error_attains_the_bound() {
 
 fn sine_traj(duration: f64, noise: f64, seed: u64) -> (MotorParams, Trajectory) {
     let p = PaperConfig::default().params().unwrap();
+    (p, sine_traj_for(p, duration, noise, seed))
+}
+
+fn sine_traj_for(p: MotorParams, duration: f64, noise: f64, seed: u64) -> Trajectory {
     let plant = Plant::new(p);
     let input = Signal::Sine {
         offset: 0.0,
@@ -96,7 +100,7 @@ fn sine_traj(duration: f64, noise: f64, seed: u64) -> (MotorParams, Trajectory) 
         noise,
         seed,
     };
-    (p, open_loop(&plant, &input, &spec))
+    open_loop(&plant, &input, &spec)
 }
 
 fn reversals(traj: &Trajectory) -> usize {
@@ -277,17 +281,24 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
         assert!(fast.is_sliding(), "T = {window}");
         let mut slow = FiniteMemoryObserver::with_kernels(kern).force_direct();
         let (mut worst, mut worst_early, mut worst_late) = (0f64, 0f64, 0f64);
+        // Largest differences of velocity, acceleration and disturbance.
+        let mut each = [0f64; 3];
         // An encoder offset far from zero must not matter either.
         for (k, mut s) in traj.samples().into_iter().enumerate() {
             s.position += 1e4;
             let (a, b) = (fast.update(s), slow.update(s));
             assert_eq!(a.ready, b.ready, "sample {k}");
             if a.ready {
-                let disturbance = a.disturbance.unwrap() - b.disturbance.unwrap();
-                let d = (a.velocity - b.velocity)
-                    .abs()
-                    .max((a.acceleration - b.acceleration).abs() / 10.0)
-                    .max(disturbance.abs() / 10.0);
+                let diff = [
+                    (a.velocity - b.velocity).abs(),
+                    (a.acceleration - b.acceleration).abs(),
+                    (a.disturbance.unwrap() - b.disturbance.unwrap()).abs(),
+                ];
+                for (e, d) in each.iter_mut().zip(diff) {
+                    *e = e.max(d);
+                }
+                // (Accelerations are about ten times the velocities here.)
+                let d = diff[0].max(diff[1] / 10.0).max(diff[2] / 10.0);
                 worst = worst.max(d);
                 if traj.t[k] > 590.0 {
                     worst_late = worst_late.max(d);
@@ -297,8 +308,146 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
                 }
             }
         }
-        println!("T = {window}: sliding vs direct, max difference {worst:.3e} (first 10 s {worst_early:.3e}, last 10 s {worst_late:.3e})");
+        println!(
+            "T = {window}: sliding vs direct, max difference of velocity {:.1e}, acceleration {:.1e}, disturbance {:.1e}; scaled {worst:.2e} (first 10 s {worst_early:.2e}, last 10 s {worst_late:.2e})",
+            each[0], each[1], each[2]
+        );
         assert!(worst < 1e-9, "T = {window}: {worst}");
+    }
+}
+
+/// Gaps in time (restarts, one of them before the window has filled again), directions given
+/// by the caller, and the switch model's start-up backfill after every restart: the sliding
+/// form answers exactly when and what the direct FIR does.
+#[test]
+fn sliding_update_equals_the_direct_fir_through_gaps_and_given_directions() {
+    let (p, traj) = sine_traj(20.0, 1e-3, 5);
+    let gap = |k: usize| {
+        (3000..3040).contains(&k)
+            || (3090..3100).contains(&k)
+            || (9000..9500).contains(&k)
+            || k == 15000
+    };
+    let kept: Vec<usize> = (0..traj.t.len()).filter(|&k| !gap(k)).collect();
+    let samples = traj.samples();
+    for (window, hold, mu, given) in [
+        (0.1, false, 0.0, false),
+        (0.1, false, 2.0, false),
+        (0.1, false, 2.0, true),
+        (0.05, true, 2.0, false),
+    ] {
+        let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
+        cfg.coulomb = mu;
+        cfg.direction_threshold = 0.05;
+        if hold {
+            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+        }
+        let mut fast = FiniteMemoryObserver::new(cfg).unwrap();
+        assert!(fast.is_sliding());
+        let mut slow = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
+        let (mut worst, mut ready) = (0f64, 0usize);
+        for &k in &kept {
+            let (a, b) = if given {
+                let d = if traj.omega[k].abs() > 0.05 {
+                    traj.omega[k].signum()
+                } else {
+                    0.0
+                };
+                (
+                    fast.update_with_direction(samples[k], d),
+                    slow.update_with_direction(samples[k], d),
+                )
+            } else {
+                (fast.update(samples[k]), slow.update(samples[k]))
+            };
+            assert_eq!(a.ready, b.ready, "T = {window}, sample {k}");
+            if a.ready {
+                ready += 1;
+                let disturbance = a.disturbance.unwrap() - b.disturbance.unwrap();
+                worst = worst
+                    .max((a.velocity - b.velocity).abs())
+                    .max((a.acceleration - b.acceleration).abs() / 10.0)
+                    .max(disturbance.abs() / 10.0);
+            }
+        }
+        assert_eq!((fast.restarts(), slow.restarts()), (4, 4));
+        println!(
+            "T = {window}, mu = {mu}, given directions {given}: {ready} estimates, sliding vs direct {worst:.2e}"
+        );
+        assert!(worst < 1e-9, "T = {window}: {worst}");
+        // Four restarts, one of them 50 samples before the next: four windows without an
+        // estimate, and the 50 samples.
+        let n = cfg.samples();
+        assert_eq!(ready, kept.len() - 4 * (n - 1) - 50, "T = {window}");
+    }
+}
+
+/// The switch model's start in motion: the first window, stored with direction 0, is given the
+/// first estimate's direction and estimated again, so the estimates equal those of an observer
+/// told that direction from the start; without it, the windows that mix the first window's
+/// samples with later ones would be biased (shown by an observer told 0, then +1).
+#[test]
+fn a_start_in_motion_is_estimated_again_with_its_direction() {
+    let p = PaperConfig::default().params().unwrap();
+    let traj = paper_traj(0.0, 1);
+    let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+    cfg.coulomb = 2.0;
+    cfg.direction_threshold = 0.05;
+    let n = cfg.samples();
+    let run_with = |told: &dyn Fn(usize) -> Option<f64>| -> Vec<algobs::Estimate> {
+        let mut o = FiniteMemoryObserver::new(cfg).unwrap();
+        traj.samples()
+            .into_iter()
+            .take(400)
+            .enumerate()
+            .map(|(k, s)| match told(k) {
+                Some(d) => o.update_with_direction(s, d),
+                None => o.update(s),
+            })
+            .filter(|e| e.ready)
+            .collect()
+    };
+    let own = run_with(&|_| None);
+    let told_plus = run_with(&|_| Some(1.0));
+    let late = run_with(&|k| Some(if k < n { 0.0 } else { 1.0 }));
+    assert!(
+        own[0].velocity > 0.05,
+        "the motor moves forward in the first window"
+    );
+    for (a, b) in own.iter().zip(&told_plus) {
+        assert!((a.velocity - b.velocity).abs() < 1e-9);
+        assert!((a.disturbance.unwrap() - b.disturbance.unwrap()).abs() < 1e-8);
+    }
+    let bias = late
+        .iter()
+        .zip(&told_plus)
+        .map(|(a, b)| (a.velocity - b.velocity).abs())
+        .fold(0.0, f64::max);
+    println!("direction 0 for the first window, then +1: velocity off by up to {bias:.2e} rad/s");
+    assert!(bias > 1e-2);
+}
+
+/// `force_direct` on an observer that has run: the direct FIR carries on from the same window.
+#[test]
+fn force_direct_mid_run_carries_on() {
+    let (p, traj) = sine_traj(5.0, 1e-3, 3);
+    let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+    cfg.coulomb = 2.0;
+    cfg.direction_threshold = 0.05;
+    let samples = traj.samples();
+    let mut switched = FiniteMemoryObserver::new(cfg).unwrap();
+    let mut direct = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
+    for s in &samples[..1234] {
+        switched.update(*s);
+        direct.update(*s);
+    }
+    let mut switched = switched.force_direct();
+    assert!(!switched.is_sliding());
+    for s in &samples[1234..] {
+        let (a, b) = (switched.update(*s), direct.update(*s));
+        assert!(a.ready && b.ready);
+        assert!((a.velocity - b.velocity).abs() < 1e-9);
+        assert!((a.disturbance.unwrap() - b.disturbance.unwrap()).abs() < 1e-8);
     }
 }
 
@@ -328,11 +477,20 @@ fn switch_model_starting_in_motion_is_not_biased() {
     assert!(rms[1] < 1.1 * rms[0] && rms[2] < 1.1 * rms[0]);
 }
 
+/// The batch path against the direct FIR: the paper's motor with both input models, and a slow
+/// motor on a long window (B T = 0.5, where E1's growth alone would let the sums run ten
+/// windows between rebuilds: the polynomial sums' rounding must not pile up meanwhile).
 #[test]
 fn batch_path_equals_the_streaming_fir() {
-    let (p, traj) = sine_traj(120.0, 1e-3, 11);
-    for hold in [false, true] {
-        let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
+    let (paper, paper_traj) = sine_traj(120.0, 1e-3, 11);
+    let slow = MotorParams::new(10.0, 0.5, 0.0).unwrap();
+    let slow_traj = sine_traj_for(slow, 60.0, 1e-3, 12);
+    for (p, traj, window, hold) in [
+        (paper, &paper_traj, 0.1, false),
+        (paper, &paper_traj, 0.1, true),
+        (slow, &slow_traj, 1.0, false),
+    ] {
+        let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
         if hold {
             cfg.input_model = algobs::InputModel::ZeroOrderHold;
         }
@@ -358,7 +516,10 @@ fn batch_path_equals_the_streaming_fir() {
                     .max((e.disturbance.unwrap() - d[k]).abs() / 10.0);
             }
         }
-        println!("batch vs streaming FIR (hold {hold}): max difference {worst:.3e}");
-        assert!(worst < 1e-8);
+        println!(
+            "batch vs streaming FIR (B = {}, T = {window}, hold {hold}): max difference {worst:.3e}",
+            p.b()
+        );
+        assert!(worst < 1e-9, "B = {}, T = {window}: {worst}", p.b());
     }
 }

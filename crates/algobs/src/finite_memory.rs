@@ -333,17 +333,7 @@ impl FiniteMemoryObserver {
 
     /// An observer on precomputed kernels.
     pub fn with_kernels(kernels: FiniteMemoryKernels) -> Self {
-        let sliding = if kernels.config.lag == 0 {
-            SlidingKernels::fit(
-                &kernels.position,
-                &kernels.input,
-                libm::exp(-kernels.config.params.b() * kernels.config.step),
-                kernels.config.params.a(),
-                kernels.config.params.b(),
-            )
-        } else {
-            None
-        };
+        let sliding = SlidingKernels::fit(&kernels);
         let n = kernels.len();
         let coulomb_over_a = kernels.config.coulomb / kernels.config.params.a();
         Self {
@@ -395,9 +385,16 @@ impl FiniteMemoryObserver {
             .map(|k| k.batch(positions, inputs, out))
     }
 
-    /// Use the direct FIR even where the sliding update applies (for comparisons).
+    /// Use the direct FIR even where the sliding update applies (for comparisons). An observer
+    /// that has already run carries on without a break.
     pub fn force_direct(mut self) -> Self {
-        self.sliding = None;
+        if self.sliding.take().is_some() {
+            // The sliding path keeps the ring without its mirror: rebuild it for the FIR.
+            let n = self.kernels.len();
+            for v in [&mut self.y, &mut self.u, &mut self.dir] {
+                v.copy_within(0..n, n);
+            }
+        }
         self
     }
 }

@@ -4,16 +4,20 @@
 //! The position kernels are exact combinations of `1, i, s^i` over the window index `i`
 //! (`0` the oldest sample, `n` the newest, `s = e^(-B h)`): the columns of the regression are
 //! `1`, `(1 - s^i)/B` and `r(i h)`. The input kernels are `m_j = l_j - sum_(i >= j) k_i g(i - j)`,
-//! with `g(d)` the position `d` samples after one sample's input has acted: a coast, in the
-//! span of `1, s^d` (and `l_j`, the target's own response, too). The sum over `i = j..n` of
-//! each product of a term of `k` and a term of `g` is a combination of `1, j, j^2, s^j,
-//! s^(n-j)`: the one product that could give `j s^(n-j)`, the `i` term of `k` with the `s^d`
-//! term of `g`, is `sum_(d=0..M) (j + d) s^d` (`M = n - j`), whose parts in `j s^(M+1)`,
-//! `-j/(1-s)` from `j (1 - s^(M+1))/(1-s)` and `+j/(1-s)` from `-M s^(M+1)/(1-s)`, cancel.
-//! The oldest sample needs no tap of its own (what its input did before the window is a change
-//! of the window's initial state, which the kernels annihilate); the newest one does where the
-//! input model's interpolation is cut by the window's end (smooth input; under zero-order hold
-//! that tap is zero).
+//! with `g(d)` the position `d` samples after the sample whose input acts: once that input
+//! has acted the motor coasts, so `g(d)` is in the span of `1, s^d` for `d >= 1` (and for
+//! `d = 0` too under zero-order hold; with smooth input `g(0)` is off that curve, which adds a
+//! multiple of `k_j`, itself in the basis), and so is `l_j`, the target's own response, away
+//! from the newest sample. The sum over `i = j..n` of each product of a term of `k` and a term
+//! of `g` is a combination of `1, j, j^2, s^j, s^(n-j)`: the one product that could give
+//! `j s^(n-j)`, the `i` term of `k` with the `s^d` term of `g`, is `sum_(d=0..M) (j + d) s^d`
+//! (`M = n - j`), whose parts in `j s^(M+1)`, `-j/(1-s)` from `j (1 - s^(M+1))/(1-s)` and
+//! `+j/(1-s)` from `-M s^(M+1)/(1-s)`, cancel. The oldest sample needs no tap of its own: what
+//! its input did before the window is a change of the window's initial state, for which the
+//! estimator is exact, so it shifts `l_0` and `(L'k)_0` equally. The newest sample has one:
+//! the target depends on the newest input directly (the acceleration through `A u_n`), and
+//! with smooth input the window's end cuts the interpolation (under zero-order hold the
+//! velocity's and the disturbance's taps are zero).
 //! So every output is a combination of eight sliding sums, `sum_i b(i) x[i]` for those basis
 //! functions, and the newest input; each sum is updated in O(1) when the window moves by one
 //! sample (`P` are the polynomial sums, `E1 = sum s^i x`, `E2 = sum s^(n-i) x`):
@@ -38,10 +42,13 @@
 //! starts empty, fills for one window, serves for one window, and is then thrown away and
 //! started again, so no accumulator lives longer than two windows; errors grow by at most
 //! `e^(2 B T)` from rounding level and never accumulate over a run (the tests compare with the
-//! direct FIR over ten minutes). Positions enter relative to the accumulator's first sample.
+//! direct FIR over ten minutes). Positions enter relative to a recent one (the accumulator's
+//! first sample, or the one just before it): small numbers, whatever the encoder offset.
 //! Coefficients may be at most `1e6` times the kernel they sum to (cancellation).
 
 use alloc::vec::Vec;
+
+use crate::finite_memory::FiniteMemoryKernels;
 
 /// Basis functions per channel: position (3), input (5).
 const POS: usize = 3;
@@ -155,15 +162,18 @@ pub struct SlidingKernels {
 }
 
 impl SlidingKernels {
-    /// Fit the FIR kernels (oldest first) of a window of `n + 1` samples with `s = e^(-B h)`;
-    /// `None` when they are not (to `1e-10` relative) in the basis.
-    pub fn fit(
-        position: &[Vec<f64>; 3],
-        input: &[Vec<f64>; 3],
-        s: f64,
-        a: f64,
-        b: f64,
-    ) -> Option<Self> {
+    /// The sliding form of the kernels of a causal window (lag 0): their coefficients on the
+    /// basis of the module documentation, with the model's `A`, `B` and `s = e^(-B h)` taken from
+    /// the kernels' configuration; `None` when the window has a lag or the kernels are not (to
+    /// `1e-8` relative, with bounded cancellation and rounding growth) in the basis.
+    pub fn fit(kernels: &FiniteMemoryKernels) -> Option<Self> {
+        let config = kernels.config();
+        if config.lag != 0 {
+            return None;
+        }
+        let (a, b) = (config.params.a(), config.params.b());
+        let s = libm::exp(-b * config.step);
+        let (position, input) = (kernels.position_kernels(), kernels.input_kernels());
         let n = position[0].len() - 1;
         if n < 8 || !(s > 0.0 && s < 1.0 - 1e-6) {
             return None;
@@ -422,8 +432,9 @@ impl SlidingKernels {
         let nf = n as f64;
         let (s, inv_s, sn, sn1) = (self.s, self.inv_s, self.pow[n], self.pow[n + 1]);
         // Rebuild the sums when the unstable E1 recursion could have grown rounding errors by
-        // 100 (s^-period <= 100), and at least every two windows.
-        let period = ((libm::log(1e2) / -libm::log(s)) as usize).max(2 * (n + 1));
+        // 100 (s^-period <= 100), and at least every two windows (the polynomial sums' rounding
+        // adds up); never more often than every window (the fit keeps e^(2 B T) <= 1e4).
+        let period = ((libm::log(1e2) / -libm::log(s)) as usize).clamp(n + 1, 2 * (n + 1));
         // Sums as [component][lane], so that each update is one operation across the lanes.
         let mut ys = [[0.0f64; LANES]; POS];
         let mut us = [[0.0f64; LANES]; INP];
@@ -560,9 +571,7 @@ mod tests {
                             continue;
                         };
                         let s = libm::exp(-b * h);
-                        if SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, b)
-                            .is_none()
-                        {
+                        if SlidingKernels::fit(&k).is_none() {
                             continue; // (the conditioning checks refused it: direct FIR)
                         }
                         let r = basis_residual(&k, s);
@@ -588,12 +597,7 @@ mod tests {
             let mut c = FiniteMemoryConfig::new(MotorParams::PAPER, window, 1e-3);
             c.input_model = model;
             let k = FiniteMemoryKernels::new(c).unwrap();
-            let s = libm::exp(-MotorParams::PAPER.b() * 1e-3);
-            let (pos, inp) = (k.position_kernels(), k.input_kernels());
-            assert!(
-                SlidingKernels::fit(pos, inp, s, 61.14, 15.14).is_some(),
-                "{model:?} {window}"
-            );
+            assert!(SlidingKernels::fit(&k).is_some(), "{model:?} {window}");
         }
         // Where the fit is refused, and why: B T = 0.03 (a slow motor on a short window) is too
         // degenerate for the sums; e^(2 B T) > 1e4 (a fast motor on a long one) would let E1's
@@ -602,8 +606,7 @@ mod tests {
             let params = MotorParams::new(61.14, b, 0.0).unwrap();
             let k =
                 FiniteMemoryKernels::new(FiniteMemoryConfig::new(params, window, 1e-3)).unwrap();
-            let s = libm::exp(-b * 1e-3);
-            let fit = SlidingKernels::fit(k.position_kernels(), k.input_kernels(), s, 61.14, b);
+            let fit = SlidingKernels::fit(&k);
             assert_eq!(fit.is_none(), refused, "B {b} T {window}");
         }
     }
