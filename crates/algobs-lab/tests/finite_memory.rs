@@ -46,7 +46,11 @@ fn noiseless_paper_scenario_is_exact_after_one_window() {
         assert!(v.max_abs <= 1e-5, "T = {window}: {}", v.max_abs);
         // Acceleration and disturbance against the simulation's truth too (a sign or factor
         // in `theta'' = A u - B theta' - Gamma` would be off by far more).
-        assert!(a.max_abs <= 1e-3 && d <= 1e-3, "T = {window}: {} {d}", a.max_abs);
+        assert!(
+            a.max_abs <= 1e-3 && d <= 1e-3,
+            "T = {window}: {} {d}",
+            a.max_abs
+        );
         assert_eq!(v.missing, 0);
     }
 }
