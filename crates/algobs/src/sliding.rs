@@ -138,21 +138,14 @@ pub struct SlidingKernels {
     s: f64,
     /// `1/s`.
     inv_s: f64,
-    /// `s^i` for `i = 0..=n+1`.
-    pow: Vec<f64>,
     /// Weights of the sample at index `i = 0..=n` while filling: `(i, i^2, s^i, s^(n-i))`.
     weights: Vec<[f64; 4]>,
-    /// Per output: position coefficients on `(P0, P1, E1)`.
-    pos: [[f64; POS]; 3],
-    /// Per output: input coefficients on `(P0, P1, P2, E1, E2)`.
-    inp: [[f64; INP]; 3],
-    /// Per output: input correction tap at the newest sample.
-    taps: [f64; 3],
     /// The model's `A` and `B` (the acceleration is derived from them).
     a: f64,
     b: f64,
     /// Velocity and constant-disturbance coefficients side by side on each of the [`TERMS`]
-    /// terms (so that both outputs are one pass of paired multiply-adds).
+    /// terms, `(P0, P1, E1)` of positions, `(P0, P1, P2, E1, E2)` of inputs and the newest
+    /// input's tap (so that both outputs are one pass of paired multiply-adds).
     vd: [[f64; 2]; TERMS],
     /// `n`, `n^2`, `s^n`, `s^(n+1)` as floats (for the slide).
     nf: f64,
@@ -193,9 +186,6 @@ impl SlidingKernels {
             n,
             s,
             inv_s: 1.0 / s,
-            pos: [[0.0; POS]; 3],
-            inp: [[0.0; INP]; 3],
-            taps: [0.0; 3],
             a,
             b,
             vd: [[0.0; 2]; TERMS],
@@ -209,18 +199,19 @@ impl SlidingKernels {
                     [fi, fi * fi, pow[i], pow[n - i]]
                 })
                 .collect(),
-            pow: pow.clone(),
         };
+        // (The acceleration kernels are fitted too, as a check: the outputs derive the
+        // acceleration from the other two.)
         for q in 0..3 {
             let cp = fit(&position[q], 0..n + 1, pb)?;
             let ci = fit(&input[q], 0..n, ib)?;
             let eval_p = |i: usize| pb(i).iter().zip(&cp).map(|(a, b)| a * b).sum::<f64>();
             let eval_i = |i: usize| ib(i).iter().zip(&ci).map(|(a, b)| a * b).sum::<f64>();
-            out.taps[q] = input[q][n] - eval_i(n);
+            let tap = input[q][n] - eval_i(n);
             let scale_p = position[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let scale_i = input[q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for i in 0..=n {
-                let fit_i = eval_i(i) + if i == n { out.taps[q] } else { 0.0 };
+                let fit_i = eval_i(i) + if i == n { tap } else { 0.0 };
                 if (eval_p(i) - position[q][i]).abs() > 1e-8 * scale_p
                     || (fit_i - input[q][i]).abs() > 1e-8 * scale_i.max(f64::MIN_POSITIVE)
                 {
@@ -236,13 +227,24 @@ impl SlidingKernels {
                 return None;
             }
             // Raw sums use i and i^2: scale the coefficients of x = i/n back.
-            out.pos[q] = [cp[0], cp[1] / nf, cp[2]];
-            out.inp[q] = [ci[0], ci[1] / nf, ci[2] / (nf * nf), ci[3], ci[4]];
-        }
-        for (o, q) in [0, 2].into_iter().enumerate() {
-            let terms = out.pos[q].iter().chain(&out.inp[q]).chain([&out.taps[q]]);
-            for (slot, &c) in out.vd.iter_mut().zip(terms) {
-                slot[o] = c;
+            let terms = [
+                cp[0],
+                cp[1] / nf,
+                cp[2],
+                ci[0],
+                ci[1] / nf,
+                ci[2] / (nf * nf),
+                ci[3],
+                ci[4],
+                tap,
+            ];
+            let lane = match q {
+                0 => 0,
+                2 => 1,
+                _ => continue,
+            };
+            for (slot, c) in out.vd.iter_mut().zip(terms) {
+                slot[lane] = c;
             }
         }
         Some(out)
@@ -430,7 +432,7 @@ impl SlidingKernels {
         let seg = total.div_ceil(LANES);
         let start: [usize; LANES] = core::array::from_fn(|l| n + l * seg);
         let nf = n as f64;
-        let (s, inv_s, sn, sn1) = (self.s, self.inv_s, self.pow[n], self.pow[n + 1]);
+        let (s, inv_s, sn, sn1) = (self.s, self.inv_s, self.sn, self.sn1);
         // Rebuild the sums when the unstable E1 recursion could have grown rounding errors by
         // 100 (s^-period <= 100), and at least every two windows (the polynomial sums' rounding
         // adds up); never more often than every window (the fit keeps e^(2 B T) <= 1e4).
@@ -490,18 +492,18 @@ impl SlidingKernels {
             }
             let newest: [f64; LANES] = core::array::from_fn(|l| u[g[l]]);
             let mut r = [[0.0f64; LANES]; 2];
-            for (q, rq) in [0usize, 2].into_iter().zip(r.iter_mut()) {
-                let (p, m, t) = (&self.pos[q], &self.inp[q], self.taps[q]);
+            for (o, rq) in r.iter_mut().enumerate() {
+                let c = self.vd.map(|pair| pair[o]);
                 for l in 0..LANES {
-                    rq[l] = p[0] * ys[0][l]
-                        + p[1] * ys[1][l]
-                        + p[2] * ys[2][l]
-                        + m[0] * us[0][l]
-                        + m[1] * us[1][l]
-                        + m[2] * us[2][l]
-                        + m[3] * us[3][l]
-                        + m[4] * us[4][l]
-                        + t * newest[l];
+                    rq[l] = c[0] * ys[0][l]
+                        + c[1] * ys[1][l]
+                        + c[2] * ys[2][l]
+                        + c[3] * us[0][l]
+                        + c[4] * us[1][l]
+                        + c[5] * us[2][l]
+                        + c[6] * us[3][l]
+                        + c[7] * us[4][l]
+                        + c[8] * newest[l];
                 }
             }
             for l in 0..LANES {
