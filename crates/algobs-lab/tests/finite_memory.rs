@@ -13,6 +13,37 @@ fn run(cfg: FiniteMemoryConfig, traj: &Trajectory) -> Vec<algobs::Estimate> {
     traj.samples().into_iter().map(|s| obs.update(s)).collect()
 }
 
+/// Squared velocity errors of `obs` over `traj` (ready estimates only), added to `sum2` and
+/// counted in `count`: for RMS errors pooled over seeds.
+fn pool_velocity_errors(
+    obs: &mut FiniteMemoryObserver,
+    traj: &Trajectory,
+    sum2: &mut f64,
+    count: &mut usize,
+) {
+    for (k, s) in traj.samples().into_iter().enumerate() {
+        let e = obs.update(s);
+        if e.ready {
+            *sum2 += (e.velocity - traj.omega[k]).powi(2);
+            *count += 1;
+        }
+    }
+}
+
+/// Differences of velocity, acceleration and disturbance between two ready estimates.
+fn differences(a: &algobs::Estimate, b: &algobs::Estimate) -> [f64; 3] {
+    [
+        (a.velocity - b.velocity).abs(),
+        (a.acceleration - b.acceleration).abs(),
+        (a.disturbance.unwrap() - b.disturbance.unwrap()).abs(),
+    ]
+}
+
+/// One number for [`differences`]: accelerations are about ten times the velocities here.
+fn scaled(d: [f64; 3]) -> f64 {
+    d[0].max(d[1] / 10.0).max(d[2] / 10.0)
+}
+
 fn paper_traj(noise: f64, seed: u64) -> Trajectory {
     let c = PaperConfig::default();
     let plant = Plant::new(c.params().unwrap());
@@ -65,13 +96,7 @@ fn noisy_error_attains_the_bound() {
         for seed in 0..20 {
             let traj = paper_traj(1e-3, seed);
             let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
-            for (k, s) in traj.samples().into_iter().enumerate() {
-                let e = obs.update(s);
-                if e.ready {
-                    sum2 += (e.velocity - traj.omega[k]).powi(2);
-                    count += 1;
-                }
-            }
+            pool_velocity_errors(&mut obs, &traj, &mut sum2, &mut count);
         }
         let rms = (sum2 / count as f64).sqrt();
         println!(
@@ -204,13 +229,7 @@ fn another_motor_at_2_khz_attains_the_bound() {
         };
         let traj = open_loop(&plant, &input, &spec);
         let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
-        for (k, s) in traj.samples().into_iter().enumerate() {
-            let e = obs.update(s);
-            if e.ready {
-                sum2 += (e.velocity - traj.omega[k]).powi(2);
-                count += 1;
-            }
-        }
+        pool_velocity_errors(&mut obs, &traj, &mut sum2, &mut count);
     }
     let rms = (sum2 / count as f64).sqrt();
     println!(
@@ -296,16 +315,11 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
             let (a, b) = (fast.update(s), slow.update(s));
             assert_eq!(a.ready, b.ready, "sample {k}");
             if a.ready {
-                let diff = [
-                    (a.velocity - b.velocity).abs(),
-                    (a.acceleration - b.acceleration).abs(),
-                    (a.disturbance.unwrap() - b.disturbance.unwrap()).abs(),
-                ];
+                let diff = differences(&a, &b);
                 for (e, d) in each.iter_mut().zip(diff) {
                     *e = e.max(d);
                 }
-                // (Accelerations are about ten times the velocities here.)
-                let d = diff[0].max(diff[1] / 10.0).max(diff[2] / 10.0);
+                let d = scaled(diff);
                 worst = worst.max(d);
                 if traj.t[k] > 590.0 {
                     worst_late = worst_late.max(d);
@@ -370,11 +384,7 @@ fn sliding_update_equals_the_direct_fir_through_gaps_and_given_directions() {
             assert_eq!(a.ready, b.ready, "T = {window}, sample {k}");
             if a.ready {
                 ready += 1;
-                let disturbance = a.disturbance.unwrap() - b.disturbance.unwrap();
-                worst = worst
-                    .max((a.velocity - b.velocity).abs())
-                    .max((a.acceleration - b.acceleration).abs() / 10.0)
-                    .max(disturbance.abs() / 10.0);
+                worst = worst.max(scaled(differences(&a, &b)));
             }
         }
         assert_eq!((fast.restarts(), slow.restarts()), (4, 4));
