@@ -337,9 +337,9 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
     }
 }
 
-/// Gaps in time (restarts, one of them before the window has filled again), directions given
-/// by the caller, and the switch model's start-up backfill after every restart: the sliding
-/// form answers exactly when and what the direct FIR does.
+/// Gaps in time (shorter than the window, and one longer that empties it), directions given
+/// by the caller, and the switch model's start-up backfill: the sliding sums answer exactly
+/// when and what the window re-summed at every sample does.
 #[test]
 fn sliding_update_equals_the_direct_fir_through_gaps_and_given_directions() {
     let (p, traj) = sine_traj(20.0, 1e-3, 5);
@@ -387,15 +387,16 @@ fn sliding_update_equals_the_direct_fir_through_gaps_and_given_directions() {
                 worst = worst.max(scaled(differences(&a, &b)));
             }
         }
-        assert_eq!((fast.restarts(), slow.restarts()), (4, 4));
+        // Gaps are uneven steps: no restart.
+        assert_eq!((fast.restarts(), slow.restarts()), (0, 0));
         println!(
             "T = {window}, mu = {mu}, given directions {given}: {ready} estimates, sliding vs direct {worst:.2e}"
         );
         assert!(worst < 1e-9, "T = {window}: {worst}");
-        // Four restarts, one of them 50 samples before the next: four windows without an
-        // estimate, and the 50 samples.
+        // The gaps shorter than the window only thin it out; the 0.5 s gap empties it, and
+        // it fills afresh: the start and that refill are the only samples without estimates.
         let n = cfg.samples();
-        assert_eq!(ready, kept.len() - 4 * (n - 1) - 50, "T = {window}");
+        assert_eq!(ready, kept.len() - 2 * (n - 1), "T = {window}");
     }
 }
 

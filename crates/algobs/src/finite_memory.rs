@@ -36,15 +36,21 @@
 //! Fliess & Sira-Ramirez (ESAIM COCV 2003) for the annihilation; Shmaliy (IEEE TSP 2009) for
 //! unbiased finite-memory estimators.
 //!
+//! ## The causal observer on real time stamps
+//! The kernels above are those of a uniform grid. The causal observer (`lag = 0`) computes the
+//! same estimate on the samples' own times instead, whatever the steps (jitter, rounded
+//! stamps, dropped samples, gaps): the window is the span `[t_k - T, t_k]`, the model is the
+//! same regression, and its nine sums slide in O(1) per sample; the derivation is in the
+//! module docs of `time_window.rs` beside this file. On a uniform grid it equals the
+//! kernels' FIR to rounding. The centred smoother (`lag > 0`) runs the kernels' direct FIR and
+//! needs a uniform grid: it restarts where a step is more than 10 % off `step`.
+//!
 //! ## Floating point
 //! `k` sums to zero (`1'k = g_0 = 0`), so the newest position is subtracted before the dot
-//! product: a constant added to `theta` (an encoder offset, or hours of turning one way) leaves
-//! the estimate unchanged in floating point as well. Where the kernels admit it (lag 0, `B T`
-//! neither tiny nor huge) the update is the exact O(1) sliding form of [`crate::sliding`]:
-//! eight sums per accumulator, two accumulators taking turns so that nothing drifts. Otherwise
-//! the direct FIR runs: the ring stores every sample twice so that the window is one
-//! contiguous slice, each output costs `2 N` multiply-adds and nothing accumulates from one
-//! sample to the next.
+//! product of the direct FIR; the causal observer takes positions relative to the first one
+//! since its (re)start and to each accumulator's first: a constant added to `theta` (an
+//! encoder offset, or hours of turning one way) leaves the estimate unchanged in floating
+//! point as well.
 //!
 //! ## Friction reversals and standstill
 //! With [`FiniteMemoryConfig::coulomb`] set (`mu > 0`), the Coulomb friction `mu sign(theta')`
@@ -57,9 +63,9 @@
 //! that straddles a reversal is biased until the reversal has left it (one window).
 //!
 //! ## Validity
-//! The kernels assume a uniform step `h`. A sample whose spacing differs from `h` by more than
-//! 10 % restarts the observer (a gap in the log); a restart, like the start, reports nothing
-//! until the window is full again.
+//! The causal observer accepts any increasing times; what to do with a gap is the caller's
+//! decision (`reset` restarts). A start, a restart, and a step longer than the window report
+//! nothing until the samples span the window again.
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -67,7 +73,8 @@ use alloc::vec::Vec;
 use crate::algebraic::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, positive, MotorParams, ParamError};
-use crate::sliding::{SlidingKernels, SlidingState};
+use crate::sliding::SlidingKernels;
+use crate::time_window::TimeWindow;
 
 pub use crate::phi::phi;
 
@@ -76,9 +83,13 @@ pub use crate::phi::phi;
 pub struct FiniteMemoryConfig {
     /// The motor model (`A`, `B`).
     pub params: MotorParams,
-    /// Window length `T` (s), at least 3 steps.
+    /// Window length `T` (s), at least 3 nominal steps: the causal observer's window is the
+    /// time span `[t_k - T, t_k]`.
     pub window: f64,
-    /// Sampling step `h` (s).
+    /// Nominal sampling step `h` (s). The causal observer (`lag = 0`) runs on the samples' own
+    /// times, whatever the steps; `step` only sizes its buffers ([`Self::capacity`]). The
+    /// uniform kernels ([`FiniteMemoryKernels`]: the bound of a uniform grid, the batch path,
+    /// the centred smoother) are for this step.
     pub step: f64,
     /// How the input acts between samples.
     pub input_model: InputModel,
@@ -91,6 +102,10 @@ pub struct FiniteMemoryConfig {
     /// estimate is for the middle of the window (delayed by `lag` samples, lower variance; for
     /// logs, not loops). Exactness holds for any lag.
     pub lag: usize,
+    /// Most samples the causal observer's window holds; 0: [`Self::capacity`]'s default,
+    /// `2 N + 8` with `N` the samples of a uniform window (room for steps down to half the
+    /// nominal one). When more samples arrive within one span, the oldest leave early.
+    pub max_samples: usize,
 }
 
 impl FiniteMemoryConfig {
@@ -104,6 +119,16 @@ impl FiniteMemoryConfig {
             coulomb: 0.0,
             direction_threshold: 0.0,
             lag: 0,
+            max_samples: 0,
+        }
+    }
+
+    /// The causal observer's ring size: [`Self::max_samples`], or `2 N + 8` when it is 0.
+    pub fn capacity(&self) -> usize {
+        if self.max_samples > 0 {
+            self.max_samples
+        } else {
+            2 * self.samples() + 8
         }
     }
 
@@ -305,24 +330,37 @@ impl FiniteMemoryKernels {
 #[derive(Clone, Debug)]
 pub struct FiniteMemoryObserver {
     kernels: FiniteMemoryKernels,
-    /// Positions, a ring of `N` (the direct FIR also stores each at `i + N`).
+    engine: Engine,
+    /// The uniform-grid sliding form of the kernels, for [`FiniteMemoryObserver::batch`].
+    batch: Option<SlidingKernels>,
+    /// Direction of the latest estimate (for the friction-switch model).
+    direction: f64,
+    restarts: u64,
+}
+
+/// How the observer computes: on the samples' own times (causal), or the precomputed kernels
+/// of a uniform grid (the centred smoother, `lag > 0`).
+// (One per observer, read at every sample: a box would only add an indirection.)
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+enum Engine {
+    Time(TimeWindow),
+    Lagged(Lagged),
+}
+
+/// The direct FIR of the precomputed kernels, for `lag > 0` (uniform grid only).
+#[derive(Clone, Debug)]
+struct Lagged {
+    /// Positions, effective inputs and directions, each a ring of `N` stored twice (at `i` and
+    /// `i + N`), so that the window is one contiguous slice.
     y: Vec<f64>,
-    /// Effective inputs, same layout.
     u: Vec<f64>,
-    /// Direction used for each sample's friction-switch model, same layout.
     dir: Vec<f64>,
-    /// The O(1) form of the kernels, when they admit it (see [`crate::sliding`]).
-    sliding: Option<SlidingKernels>,
-    sliding_state: SlidingState,
     /// Next write index in `0..N`.
     head: usize,
     /// Samples since the last (re)start.
     filled: usize,
     last_t: f64,
-    direction: f64,
-    /// `mu / A`: the switch model's shift of the input per unit of direction.
-    coulomb_over_a: f64,
-    restarts: u64,
 }
 
 impl FiniteMemoryObserver {
@@ -333,67 +371,110 @@ impl FiniteMemoryObserver {
 
     /// An observer on precomputed kernels.
     pub fn with_kernels(kernels: FiniteMemoryKernels) -> Self {
-        let sliding = SlidingKernels::fit(&kernels);
+        let batch = SlidingKernels::fit(&kernels);
         let n = kernels.len();
-        let coulomb_over_a = kernels.config.coulomb / kernels.config.params.a();
+        let c = kernels.config;
+        let engine = if c.lag == 0 {
+            Engine::Time(TimeWindow::new(
+                c.params.a(),
+                c.params.b(),
+                c.window,
+                c.input_model,
+                c.coulomb / c.params.a(),
+                c.capacity(),
+            ))
+        } else {
+            Engine::Lagged(Lagged {
+                y: vec![0.0; 2 * n],
+                u: vec![0.0; 2 * n],
+                dir: vec![0.0; 2 * n],
+                head: 0,
+                filled: 0,
+                last_t: 0.0,
+            })
+        };
         Self {
             kernels,
-            y: vec![0.0; 2 * n],
-            u: vec![0.0; 2 * n],
-            dir: vec![0.0; 2 * n],
-            sliding,
-            sliding_state: SlidingState::default(),
-            head: 0,
-            filled: 0,
-            last_t: 0.0,
+            engine,
+            batch,
             direction: 0.0,
-            coulomb_over_a,
             restarts: 0,
         }
     }
 
-    /// The kernels.
+    /// The kernels of the uniform grid at the configuration's step (the bound, the batch
+    /// path and the centred smoother use them).
     pub fn kernels(&self) -> &FiniteMemoryKernels {
         &self.kernels
     }
 
-    /// How many times a gap in time restarted the observer.
+    /// How many times the centred smoother (`lag > 0`) restarted at a step off its kernels'
+    /// step (the causal observer never restarts by itself).
     pub fn restarts(&self) -> u64 {
         self.restarts
     }
 
-    #[cold]
-    fn restart(&mut self) {
-        self.head = 0;
-        self.filled = 0;
-        self.direction = 0.0;
-        self.sliding_state.reset();
+    /// Samples that left the causal observer's window early because it held
+    /// [`FiniteMemoryConfig::capacity`] samples (the window was shorter than its span there:
+    /// still exact, noisier). 0 for the smoother.
+    pub fn shortened(&self) -> u64 {
+        match &self.engine {
+            Engine::Time(w) => w.shortened(),
+            Engine::Lagged(_) => 0,
+        }
     }
 
-    /// Whether the observer runs the O(1) sliding update (else the direct FIR, `2 N`
-    /// multiply-adds per output).
+    /// Samples in the current window (causal observer; the smoother's full window otherwise).
+    pub fn window_samples(&self) -> usize {
+        match &self.engine {
+            Engine::Time(w) => w.len(),
+            Engine::Lagged(l) => l.filled.min(self.kernels.len()),
+        }
+    }
+
+    /// For the latest estimate, the standard deviations of velocity, acceleration and
+    /// disturbance per unit of white position noise: the Cramer-Rao bound of the window on its
+    /// own time stamps, which the causal observer attains (multiply by the noise's standard
+    /// deviation). `None` before the first estimate, and for the smoother (see
+    /// [`FiniteMemoryKernels::bound`]).
+    pub fn bound_factors(&self) -> Option<[f64; 3]> {
+        match &self.engine {
+            Engine::Time(w) => w.bound_factors(),
+            Engine::Lagged(_) => None,
+        }
+    }
+
+    #[cold]
+    fn restart(&mut self) {
+        self.direction = 0.0;
+        match &mut self.engine {
+            Engine::Time(w) => w.reset(),
+            Engine::Lagged(l) => {
+                l.head = 0;
+                l.filled = 0;
+            }
+        }
+    }
+
+    /// Whether the observer runs the O(1) sliding update (else it re-sums the window, or runs
+    /// the smoother's direct FIR, at every sample).
     pub fn is_sliding(&self) -> bool {
-        self.sliding.is_some()
+        matches!(&self.engine, Engine::Time(w) if w.is_sliding())
     }
 
     /// Batch estimation of a uniformly sampled log at the kernels' step (structure of arrays,
-    /// no friction-switch model, no restarts): see [`SlidingKernels::batch`]. `None` when the
-    /// kernels have no sliding form (then run [`StateEstimator::block`]).
+    /// no friction-switch model, no restarts): see [`SlidingKernels::batch`]. It is not the
+    /// per-sample path (it agrees with it to rounding, about `1e-10`, on a uniform grid): the
+    /// command line does not use it. `None` when the kernels have no sliding form.
     pub fn batch(&self, positions: &[f64], inputs: &[f64], out: [&mut [f64]; 3]) -> Option<usize> {
-        self.sliding
-            .as_ref()
-            .map(|k| k.batch(positions, inputs, out))
+        self.batch.as_ref().map(|k| k.batch(positions, inputs, out))
     }
 
-    /// Use the direct FIR even where the sliding update applies (for comparisons). An observer
-    /// that has already run carries on without a break.
+    /// Re-sum the window at every sample instead of sliding the sums (the reference for
+    /// comparisons). An observer that has already run carries on without a break.
     pub fn force_direct(mut self) -> Self {
-        if self.sliding.take().is_some() {
-            // The sliding path keeps the ring without its mirror: rebuild it for the FIR.
-            let n = self.kernels.len();
-            for v in [&mut self.y, &mut self.u, &mut self.dir] {
-                v.copy_within(0..n, n);
-            }
+        if let Engine::Time(w) = &mut self.engine {
+            w.force_direct();
         }
         self
     }
@@ -418,137 +499,117 @@ impl FiniteMemoryObserver {
         self.update_with(s, Some(direction.clamp(-1.0, 1.0)))
     }
 
-    /// Give the samples stored with direction 0 the direction `d1` (their inputs shift by the
-    /// switch model's friction) and estimate the window again. (Once per start: kept out of the
-    /// per-sample path.)
-    #[cold]
-    #[inline(never)]
-    fn backfill_direction(&mut self, d1: f64) -> [f64; 3] {
-        let shift = -self.coulomb_over_a * d1;
-        for (d, u) in self.dir.iter_mut().zip(self.u.iter_mut()) {
-            if *d == 0.0 {
-                *d = d1;
-                *u += shift;
-            }
-        }
-        self.recompute_window()
-    }
-
-    /// The outputs for the current full window, from scratch (a replay of the window through
-    /// fresh accumulators, or the direct FIR).
-    fn recompute_window(&mut self) -> [f64; 3] {
-        let n = self.kernels.len();
-        let start = self.head; // the oldest sample
-        match &self.sliding {
-            Some(k) => {
-                // The sliding path keeps no mirror: the window wraps around the ring.
-                self.sliding_state.reset();
-                let mut out = [0.0; 3];
-                for j in 0..n {
-                    let i = if start + j < n {
-                        start + j
-                    } else {
-                        start + j - n
-                    };
-                    let (y, u) = (self.y[i], self.u[i]);
-                    if let Some(o) = self.sliding_state.update(k, y, u, (0.0, 0.0)) {
-                        out = o;
-                    }
-                }
-                out
-            }
-            // Disjoint field borrows: no copy of the window, no allocation.
-            None => direct_fir(
-                &self.kernels,
-                &self.y[start..start + n],
-                &self.u[start..start + n],
-            ),
-        }
-    }
-
     #[inline(always)] // (into `update` and `update_with_direction`: no call in between)
     fn update_with(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
         if !s.is_finite() {
             return Estimate::NOT_READY;
         }
-        let cfg = &self.kernels.config;
-        let (step, coulomb, threshold, lag) =
-            (cfg.step, cfg.coulomb, cfg.direction_threshold, cfg.lag);
-        if self.filled > 0 {
-            let dt = s.t - self.last_t;
-            if dt <= 0.0 {
-                return Estimate::NOT_READY;
-            }
-            if (dt - step).abs() > 0.1 * step {
-                self.restart();
-                self.restarts += 1;
-            }
-        }
-        self.last_t = s.t;
-        let n = self.kernels.len();
-        // Friction-switch model: the Coulomb friction of the latest estimated direction moves
-        // into the input. (Without one the input is used as given: no dependence on the last
-        // estimate, so consecutive updates can overlap in the processor.)
-        let direction = given_direction.unwrap_or(self.direction);
-        let u = if coulomb == 0.0 {
-            s.input
-        } else {
-            s.input - self.coulomb_over_a * direction
+        let (coulomb, threshold, lag) = {
+            let c = &self.kernels.config;
+            (c.coulomb, c.direction_threshold, c.lag)
         };
-        // The ring: the sample at `head` leaves the window (when it was full; before, it is
-        // stale and the sliding state ignores it) and the new one takes its place.
-        let head = self.head;
-        let next = if head + 1 == n { 0 } else { head + 1 }; // (a compare: `%` costs more)
-        let leaving = (self.y[head], self.u[head]);
-        self.y[head] = s.position;
-        self.u[head] = u;
-        if coulomb != 0.0 {
-            // (Without a switch model the directions are never read.)
-            self.dir[head] = direction;
-        }
-        self.head = next;
-        self.filled = self.filled.saturating_add(1);
-        let mut out = if let Some(k) = &self.sliding {
-            // O(1): the accumulators see every sample, the window or not.
-            match self.sliding_state.update(k, s.position, u, leaving) {
+        let direction = given_direction.unwrap_or(self.direction);
+        // The direction the newest sample's switch model used (after a backfill, its new one).
+        let mut newest_direction = direction;
+        let out = match &mut self.engine {
+            Engine::Time(w) => {
+                let Some(mut out) = w.push(s.t, s.position, s.input, direction) else {
+                    return Estimate::NOT_READY;
+                };
+                newest_direction = direction;
+                if coulomb > 0.0 && given_direction.is_none() && w.estimates() == 1 {
+                    // The first window since the (re)start was stored with direction 0
+                    // (unknown): give its samples the direction of the first estimate and
+                    // estimate again, so that a start in motion is not biased for two windows.
+                    let d1 = direction_of(out[0], threshold);
+                    if d1 != 0.0 {
+                        if let Some(o) = w.backfill_direction(d1) {
+                            out = o;
+                            newest_direction = d1;
+                        }
+                    }
+                }
+                out
+            }
+            Engine::Lagged(_) => match self.update_lagged(s, direction, given_direction) {
                 Some(out) => out,
                 None => return Estimate::NOT_READY,
-            }
-        } else {
-            // The direct FIR reads the window as one slice: every sample is also stored at
-            // `i + N`, and the window, oldest first, is `next .. next + N`.
-            self.y[head + n] = s.position;
-            self.u[head + n] = u;
-            self.dir[head + n] = direction;
-            if self.filled < n {
-                return Estimate::NOT_READY;
-            }
-            direct_fir(
-                &self.kernels,
-                &self.y[next..next + n],
-                &self.u[next..next + n],
-            )
+            },
         };
-        if self.filled == n && coulomb > 0.0 && given_direction.is_none() {
-            // The first window since the (re)start was stored with direction 0 (unknown): give
-            // its samples the direction of the first estimate and estimate again, so that a
-            // start in motion is not biased for two windows.
-            let d1 = direction_of(out[0], threshold);
-            if d1 != 0.0 {
-                out = self.backfill_direction(d1);
-            }
-        }
         let [velocity, acceleration, constant] = out;
         self.direction = direction_of(velocity, threshold);
         // Total disturbance: the switch model's friction at the estimate's sample plus the
         // estimated constant part.
-        let friction = if coulomb == 0.0 {
-            0.0
-        } else {
-            let at = next + n - 1 - lag;
-            coulomb * self.dir[if at < n { at } else { at - n }]
+        let friction = match &self.engine {
+            _ if coulomb == 0.0 => 0.0,
+            Engine::Time(_) => coulomb * newest_direction,
+            Engine::Lagged(l) => {
+                let n = self.kernels.len();
+                let at = l.head + n - 1 - lag;
+                coulomb * l.dir[if at < n { at } else { at - n }]
+            }
         };
         Estimate::ready(velocity, acceleration).with_disturbance(constant + friction)
+    }
+
+    /// The centred smoother's update: the direct FIR of the uniform kernels, restarting at a
+    /// step more than 10 % off the kernels' step.
+    fn update_lagged(
+        &mut self,
+        s: Sample,
+        direction: f64,
+        given_direction: Option<f64>,
+    ) -> Option<[f64; 3]> {
+        let cfg = self.kernels.config;
+        let n = self.kernels.len();
+        let Engine::Lagged(l) = &mut self.engine else {
+            return None;
+        };
+        if l.filled > 0 {
+            let dt = s.t - l.last_t;
+            if dt <= 0.0 {
+                return None;
+            }
+            if (dt - cfg.step).abs() > 0.1 * cfg.step {
+                l.head = 0;
+                l.filled = 0;
+                self.direction = 0.0;
+                self.restarts += 1;
+            }
+        }
+        l.last_t = s.t;
+        let u = s.input - cfg.coulomb / cfg.params.a() * direction;
+        let head = l.head;
+        let next = if head + 1 == n { 0 } else { head + 1 };
+        for (ring, v) in [
+            (&mut l.y, s.position),
+            (&mut l.u, u),
+            (&mut l.dir, direction),
+        ] {
+            ring[head] = v;
+            ring[head + n] = v;
+        }
+        l.head = next;
+        l.filled = l.filled.saturating_add(1);
+        if l.filled < n {
+            return None;
+        }
+        let mut out = direct_fir(&self.kernels, &l.y[next..next + n], &l.u[next..next + n]);
+        if l.filled == n && cfg.coulomb > 0.0 && given_direction.is_none() {
+            // As for the causal observer: backfill the first window's unknown directions.
+            let d1 = direction_of(out[0], cfg.direction_threshold);
+            if d1 != 0.0 {
+                let shift = -cfg.coulomb / cfg.params.a() * d1;
+                for i in 0..2 * n {
+                    if l.dir[i] == 0.0 {
+                        l.dir[i] = d1;
+                        l.u[i] += shift;
+                    }
+                }
+                out = direct_fir(&self.kernels, &l.y[next..next + n], &l.u[next..next + n]);
+            }
+        }
+        Some(out)
     }
 }
 

@@ -45,6 +45,8 @@ pub mod phi;
 pub mod quadrature;
 #[cfg(feature = "alloc")]
 pub mod sliding;
+#[cfg(feature = "alloc")]
+mod time_window;
 
 pub use algebraic::{AlgebraicConfig, AlgebraicObserver, InputModel};
 pub use backward_difference::BackwardDifference;
