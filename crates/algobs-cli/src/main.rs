@@ -7,6 +7,7 @@ use algobs_lab::identify::{identify, Identification, IdentifyOptions};
 use algobs_lab::log::{self, Columns, EstimateOptions, EstimatorKind, Log};
 use algobs_lab::output::{number, write_atomically, WriteError};
 use algobs_lab::paper::{self, PaperConfig};
+use algobs_lab::pipeline::{self, Prep};
 use algobs_lab::plot::{Figure, Panel, Series};
 use algobs_lab::report;
 use algobs_lab::stream::{Stream, StreamError};
@@ -68,7 +69,7 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum EstimatorArg {
     /// The sliding-window (finite-memory) observer: exact on samples, minimum variance.
     FiniteMemory,
@@ -97,7 +98,7 @@ impl InputModelArg {
 
 #[derive(Args, Clone)]
 struct ColumnArgs {
-    /// Name of the time column (seconds), or of the MAT variable.
+    /// Name of the time column (seconds, or see --time-scale), or of the MAT variable.
     #[arg(long, default_value = "t")]
     time_col: String,
     /// Name of the position column.
@@ -109,11 +110,36 @@ struct ColumnArgs {
     /// How the input acts between rows.
     #[arg(long, value_enum, default_value = "smooth")]
     input_model: InputModelArg,
-    /// A NaN or infinite position or input, or a gap in time (a step over 1.5 median steps):
+    /// A NaN or infinite position or input, or a gap in time (a step over --max-gap):
     /// `error` refuses the log naming the row; `restart` restarts the estimators there, flags
     /// the rows in a `restarted` column and warns with the count.
     #[arg(long, value_enum, default_value = "error")]
     on_bad_sample: BadSampleArg,
+    /// The log's time times S is in seconds (e.g. 1e-3 for a log in milliseconds). The echoed
+    /// `t` column stays the log's value.
+    #[arg(long, value_name = "S")]
+    time_scale: Option<f64>,
+    /// The log's position (after --wrap) times S is in the model's unit (e.g.
+    /// 0.0015339807878856412 = 2 pi/4096 for counts of a 4096-count encoder with A, B in rad).
+    /// The echoed `position` column stays the log's value; the estimates are in the model's
+    /// unit.
+    #[arg(long, value_name = "S")]
+    position_scale: Option<f64>,
+    /// The log's input times S is in the model's unit (A's). The echoed `input` column stays
+    /// the log's value.
+    #[arg(long, value_name = "S")]
+    input_scale: Option<f64>,
+    /// The position wraps modulo P (a counter; P in the log's unit, before --position-scale,
+    /// e.g. 65536 for a 16-bit counter): it is unwrapped exactly, at any speed below P/2 per
+    /// step.
+    #[arg(long, value_name = "P")]
+    wrap: Option<f64>,
+    /// A step longer than this (s, after --time-scale) is a gap: an error, or a restart with
+    /// --on-bad-sample restart; shorter steps are simply uneven steps. Default: a quarter of
+    /// --window; for --window inf, the other estimators and identify, 50 times the log's first
+    /// step.
+    #[arg(long, value_name = "SECONDS")]
+    max_gap: Option<f64>,
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -125,6 +151,47 @@ enum BadSampleArg {
 }
 
 impl ColumnArgs {
+    fn policy(&self) -> log::BadSamples {
+        match self.on_bad_sample {
+            BadSampleArg::Error => log::BadSamples::Error,
+            BadSampleArg::Restart => log::BadSamples::Restart,
+        }
+    }
+
+    /// The preprocessing options, checked.
+    fn prep(&self) -> Result<Prep> {
+        let positive = |name: &str, v: Option<f64>| -> Result<()> {
+            if let Some(x) = v {
+                if !(x.is_finite() && x > 0.0) {
+                    bail!("{name} {x}: must be a finite number > 0");
+                }
+            }
+            Ok(())
+        };
+        let non_zero = |name: &str, v: Option<f64>| -> Result<()> {
+            if let Some(x) = v {
+                if !(x.is_finite() && x != 0.0) {
+                    bail!("{name} {x}: must be a finite number other than 0");
+                }
+            }
+            Ok(())
+        };
+        positive("--time-scale", self.time_scale)?;
+        non_zero("--position-scale", self.position_scale)?;
+        non_zero("--input-scale", self.input_scale)?;
+        positive("--wrap", self.wrap)?;
+        positive("--max-gap", self.max_gap)?;
+        Ok(Prep {
+            time_scale: self.time_scale,
+            position_scale: self.position_scale,
+            input_scale: self.input_scale,
+            wrap: self.wrap,
+            max_gap: self.max_gap,
+            step: None,
+            policy: self.policy(),
+        })
+    }
+
     fn columns(&self) -> Columns {
         Columns {
             time: self.time_col.clone(),
@@ -208,7 +275,9 @@ struct StreamArgs {
     columns: ColumnArgs,
     #[command(flatten)]
     estimator: EstimatorArgs,
-    /// Sampling step for the finite-memory observer (s); default: the first interval.
+    /// Nominal step of the finite-memory observer (s, after --time-scale); it sizes the
+    /// observer's buffers and checks --window (the estimates use the rows' own times).
+    /// Default: the first interval.
     #[arg(long)]
     step: Option<f64>,
     /// Stop at the first bad line instead of reporting and skipping it.
@@ -323,52 +392,57 @@ fn estimate_options(
 }
 
 fn read(input: &Path, columns: &ColumnArgs) -> Result<Log> {
-    let policy = match columns.on_bad_sample {
-        BadSampleArg::Error => log::BadSamples::Error,
-        BadSampleArg::Restart => log::BadSamples::Restart,
-    };
-    let data = log::read_log_with(input, &columns.columns(), policy)?;
-    if policy == log::BadSamples::Restart {
-        let bad = (0..data.len()).filter(|&k| data.is_bad(k)).count();
-        let gaps = data.gaps().len();
-        if bad + gaps > 0 {
-            let places: Vec<u64> = data
-                .restarts()
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| **r)
-                .map(|(k, _)| data.line[k])
-                .collect();
-            let shown: Vec<String> = places.iter().take(10).map(|l| l.to_string()).collect();
-            let more = if places.len() > 10 { ", ..." } else { "" };
-            eprintln!(
-                "warning: {}: {bad} bad sample(s) and {gaps} gap(s); the estimators restart at {} place(s) (lines {}{more})",
-                input.display(),
-                places.len(),
-                shown.join(", ")
-            );
-        }
+    Ok(log::read_log_with(
+        input,
+        &columns.columns(),
+        columns.policy(),
+    )?)
+}
+
+fn warn(messages: impl IntoIterator<Item = String>) {
+    for m in messages {
+        eprintln!("warning: {m}");
     }
-    Ok(data)
 }
 
 fn run_estimate(args: &EstimateArgs) -> Result<()> {
     for out in args.output.iter().chain(&args.plot) {
         refuse_overwriting_input(&args.input, out)?;
     }
+    let prep = args.columns.prep()?;
     let data = read(&args.input, &args.columns)?;
+    let name = args.input.display().to_string();
     let model = args.columns.input_model.model();
+    let window =
+        (args.estimator.estimator == EstimatorArg::FiniteMemory).then_some(args.estimator.window);
     let id = if args.identify {
+        // The same preprocessing as the estimates (its warnings come with those).
+        let (prepared, max_gap, _) = pipeline::prepare(&data, prep, &name, window)?;
         let opts = IdentifyOptions {
             input_model: model,
+            max_gap,
             ..IdentifyOptions::default()
         };
-        Some(identify(&data, &opts).context("identifying the model (--identify)")?)
+        match identify(&prepared, &opts) {
+            Ok(id) => Some(id),
+            Err(e @ algobs_lab::identify::IdentifyError::TooShort { .. }) => {
+                bail!("identifying the model (--identify): {e}; or give --a and --b instead of --identify")
+            }
+            Err(e) => return Err(e).context("identifying the model (--identify)"),
+        }
     } else {
         None
     };
     let options = estimate_options(&args.estimator, model, id.as_ref())?;
-    let estimates = log::estimate(&data, &options)?;
+    if let Some(w) = window.filter(|w| w.is_finite()) {
+        let span =
+            data.stamp(data.len() - 1).since(&data.stamp(0)) * prep.time_scale.unwrap_or(1.0);
+        if w > span {
+            bail!("--window {w} s is longer than the log ({span} s): use a shorter --window");
+        }
+    }
+    let (outputs, pipe) = pipeline::run(&data, options, prep, &name)?;
+    let estimates: Vec<algobs::Estimate> = outputs.iter().map(|o| o.estimate).collect();
     // With an identification: the friction of the identified model at the estimated direction.
     let friction: Option<Vec<Option<f64>>> = id.as_ref().map(|id| {
         let (mu, c) = match (id.coulomb, id.offset, id.coulomb_plus_offset) {
@@ -381,25 +455,19 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
             .map(|e| e.ready.then(|| mu * sign(e.velocity) + c))
             .collect()
     });
-    let mut extra: Vec<(&str, Vec<String>)> = Vec::new();
-    if let Some(f) = &friction {
-        extra.push((
-            "friction",
-            f.iter()
-                .map(|x| x.map(number).unwrap_or_default())
-                .collect(),
-        ));
-    }
-    if args.columns.on_bad_sample == BadSampleArg::Restart {
-        let r = data.restarts();
-        extra.push((
-            "restarted",
-            (0..data.len())
-                .map(|k| if r[k] || data.is_bad(k) { "1" } else { "0" }.to_string())
-                .collect(),
-        ));
-    }
-    let write = |w: &mut dyn Write| log::write_estimates_with(w, &data, &estimates, &extra);
+    let friction_text: Option<Vec<String>> = friction.as_ref().map(|f| {
+        f.iter()
+            .map(|x| x.map(number).unwrap_or_default())
+            .collect()
+    });
+    let write = |w: &mut dyn Write| -> std::io::Result<()> {
+        writeln!(w, "{}", pipe.header(friction_text.is_some()))?;
+        for (k, o) in outputs.iter().enumerate() {
+            let f = friction_text.as_ref().map(|f| f[k].as_str());
+            writeln!(w, "{}", pipe.line(o, f))?;
+        }
+        Ok(())
+    };
     if let Some(path) = &args.plot {
         estimate_figure(&data, &estimates, friction.as_deref(), path)?;
     }
@@ -417,6 +485,10 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
             w.flush().context("writing to stdout")?;
         }
     }
+    let mut pipe = pipe;
+    warn(pipe.take_warnings());
+    warn(pipe.preprocessor().restart_summary());
+    warn(pipe.missing_summary());
     if let Some(id) = &id {
         eprintln!(
             "identified: A = {:.6}, B = {:.6}, coulomb = {}, offset = {}",
@@ -516,13 +588,31 @@ fn run_identify(args: &IdentifyArgs) -> Result<()> {
             bail!("--gain {g} must be a finite number > 0");
         }
     }
-    let data = read(&args.input, &args.columns)?;
+    let prep = args.columns.prep()?;
+    let raw = read(&args.input, &args.columns)?;
+    let name = args.input.display().to_string();
+    let (data, max_gap, warnings) = pipeline::prepare(&raw, prep, &name, None)?;
+    warn(warnings);
     let opts = IdentifyOptions {
         window: args.mf_window,
         input_model: args.columns.input_model.model(),
+        max_gap,
         ..IdentifyOptions::default()
     };
-    let id = identify(&data, &opts)?;
+    let id = match identify(&data, &opts) {
+        Ok(id) => id,
+        Err(e @ algobs_lab::identify::IdentifyError::TooShort { .. }) => {
+            bail!("{e}; use a shorter --mf-window or a longer log")
+        }
+        Err(e) => return Err(e.into()),
+    };
+    if prep.policy == log::BadSamples::Restart {
+        let bad = (0..data.len()).filter(|&k| data.is_bad(k)).count();
+        let gaps = data.gaps(max_gap).len();
+        if bad + gaps > 0 {
+            eprintln!("warning: {name}: {bad} bad sample(s) and {gaps} gap(s); the windows that contain one are left out");
+        }
+    }
     let nullable = |x: Option<f64>| x.map_or(serde_json::Value::Null, |v| json!(v));
     let sd = |x: f64| {
         if x.is_finite() {
@@ -614,17 +704,15 @@ fn run_identify(args: &IdentifyArgs) -> Result<()> {
 }
 
 fn run_stream(args: &StreamArgs) -> Result<()> {
-    if args.columns.on_bad_sample == BadSampleArg::Restart {
-        bail!("stream reports and skips bad lines (or stops at the first with --strict); --on-bad-sample restart is for estimate and identify");
-    }
-    let mut options = estimate_options(&args.estimator, args.columns.input_model.model(), None)?;
+    let mut prep = args.columns.prep()?;
+    let options = estimate_options(&args.estimator, args.columns.input_model.model(), None)?;
     if let Some(h) = args.step {
         if !(h.is_finite() && h > 0.0) {
             bail!("--step {h} must be a finite number of seconds > 0");
         }
-        options.step = h;
+        prep.step = Some(h);
     }
-    let mut stream = Stream::new(args.columns.columns(), options);
+    let mut stream = Stream::new(args.columns.columns(), options, prep);
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
@@ -632,7 +720,9 @@ fn run_stream(args: &StreamArgs) -> Result<()> {
     let mut skipped = 0u64;
     for line in stdin.lock().lines() {
         let line = line.context("reading stdin")?;
-        match stream.push(&line) {
+        let pushed = stream.push(&line);
+        warn(stream.pipeline().take_warnings());
+        match pushed {
             Ok(Some(row)) => writeln!(out, "{row}")?,
             Ok(None) => {
                 if !header_written {
@@ -651,6 +741,8 @@ fn run_stream(args: &StreamArgs) -> Result<()> {
     if skipped > 0 {
         eprintln!("warning: {skipped} bad line(s) skipped");
     }
+    warn(stream.pipeline().preprocessor().restart_summary());
+    warn(stream.pipeline().missing_summary());
     Ok(())
 }
 

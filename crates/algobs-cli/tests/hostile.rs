@@ -160,11 +160,14 @@ fn cases() -> Vec<Case> {
             "t,position,input\n0,1,2\nNaN,1,2\n",
             &["line 3", "'t'", "not a finite number"],
         ),
-        case(
-            "gap",
-            "t,position,input\n0,1,2\n0.001,1,2\n0.002,1,2\n0.010,1,2\n0.011,1,2\n",
-            &["line 5", "gap"],
-        ),
+        Case {
+            extra: vec!["--max-gap", "0.005"],
+            ..case(
+                "gap",
+                "t,position,input\n0,1,2\n0.001,1,2\n0.002,1,2\n0.010,1,2\n0.011,1,2\n",
+                &["line 5", "gap", "--max-gap", "--on-bad-sample restart"],
+            )
+        },
         case(
             "not a MAT-file",
             "this is not a MAT-file",
@@ -444,6 +447,8 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
             est,
             "--on-bad-sample",
             "restart",
+            "--max-gap",
+            "0.01",
             "--output",
             out.to_str().unwrap(),
         ]);
@@ -481,6 +486,8 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
         p,
         "--on-bad-sample",
         "restart",
+        "--max-gap",
+        "0.01",
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -141,7 +141,7 @@ pub fn compare(
     skip: f64,
     centred: bool,
 ) -> Result<Comparison, ParamError> {
-    let h = log.median_step();
+    let h = log.mean_step();
     let force: Vec<f64> = log.input.iter().map(|v| gain * v).collect();
     let force_f = butterworth_filtfilt(&force, 100.0, 1.0 / h);
     // Published pipeline: filtered position, central differences.

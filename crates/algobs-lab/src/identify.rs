@@ -46,6 +46,9 @@ pub struct IdentifyOptions {
     pub direction_window: f64,
     /// How the input acts between samples.
     pub input_model: InputModel,
+    /// A step longer than this (s) is a gap: the windows that contain one are left out
+    /// (infinite: none).
+    pub max_gap: f64,
 }
 
 impl Default for IdentifyOptions {
@@ -55,6 +58,7 @@ impl Default for IdentifyOptions {
             order: 4,
             direction_window: 0.02,
             input_model: InputModel::ZeroOrderHold,
+            max_gap: f64::INFINITY,
         }
     }
 }
@@ -106,7 +110,7 @@ pub struct PerDirection {
 #[derive(Debug, thiserror::Error)]
 pub enum IdentifyError {
     /// Too few windows.
-    #[error("the log is too short for identification: {windows} windows of {window} s (at least {needed} are needed); use a shorter --mf-window or a longer log")]
+    #[error("the log is too short for identification: {windows} windows of {window} s (at least {needed} are needed): a shorter window or a longer log")]
     TooShort {
         /// Windows available.
         windows: usize,
@@ -187,7 +191,7 @@ pub fn modulators(order: u32) -> [Modulator; 3] {
 /// not fit.
 pub fn directions(log: &Log, window: f64) -> Vec<f64> {
     let n = log.len();
-    let h = log.median_step();
+    let h = log.mean_step();
     let half = ((window / h / 2.0).round() as usize).max(2);
     let md = Modulator { a: 2, b: 2 };
     let mut dir = vec![0.0; n];
@@ -360,7 +364,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             opts.window, opts.direction_window, opts.order
         )));
     }
-    let h = log.median_step();
+    let h = log.mean_step();
     let per = (opts.window / h).round() as usize;
     let windows = if per >= 8 {
         (log.len().saturating_sub(1)) / per
@@ -380,7 +384,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
     let mods = modulators(opts.order);
     let k = mods.len();
     // Windows with a bad sample or a gap inside are left out (BadSamples::Restart logs).
-    let restarts = log.restarts();
+    let restarts = log.restarts(opts.max_gap);
     let clean = |i: usize| {
         (i * per..=(i + 1) * per).all(|j| !log.is_bad(j) && (j == i * per || !restarts[j]))
     };

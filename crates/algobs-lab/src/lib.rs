@@ -8,6 +8,8 @@
 //! - [`simulate`]: open- and closed-loop runs that feed estimators only what a sensor gives;
 //! - [`metrics`]: error statistics over time ranges, control-effort measures;
 //! - [`log`]: reading motor logs (CSV) with validation, and running estimators on them;
+//! - [`pipeline`]: the per-sample path of `estimate` and `stream` (time base, units,
+//!   unwrapping, gaps, held input, the estimator, output rows);
 //! - [`output`]: atomic file writing and CSV number formatting;
 //! - [`plot`]: figures (SVG, and PNG for documents);
 //! - [`paper`]: the paper's experiments as data, their summary and figures.
@@ -26,6 +28,7 @@ pub mod noise;
 pub mod ode;
 pub mod output;
 pub mod paper;
+pub mod pipeline;
 pub mod plant;
 pub mod plot;
 pub mod report;

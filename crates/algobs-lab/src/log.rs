@@ -49,10 +49,85 @@ pub struct Log {
     /// Where each sample came from, for messages: the line of a CSV file, the element (from 1)
     /// of a MAT variable.
     pub line: Vec<u64>,
+    /// The time stamps as read, without the rounding of `t` ([`Stamp`]); may be empty (a log
+    /// built from its columns), then [`Log::stamp`] takes them from `t`.
+    pub stamp: Vec<Stamp>,
+}
+
+/// A time stamp kept as an integer part and a fraction, so that the differences of big stamps
+/// (Unix-epoch seconds, `t ~ 1.7e9`, where an `f64` keeps only about 2.4e-7 s) lose none of the
+/// digits of the text: [`Stamp::since`] computes `(int - int0) + (frac - frac0)`.
+///
+/// A decimal text (`[+-]digits[.digits]`, at most 18 integer digits) is split at its point and
+/// each part parsed on its own; any other number (exponent notation, more digits, a MAT-file's
+/// `f64`) is split from its `f64` value (`trunc` and the exact remainder), so it keeps the
+/// `f64`'s resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stamp {
+    /// Whole seconds (in the log's time unit).
+    pub int: i64,
+    /// The fraction, with the sign of the number, `|frac| < 1`.
+    pub frac: f64,
+}
+
+impl Stamp {
+    /// A stamp from an `f64` (exact split).
+    pub fn from_f64(v: f64) -> Self {
+        if v.is_finite() && v.abs() < 9.0e18 {
+            let i = v.trunc();
+            Self {
+                int: i as i64,
+                frac: v - i,
+            }
+        } else {
+            Self { int: 0, frac: v }
+        }
+    }
+
+    /// A stamp from a number's text and its parsed value `v` (see the type's documentation).
+    pub fn parse(text: &str, v: f64) -> Self {
+        let t = text.trim();
+        let (neg, body) = match t.as_bytes().first() {
+            Some(b'-') => (true, &t[1..]),
+            Some(b'+') => (false, &t[1..]),
+            _ => (false, t),
+        };
+        let (ip, fp) = body.split_once('.').unwrap_or((body, ""));
+        let digits = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
+        if !(digits(ip) && digits(fp)) || ip.len() > 18 || (ip.is_empty() && fp.is_empty()) {
+            return Self::from_f64(v);
+        }
+        let int: i64 = if ip.is_empty() {
+            0
+        } else {
+            match ip.parse() {
+                Ok(i) => i,
+                Err(_) => return Self::from_f64(v),
+            }
+        };
+        let frac: f64 = if fp.is_empty() {
+            0.0
+        } else {
+            format!("0.{fp}").parse().unwrap_or(0.0)
+        };
+        if neg {
+            Self {
+                int: -int,
+                frac: -frac,
+            }
+        } else {
+            Self { int, frac }
+        }
+    }
+
+    /// `self - earlier` in the log's time unit.
+    pub fn since(&self, earlier: &Stamp) -> f64 {
+        (self.int as i128 - earlier.int as i128) as f64 + (self.frac - earlier.frac)
+    }
 }
 
 /// What to do with a bad sample (NaN or infinite position or input) or a gap in time (a step
-/// over [`GAP_FACTOR`] times the median step).
+/// over the maximum gap, `--max-gap`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum BadSamples {
     /// Refuse the log, naming the row (the default).
@@ -63,9 +138,6 @@ pub enum BadSamples {
     Restart,
 }
 
-/// A step longer than this many median steps is a gap.
-pub const GAP_FACTOR: f64 = 1.5;
-
 impl Log {
     /// A log from its columns (lines numbered from 2, as in a CSV file with a header).
     pub fn from_columns(t: Vec<f64>, position: Vec<f64>, input: Vec<f64>) -> Self {
@@ -75,6 +147,16 @@ impl Log {
             position,
             input,
             line,
+            stamp: Vec::new(),
+        }
+    }
+
+    /// The time stamp of sample `k` as read ([`Stamp`]).
+    pub fn stamp(&self, k: usize) -> Stamp {
+        if self.stamp.len() == self.t.len() {
+            self.stamp[k]
+        } else {
+            Stamp::from_f64(self.t[k])
         }
     }
 
@@ -84,7 +166,12 @@ impl Log {
             t: self.t[range.clone()].to_vec(),
             position: self.position[range.clone()].to_vec(),
             input: self.input[range.clone()].to_vec(),
-            line: self.line[range].to_vec(),
+            line: self.line[range.clone()].to_vec(),
+            stamp: if self.stamp.len() == self.t.len() {
+                self.stamp[range].to_vec()
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -93,18 +180,18 @@ impl Log {
         !(self.position[k].is_finite() && self.input[k].is_finite())
     }
 
-    /// The samples that follow a gap: `t[k] - t[k-1] > GAP_FACTOR * median step`.
-    pub fn gaps(&self) -> Vec<usize> {
-        let limit = GAP_FACTOR * self.median_step();
+    /// The samples that follow a gap: `t[k] - t[k-1] > max_gap`.
+    pub fn gaps(&self, max_gap: f64) -> Vec<usize> {
         (1..self.len())
-            .filter(|&k| self.t[k] - self.t[k - 1] > limit)
+            .filter(|&k| self.t[k] - self.t[k - 1] > max_gap)
             .collect()
     }
 
-    /// Where the estimators must start afresh: after a bad sample, and after a gap.
-    pub fn restarts(&self) -> Vec<bool> {
+    /// Where the estimators must start afresh: after a bad sample, and after a gap (a step over
+    /// `max_gap`).
+    pub fn restarts(&self, max_gap: f64) -> Vec<bool> {
         let mut r = vec![false; self.len()];
-        for k in self.gaps() {
+        for k in self.gaps(max_gap) {
             r[k] = true;
         }
         for (k, restart) in r.iter_mut().enumerate().skip(1) {
@@ -115,30 +202,12 @@ impl Log {
         r
     }
 
-    /// Check the log against a policy: with [`BadSamples::Error`], a gap is an error naming its
-    /// row (bad values were already refused by the reader).
-    pub fn check(&self, source_name: &str, policy: BadSamples) -> Result<(), LogError> {
-        if policy == BadSamples::Error {
-            if let Some(&k) = self.gaps().first() {
-                return Err(LogError::Gap {
-                    source_name: source_name.to_string(),
-                    line: self.line[k],
-                    step: self.t[k] - self.t[k - 1],
-                    median: self.median_step(),
-                    count: self.gaps().len(),
-                });
-            }
-        }
-        Ok(())
-    }
-    /// The median time step (0 for fewer than two samples).
-    pub fn median_step(&self) -> f64 {
-        let mut d: Vec<f64> = self.t.windows(2).map(|w| w[1] - w[0]).collect();
-        if d.is_empty() {
+    /// The mean time step, `(t_last - t_first) / (n - 1)` (0 for fewer than two samples).
+    pub fn mean_step(&self) -> f64 {
+        if self.len() < 2 {
             return 0.0;
         }
-        let mid = d.len() / 2;
-        *d.select_nth_unstable_by(mid, f64::total_cmp).1
+        (self.t[self.len() - 1] - self.t[0]) / (self.len() - 1) as f64
     }
 
     /// Number of samples.
@@ -265,20 +334,6 @@ pub enum LogError {
         /// The variable.
         variable: String,
     },
-    /// A step much longer than the others.
-    #[error("{source_name}: line {line}: a gap in time: the step before this row is {step} s, more than 1.5 times the median step {median} s ({count} gap(s) in all); use --on-bad-sample restart to restart the estimators there")]
-    Gap {
-        /// The file.
-        source_name: String,
-        /// The row after the gap.
-        line: u64,
-        /// The long step.
-        step: f64,
-        /// The median step.
-        median: f64,
-        /// How many gaps.
-        count: usize,
-    },
     /// Time does not increase strictly.
     #[error("{source_name}: line {line}, column '{column}': time {value} does not increase (previous row: {previous}); times must be strictly increasing")]
     TimeNotIncreasing {
@@ -316,7 +371,6 @@ pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Resu
     } else {
         parse_csv_with(&name, bytes.as_slice(), columns, policy)?
     };
-    log.check(&name, policy)?;
     Ok(log)
 }
 
@@ -445,6 +499,7 @@ pub fn parse_mat_with(
             }
         }
         log.t.push(vectors[0][k]);
+        log.stamp.push(Stamp::from_f64(vectors[0][k]));
         log.position.push(vectors[1][k]);
         log.input.push(vectors[2][k]);
         log.line.push(row);
@@ -593,6 +648,7 @@ pub fn parse_csv_with(
             continue; // blank line
         }
         let mut vals = [0.0; 3];
+        let mut stamp = Stamp::from_f64(0.0);
         for (j, (&i, col)) in idx.iter().zip(names).enumerate() {
             let text = record.get(i).ok_or_else(|| LogError::ShortRow {
                 source_name: name(),
@@ -620,9 +676,12 @@ pub fn parse_csv_with(
                         }
                     }
                 })?;
+            if j == 0 {
+                stamp = Stamp::parse(text, vals[0]);
+            }
         }
-        if let Some(&prev) = log.t.last() {
-            if vals[0] <= prev {
+        if let (Some(&prev), Some(prev_stamp)) = (log.t.last(), log.stamp.last()) {
+            if stamp.since(prev_stamp) <= 0.0 {
                 return Err(LogError::TimeNotIncreasing {
                     source_name: name(),
                     line,
@@ -633,6 +692,7 @@ pub fn parse_csv_with(
             }
         }
         log.t.push(vals[0]);
+        log.stamp.push(stamp);
         log.position.push(vals[1]);
         log.input.push(vals[2]);
         log.line.push(line);
@@ -698,7 +758,9 @@ pub struct EstimateOptions {
     pub coulomb: f64,
     /// Velocity below which the finite-memory observer takes the motor as at rest.
     pub direction_threshold: f64,
-    /// Sampling step for the finite-memory observer's kernels (s); 0: the log's median step.
+    /// Nominal sampling step of the finite-memory observer (s): it sizes the observer's
+    /// buffers; the estimates use the samples' own times. 0: the log's first interval
+    /// ([`crate::pipeline::Pipeline`]).
     pub step: f64,
 }
 
@@ -743,9 +805,8 @@ impl EstimateOptions {
     }
 }
 
-/// A step measured from time stamps, rounded to the nanosecond, so that the same grid gives the
-/// same kernels whichever interval it was measured on (`estimate` uses the median interval,
-/// `stream` the first).
+/// A step measured from time stamps, rounded to the nanosecond (the nominal step: the first
+/// interval, the same in `estimate` and `stream`).
 pub fn round_step(h: f64) -> f64 {
     let r = (h * 1e9).round() / 1e9;
     if r > 0.0 {
@@ -774,37 +835,6 @@ pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
             Sample::new(log.t[k], log.position[k], v)
         })
         .collect()
-}
-
-/// Run the estimator described by `options` over the log: one estimate per row.
-pub fn estimate(log: &Log, options: &EstimateOptions) -> Result<Vec<Estimate>, ParamError> {
-    let mut options = *options;
-    if options.step <= 0.0 {
-        options.step = round_step(log.median_step());
-    }
-    if let EstimatorKind::FiniteMemory { window } = options.kind {
-        let span = log.t.last().copied().unwrap_or(0.0) - log.t.first().copied().unwrap_or(0.0);
-        if window.is_finite() && window > span {
-            return Err(ParamError::NotPositive(
-                "log duration - window (the window is longer than the log)",
-                span - window,
-            ));
-        }
-    }
-    let mut est = options.build()?;
-    let s = samples(log, options.input_model);
-    let restarts = log.restarts();
-    let mut out = vec![Estimate::NOT_READY; s.len()];
-    for (k, sample) in s.iter().enumerate() {
-        if restarts[k] {
-            est.reset();
-        }
-        // A bad sample gives no estimate and never enters the estimator.
-        if !log.is_bad(k) {
-            out[k] = est.update(*sample);
-        }
-    }
-    Ok(out)
 }
 
 /// The header of `estimate`'s output.

@@ -1,11 +1,12 @@
 //! Line-by-line estimation for a live rig: CSV in (header first), CSV out, constant memory.
 //!
-//! The output is exactly what [`crate::log::write_estimates`] writes for the same log and the
-//! same causal estimator (the tests check it), one line out per line in, so a rig can pipe
-//! its samples through `algobs stream` and read the estimates back as they come.
+//! Each data line goes through the same per-sample path as `estimate`'s rows
+//! ([`crate::pipeline::Pipeline`]), so the output is byte for byte what `estimate` writes for
+//! the same log and options, one line out per line in, and a rig can pipe its samples through
+//! `algobs stream` and read the estimates back as they come.
 
-use crate::log::{estimate_row, Columns, EstimateOptions, ESTIMATE_HEADER};
-use algobs::{InputModel, Sample, StateEstimator};
+use crate::log::{BadSamples, Columns, EstimateOptions, Stamp};
+use crate::pipeline::{Pipeline, PipelineError, Prep};
 
 /// A line that could not be used.
 #[derive(Debug, thiserror::Error)]
@@ -30,47 +31,49 @@ pub enum StreamError {
         /// What is wrong, naming the column.
         reason: String,
     },
-    /// The estimator could not be built.
-    #[error("invalid parameters: {0}")]
-    Params(#[from] algobs::ParamError),
+    /// A row that stops the run (a gap, a wrap jump, a window too short for the step).
+    #[error(transparent)]
+    Pipeline(#[from] PipelineError),
 }
 
-/// The streaming state: column positions, the estimator, the previous row.
+/// The streaming state: column positions, the pipeline, the previous time stamp.
 pub struct Stream {
     idx: Option<[usize; 3]>,
     columns: Columns,
-    options: EstimateOptions,
-    estimator: Option<Box<dyn StateEstimator>>,
+    pipeline: Pipeline,
+    policy: BadSamples,
     line: u64,
-    last_t: Option<f64>,
-    previous_input: Option<f64>,
-    /// The first sample, held until the second gives the step.
-    pending: Option<[f64; 3]>,
+    last: Option<Stamp>,
+    last_t: f64,
 }
 
 impl Stream {
-    /// A stream for these columns and estimator options. For the finite-memory observer with
-    /// `options.step == 0`, the step is taken from the first two samples.
-    pub fn new(columns: Columns, options: EstimateOptions) -> Self {
+    /// A stream for these columns, estimator options and preprocessing.
+    pub fn new(columns: Columns, options: EstimateOptions, prep: Prep) -> Self {
         Self {
             idx: None,
             columns,
-            options,
-            estimator: None,
+            pipeline: Pipeline::new(options, prep, "stdin"),
+            policy: prep.policy,
             line: 0,
-            last_t: None,
-            previous_input: None,
-            pending: None,
+            last: None,
+            last_t: 0.0,
         }
     }
 
     /// The output's header.
-    pub fn header(&self) -> &'static str {
-        ESTIMATE_HEADER
+    pub fn header(&self) -> String {
+        self.pipeline.header(false)
+    }
+
+    /// The pipeline (warnings, counts of missing estimates).
+    pub fn pipeline(&mut self) -> &mut Pipeline {
+        &mut self.pipeline
     }
 
     /// Feed one line; `Ok(Some(row))` is the line to print, `Ok(None)` for the header or a blank
-    /// line, `Err` for a line that was not used (the state is unchanged, the stream can go on).
+    /// line, `Err(BadLine)` for a line that was not used (the state is unchanged, the stream can
+    /// go on), any other `Err` stops the run.
     pub fn push(&mut self, text: &str) -> Result<Option<String>, StreamError> {
         self.line += 1;
         let text = text.trim_end_matches(['\r', '\n']);
@@ -105,6 +108,7 @@ impl Stream {
             &self.columns.input,
         ];
         let mut v = [0.0; 3];
+        let mut stamp = Stamp::from_f64(0.0);
         for (j, (&i, name)) in idx.iter().zip(names).enumerate() {
             let f = fields.get(i).ok_or_else(|| {
                 bad(format!(
@@ -114,6 +118,8 @@ impl Stream {
             })?;
             v[j] = match f.parse::<f64>() {
                 Ok(x) if x.is_finite() => x,
+                // A bad position or input is kept under the restart policy; a bad time never.
+                Ok(x) if j > 0 && self.policy == BadSamples::Restart => x,
                 Ok(_) => {
                     return Err(bad(format!(
                         "column '{name}': '{f}' is not a finite number"
@@ -121,54 +127,21 @@ impl Stream {
                 }
                 Err(_) => return Err(bad(format!("column '{name}': '{f}' is not a number"))),
             };
+            if j == 0 {
+                stamp = Stamp::parse(f, v[0]);
+            }
         }
-        if let Some(prev) = self.last_t {
-            if v[0] <= prev {
+        if let Some(prev) = self.last {
+            if stamp.since(&prev) <= 0.0 {
                 return Err(bad(format!(
-                    "column '{}': time {} does not increase (previous: {prev})",
-                    self.columns.time, v[0]
+                    "column '{}': time {} does not increase (previous: {})",
+                    self.columns.time, v[0], self.last_t
                 )));
             }
         }
-        if self.estimator.is_none() {
-            if self.options.step <= 0.0
-                && matches!(
-                    self.options.kind,
-                    crate::log::EstimatorKind::FiniteMemory { .. }
-                )
-            {
-                // Wait for the second sample to know the step; remember this one.
-                if let Some(t0) = self.last_t {
-                    self.options.step = crate::log::round_step(v[0] - t0);
-                } else {
-                    self.last_t = Some(v[0]);
-                    self.pending = Some(v);
-                    self.previous_input = Some(v[2]);
-                    return Ok(Some(estimate_row(
-                        v[0],
-                        v[1],
-                        v[2],
-                        &algobs::Estimate::NOT_READY,
-                    )));
-                }
-            }
-            self.estimator = Some(self.options.build()?);
-            if let Some(p) = self.pending.take() {
-                let s = Sample::new(p[0], p[1], p[2]);
-                self.estimator.as_mut().expect("built").update(s);
-            }
-        }
-        let input = match self.options.input_model {
-            InputModel::Smooth => v[2],
-            InputModel::ZeroOrderHold => self.previous_input.unwrap_or(v[2]),
-        };
-        let e = self
-            .estimator
-            .as_mut()
-            .expect("built")
-            .update(Sample::new(v[0], v[1], input));
-        self.last_t = Some(v[0]);
-        self.previous_input = Some(v[2]);
-        Ok(Some(estimate_row(v[0], v[1], v[2], &e)))
+        let out = self.pipeline.push(line, v[0], stamp, v[1], v[2])?;
+        self.last = Some(stamp);
+        self.last_t = v[0];
+        Ok(Some(self.pipeline.line(&out, None)))
     }
 }
