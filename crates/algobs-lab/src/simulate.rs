@@ -82,6 +82,58 @@ pub fn open_loop(plant: &Plant, input: &Signal, spec: &RunSpec) -> Trajectory {
     traj
 }
 
+/// [`open_loop`] sampled at the given times (any increasing grid: jittered, rounded, with
+/// dropped samples), integrated by `ode5` with `substeps` equal sub-steps per interval (a
+/// tight tolerance: the integrator is independent of the estimators' exact step models), with
+/// noise of standard deviation `noise` from `seed`. The initial state is at `times[0]`.
+pub fn open_loop_at(
+    plant: &Plant,
+    input: &Signal,
+    times: &[f64],
+    initial: [f64; 2],
+    substeps: usize,
+    noise: f64,
+    seed: u64,
+) -> Trajectory {
+    let mut noise = GaussianNoise::new(noise, seed);
+    let mut traj = Trajectory::default();
+    let mut x = initial;
+    let mut f = |t: f64, x: &[f64; 2]| [x[1], plant.acceleration(x[1], input.value(t))];
+    for (k, &t) in times.iter().enumerate() {
+        let v = plant.saturate(input.value(t));
+        traj.push(t, x, plant.acceleration(x[1], v), v, x[0] + noise.sample());
+        if let Some(&next) = times.get(k + 1) {
+            let h = (next - t) / substeps.max(1) as f64;
+            for j in 0..substeps.max(1) {
+                x = dormand_prince_step(&mut f, t + j as f64 * h, &x, h);
+            }
+        }
+    }
+    traj
+}
+
+/// Sample times from 0 to `duration`: nominal step `step`, each step scaled by a uniform
+/// factor in `[1 - jitter, 1 + jitter]`, and each sample after the first dropped with
+/// probability `drop` (seeded; the steps are the independent draws of a portable generator).
+pub fn jittered_times(step: f64, duration: f64, jitter: f64, drop: f64, seed: u64) -> Vec<f64> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut times = vec![0.0];
+    let mut t = 0.0;
+    loop {
+        let r: f64 = rng.random();
+        t += step * (1.0 + jitter * (2.0 * r - 1.0));
+        if t > duration {
+            break;
+        }
+        let d: f64 = rng.random();
+        if d >= drop {
+            times.push(t);
+        }
+    }
+    times
+}
+
 /// A closed-loop run: the trajectory, the estimates the controller used and the reference.
 #[derive(Clone, Debug, Default)]
 pub struct ClosedLoopRun {
