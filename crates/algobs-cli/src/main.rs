@@ -136,8 +136,8 @@ struct ColumnArgs {
     wrap: Option<f64>,
     /// A step longer than this (s, after --time-scale) is a gap: an error, or a restart with
     /// --on-bad-sample restart; shorter steps are simply uneven steps. Default: a quarter of
-    /// --window; for --window inf, the other estimators and identify, 50 times the log's first
-    /// step.
+    /// --window (at least twice the log's first step); for --window inf, the other estimators
+    /// and identify, 50 times the log's first step.
     #[arg(long, value_name = "SECONDS")]
     max_gap: Option<f64>,
 }

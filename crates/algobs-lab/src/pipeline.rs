@@ -38,8 +38,10 @@ pub struct Prep {
     /// The position wraps modulo this, in the log's unit (`--wrap`).
     pub wrap: Option<f64>,
     /// A step longer than this (s, after the time scale) is a gap (`--max-gap`). Default: a
-    /// quarter of a finite window; otherwise (`--window inf`, the paper's observer, the
-    /// backward difference, `identify`) 50 nominal steps.
+    /// quarter of a finite window, at least 2 nominal steps; otherwise (`--window inf`, the
+    /// paper's observer, the backward difference, `identify`) 50 nominal steps. The default is
+    /// known from the first interval on, which sets the nominal step and is never a gap by
+    /// default.
     pub max_gap: Option<f64>,
     /// A nominal step (s, after the time scale) instead of the first interval (`--step`).
     pub step: Option<f64>,
@@ -78,16 +80,27 @@ pub const PERIODS: [(f64, &str); 10] = [
 /// the finite-memory observer's buffers and checks the window, so a jittered or rounded first
 /// interval gives the same value as the grid's step).
 pub fn nominal_step(h: f64) -> f64 {
-    if !(h.is_finite() && h > 0.0) {
-        return h;
+    round_digits(h, 4, f64::round)
+}
+
+/// `x` to `digits` significant digits with `rule` (round, ceil, floor); `x` when not finite
+/// and positive.
+fn round_digits(x: f64, digits: i32, rule: fn(f64) -> f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
     }
-    let e = h.log10().floor() as i32 - 3;
-    let unit = 10f64.powi(e);
-    let r = (h / unit).round() * unit;
+    let e = x.log10().floor() as i32 - (digits - 1);
+    let r = if e < 0 {
+        let unit = 10f64.powi(-e);
+        rule(x * unit) / unit
+    } else {
+        let unit = 10f64.powi(e);
+        rule(x / unit) * unit
+    };
     if r > 0.0 {
         r
     } else {
-        h
+        x
     }
 }
 
@@ -210,9 +223,13 @@ impl Preprocessor {
 
     /// The maximum gap (s), once known.
     pub fn max_gap(&self) -> Option<f64> {
-        self.max_gap
-            .or_else(|| self.window.map(|w| w / 4.0))
-            .or_else(|| self.step.map(|h| GAP_STEPS * h))
+        self.max_gap.or_else(|| {
+            let h = self.step?;
+            Some(match self.window {
+                Some(w) => (w / 4.0).max(2.0 * h),
+                None => GAP_STEPS * h,
+            })
+        })
     }
 
     /// Warnings raised since the last call (each once per run).
@@ -530,13 +547,13 @@ impl Pipeline {
                     let holds = (n + 1e-9).floor() as u64 + 1;
                     return Err(PipelineError::Window(format!(
                         "--window {window} s holds {holds} sample(s) at this log's step {step} s; it needs at least 4: use --window >= {}{ms}",
-                        3.0 * step
+                        round_digits(round_digits(3.0 * step, 12, f64::round), 6, f64::ceil)
                     )));
                 }
                 if n > 1e7 {
                     return Err(PipelineError::Window(format!(
                         "--window {window} s holds more than 1e7 samples at this log's step {step} s: use --window <= {}",
-                        1e7 * step
+                        round_digits(round_digits(1e7 * step, 12, f64::round), 6, f64::floor)
                     )));
                 }
                 // The core's own check on the ratio, without rounding trouble at n = 3.
