@@ -277,7 +277,8 @@ struct StreamArgs {
     estimator: EstimatorArgs,
     /// Nominal step of the finite-memory observer (s, after --time-scale); it sizes the
     /// observer's buffers and checks --window (the estimates use the rows' own times).
-    /// Default: the first interval.
+    /// Default: the first interval. For a rig that does not send time (no time column in the
+    /// header), row k is at k times this.
     #[arg(long)]
     step: Option<f64>,
     /// Stop at the first bad line instead of reporting and skipping it.

@@ -667,3 +667,50 @@ fn the_window_check_says_what_it_needs() {
     );
     assert!(estimate(&p, &["--window", "0.15"]).status.success());
 }
+
+/// `stream --step` for a rig that does not send time: row k is at k * step.
+#[test]
+fn stream_without_a_time_column_uses_the_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let times: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-3).collect();
+    let truth = simulate(&times, 0.0);
+    let p = write(dir.path(), "timed.csv", &exact_csv(&truth));
+    let untimed = {
+        let mut s = String::from("position,input\n");
+        for r in &truth {
+            s += &format!("{},{}\n", r[1], r[2]);
+        }
+        s
+    };
+    let st = run_stdin(
+        &["stream", "--a", "61.14", "--b", "15.14", "--step", "0.001"],
+        untimed.as_bytes(),
+    );
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let est = estimate(&p, &[]);
+    let (a, b) = (
+        fields(&String::from_utf8_lossy(&st.stdout)),
+        fields(&String::from_utf8_lossy(&est.stdout)),
+    );
+    assert_eq!(a.len(), b.len());
+    let mut worst = 0f64;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x[0].parse::<f64>().unwrap(), y[0].parse::<f64>().unwrap());
+        assert_eq!(x[5], y[5]);
+        if x[5] == "1" {
+            worst = worst.max((x[3].parse::<f64>().unwrap() - y[3].parse::<f64>().unwrap()).abs());
+        }
+    }
+    eprintln!("stream --step without a time column: velocity within {worst:.1e} of estimate's");
+    assert!(worst < 1e-9, "{worst}");
+    // Without --step, the missing time column is an error.
+    let o = run_stdin(
+        &["stream", "--a", "61.14", "--b", "15.14"],
+        untimed.as_bytes(),
+    );
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("'t'"));
+}

@@ -546,13 +546,15 @@ impl Pipeline {
                 if n < 3.0 * (1.0 - 1e-9) {
                     let holds = (n + 1e-9).floor() as u64 + 1;
                     return Err(PipelineError::Window(format!(
-                        "--window {window} s holds {holds} sample(s) at this log's step {step} s; it needs at least 4: use --window >= {}{ms}",
+                        "{}: --window {window} s holds {holds} sample(s) at this log's step {step} s; it needs at least 4: use --window >= {}{ms}",
+                        self.pre.source_name,
                         round_digits(round_digits(3.0 * step, 12, f64::round), 6, f64::ceil)
                     )));
                 }
                 if n > 1e7 {
                     return Err(PipelineError::Window(format!(
-                        "--window {window} s holds more than 1e7 samples at this log's step {step} s: use --window <= {}",
+                        "{}: --window {window} s holds more than 1e7 samples at this log's step {step} s: use --window <= {}",
+                        self.pre.source_name,
                         round_digits(round_digits(1e7 * step, 12, f64::round), 6, f64::floor)
                     )));
                 }

@@ -45,10 +45,17 @@ pub struct Stream {
     line: u64,
     last: Option<Stamp>,
     last_t: f64,
+    /// The nominal step, which also times the rows when the header has no time column.
+    step: Option<f64>,
+    time_scale: f64,
+    /// Rows used so far.
+    rows: u64,
 }
 
 impl Stream {
-    /// A stream for these columns, estimator options and preprocessing.
+    /// A stream for these columns, estimator options and preprocessing. With a nominal step
+    /// (`prep.step`) and a header without the time column, row `k` is at `k * step` seconds
+    /// (a rig that does not send time; the echoed `t` is that time).
     pub fn new(columns: Columns, options: EstimateOptions, prep: Prep) -> Self {
         Self {
             idx: None,
@@ -58,6 +65,9 @@ impl Stream {
             line: 0,
             last: None,
             last_t: 0.0,
+            step: prep.step,
+            time_scale: prep.time_scale.unwrap_or(1.0),
+            rows: 0,
         }
     }
 
@@ -89,8 +99,14 @@ impl Stream {
                         found: fields.join(", "),
                     })
             };
+            let time = match (find(&self.columns.time, "time"), self.step) {
+                (Ok(i), _) => i,
+                // No time column: with a step, row k is at k * step.
+                (Err(_), Some(_)) => usize::MAX,
+                (Err(e), None) => return Err(e),
+            };
             self.idx = Some([
-                find(&self.columns.time, "time")?,
+                time,
                 find(&self.columns.position, "position")?,
                 find(&self.columns.input, "input")?,
             ]);
@@ -110,6 +126,13 @@ impl Stream {
         let mut v = [0.0; 3];
         let mut stamp = Stamp::from_f64(0.0);
         for (j, (&i, name)) in idx.iter().zip(names).enumerate() {
+            if i == usize::MAX {
+                // Synthesised time, in seconds: the time scale does not apply.
+                let h = self.step.unwrap_or(1.0) / self.time_scale;
+                v[0] = self.rows as f64 * h;
+                stamp = Stamp::from_f64(v[0]);
+                continue;
+            }
             let f = fields.get(i).ok_or_else(|| {
                 bad(format!(
                     "column '{name}' is missing (the row has {} fields)",
@@ -140,6 +163,7 @@ impl Stream {
             }
         }
         let out = self.pipeline.push(line, v[0], stamp, v[1], v[2])?;
+        self.rows += 1;
         self.last = Some(stamp);
         self.last_t = v[0];
         Ok(Some(self.pipeline.line(&out, None)))
