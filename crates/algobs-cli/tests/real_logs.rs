@@ -714,3 +714,20 @@ fn stream_without_a_time_column_uses_the_step() {
     );
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("'t'"));
 }
+
+/// A first interval unlike the others (a logger's start-up delay, 3 steps long): the nominal
+/// step it gives only sizes the buffers; the estimates stay exact, in estimate and stream.
+#[test]
+fn a_long_first_interval_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut times = vec![0.0];
+    times.extend((0..3000).map(|k| 0.003 + k as f64 * 1e-3));
+    let truth = simulate(&times, 0.0);
+    let p = write(dir.path(), "first.csv", &exact_csv(&truth));
+    let out = stream_equals_estimate(&p, &[]);
+    let o = estimate(&p, &[]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), out);
+    let (err, n) = max_velocity_error(&o, &truth, 0.11);
+    eprintln!("first interval 3 steps long: max velocity error {err:.3e} rad/s over {n} rows");
+    assert!(err <= 1e-5, "{err}");
+}
