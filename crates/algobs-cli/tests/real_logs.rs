@@ -620,12 +620,15 @@ fn hints_name_options_the_command_accepts() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!err.contains("panicked"), "{full:?}: {err}");
         for f in flags(&err) {
-            // clap's own usage lines repeat the command line; the hint test is about ours.
+            // An option of the subcommand: a line of --help that starts with it.
+            let listed = text.lines().any(|l| {
+                let l = l.trim_start();
+                l == f
+                    || l.starts_with(&format!("{f} "))
+                    || l.starts_with('-') && l.contains(&format!(", {f}"))
+            });
             assert!(
-                text.contains(&format!("{f} "))
-                    || text.contains(&format!("{f}\n"))
-                    || text.contains(&format!("{f}="))
-                    || text.contains(&format!("{f},")),
+                listed,
                 "{cmd} prints {f}, which its --help does not list: {err}"
             );
             seen.insert(format!("{cmd} {f}"));
