@@ -465,7 +465,8 @@ fn run_estimate(args: &EstimateArgs) -> Result<()> {
         writeln!(w, "{}", pipe.header(friction_text.is_some()))?;
         for (k, o) in outputs.iter().enumerate() {
             let f = friction_text.as_ref().map(|f| f[k].as_str());
-            writeln!(w, "{}", pipe.line(o, f))?;
+            let (t, x, u) = (data.t[k], data.position[k], data.input[k]);
+            writeln!(w, "{}", pipe.line(t, x, u, o, f))?;
         }
         Ok(())
     };

@@ -430,15 +430,13 @@ pub struct Missing {
     pub restarts: u64,
 }
 
-/// One output row.
-#[derive(Clone, Debug, PartialEq)]
+/// One output row's results (its text: [`Pipeline::line`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
     /// The estimate (not ready for a bad row or during start-up).
     pub estimate: Estimate,
     /// The row is bad or the estimator restarted here.
     pub restarted: bool,
-    /// The row's standard columns ([`ESTIMATE_HEADER`]), no newline.
-    pub text: String,
 }
 
 /// The per-sample path: [`Preprocessor`], held input, the estimator (built at the first row
@@ -484,9 +482,18 @@ impl Pipeline {
         h
     }
 
-    /// An output row's full text (no newline), with the friction column's text when given.
-    pub fn line(&self, out: &Output, friction: Option<&str>) -> String {
-        let mut s = out.text.clone();
+    /// An output row's full text (no newline): the row's raw time, position and input echoed,
+    /// its results, the friction column's text when given, and the `restarted` flag under
+    /// [`BadSamples::Restart`].
+    pub fn line(
+        &self,
+        t_raw: f64,
+        position: f64,
+        input: f64,
+        out: &Output,
+        friction: Option<&str>,
+    ) -> String {
+        let mut s = estimate_row(t_raw, position, input, &out.estimate);
         if let Some(f) = friction {
             s.push(',');
             s += f;
@@ -570,11 +577,10 @@ impl Pipeline {
     }
 
     /// Feed one raw row (its line, time stamp, and position and input as read; NaN only under
-    /// [`BadSamples::Restart`]); returns the output row.
+    /// [`BadSamples::Restart`]); returns the row's results.
     pub fn push(
         &mut self,
         line: u64,
-        t_raw: f64,
         stamp: Stamp,
         position: f64,
         input: f64,
@@ -638,7 +644,6 @@ impl Pipeline {
         Ok(Output {
             estimate: e,
             restarted: p.bad || p.restart,
-            text: estimate_row(t_raw, position, input, &e),
         })
     }
 }
@@ -654,13 +659,7 @@ pub fn run(
     let mut p = Pipeline::new(options, prep, source_name);
     let mut out = Vec::with_capacity(log.len());
     for k in 0..log.len() {
-        out.push(p.push(
-            log.line[k],
-            log.t[k],
-            log.stamp(k),
-            log.position[k],
-            log.input[k],
-        )?);
+        out.push(p.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?);
     }
     Ok((out, p))
 }

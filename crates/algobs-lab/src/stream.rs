@@ -162,10 +162,10 @@ impl Stream {
                 )));
             }
         }
-        let out = self.pipeline.push(line, v[0], stamp, v[1], v[2])?;
+        let out = self.pipeline.push(line, stamp, v[1], v[2])?;
         self.rows += 1;
         self.last = Some(stamp);
         self.last_t = v[0];
-        Ok(Some(self.pipeline.line(&out, None)))
+        Ok(Some(self.pipeline.line(v[0], v[1], v[2], &out, None)))
     }
 }
