@@ -1,10 +1,12 @@
-//! Motor logs: reading them with validation, and running an estimator over them.
+//! Motor logs: reading them with validation, and the estimators they can run (running them is
+//! [`crate::pipeline`]'s, row by row).
 //!
 //! A log is a table with a time column, a position column and an input column (names chosen by
 //! the caller). Reading refuses, with a message naming the file, the line and the column:
 //! an empty file, a header without rows, a missing column (listing the columns found), a short
 //! row, text that is not a number, NaN or infinity, and a time that does not increase strictly.
-//! The time column is the truth: any sampling rate, any (increasing) spacing.
+//! The time column is the truth: any sampling rate, any (increasing) spacing; each stamp is
+//! also kept as read ([`Stamp`]), so that subtracting the first loses no digit.
 
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
@@ -355,7 +357,8 @@ pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     read_log_with(path, columns, BadSamples::Error)
 }
 
-/// [`read_log`] with a policy for bad samples and gaps.
+/// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in
+/// time are judged by [`crate::pipeline`] (`--max-gap`).
 pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|error| LogError::Io {
