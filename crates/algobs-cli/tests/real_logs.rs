@@ -734,3 +734,46 @@ fn a_long_first_interval_changes_nothing() {
     eprintln!("first interval 3 steps long: max velocity error {err:.3e} rad/s over {n} rows");
     assert!(err <= 1e-5, "{err}");
 }
+
+/// `identify` runs the same preprocessing: a 16-bit counter in counts with the time in
+/// milliseconds gives the model in rad and s, as the unwrapped log in rad and s does.
+#[test]
+fn identify_uses_the_same_preprocessing() {
+    let dir = tempfile::tempdir().unwrap();
+    let theta0 = 65000.0 * 2.0 * PI / 4096.0;
+    let (truth, c) = counts(30.0, theta0);
+    let raw = csv(truth
+        .iter()
+        .zip(&c)
+        .map(|(r, n)| format!("{},{},{}", r[0] * 1e3, n.rem_euclid(65536), r[2])));
+    let plain = csv(truth
+        .iter()
+        .zip(&c)
+        .map(|(r, n)| format!("{},{},{}", r[0], *n as f64 * 2.0 * PI / 4096.0, r[2])));
+    let raw = write(dir.path(), "raw.csv", &raw);
+    let plain = write(dir.path(), "plain.csv", &plain);
+    let json = |p: &Path, extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["identify", "--input", p.to_str().unwrap(), "--json"];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let a = json(
+        &raw,
+        &[
+            "--wrap",
+            "65536",
+            "--position-scale",
+            COUNT,
+            "--time-scale",
+            "1e-3",
+        ],
+    );
+    let b = json(&plain, &[]);
+    let (aa, ab) = (a["A"].as_f64().unwrap(), a["B"].as_f64().unwrap());
+    let (ba, bb) = (b["A"].as_f64().unwrap(), b["B"].as_f64().unwrap());
+    eprintln!("identify on a 16-bit counter in ms: A = {aa:.4}, B = {ab:.4}; on the same in rad and s: A = {ba:.4}, B = {bb:.4} (true 61.14, 15.14)");
+    assert!((aa / ba - 1.0).abs() < 1e-6 && (ab / bb - 1.0).abs() < 1e-6);
+    assert!((aa / A - 1.0).abs() < 0.02 && (ab / B - 1.0).abs() < 0.02);
+}

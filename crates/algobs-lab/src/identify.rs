@@ -190,8 +190,12 @@ pub fn modulators(order: u32) -> [Modulator; 3] {
 /// of about `window` seconds (`w = (u(1-u))^2`), 0 where it is exactly zero or the window does
 /// not fit.
 pub fn directions(log: &Log, window: f64) -> Vec<f64> {
+    directions_at(log, window, log.mean_step())
+}
+
+/// [`directions`] with the typical step `h` (s) that sizes the window in samples.
+fn directions_at(log: &Log, window: f64, h: f64) -> Vec<f64> {
     let n = log.len();
-    let h = log.mean_step();
     let half = ((window / h / 2.0).round() as usize).max(2);
     let md = Modulator { a: 2, b: 2 };
     let mut dir = vec![0.0; n];
@@ -364,7 +368,8 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             opts.window, opts.direction_window, opts.order
         )));
     }
-    let h = log.mean_step();
+    // The typical step, gaps left out: it sizes the windows in samples.
+    let h = log.mean_step_within(opts.max_gap);
     let per = (opts.window / h).round() as usize;
     let windows = if per >= 8 {
         (log.len().saturating_sub(1)) / per
@@ -378,7 +383,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             needed: 8,
         });
     }
-    let dir = directions(log, opts.direction_window);
+    let dir = directions_at(log, opts.direction_window, h);
     let fwd = dir.iter().filter(|&&d| d > 0.0).count() as f64 / dir.len() as f64;
     let bwd = dir.iter().filter(|&&d| d < 0.0).count() as f64 / dir.len() as f64;
     let mods = modulators(opts.order);

@@ -212,6 +212,24 @@ impl Log {
         (self.t[self.len() - 1] - self.t[0]) / (self.len() - 1) as f64
     }
 
+    /// The mean of the steps up to `max_gap` (gaps left out); [`Log::mean_step`] when every
+    /// step is a gap.
+    pub fn mean_step_within(&self, max_gap: f64) -> f64 {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for w in self.t.windows(2) {
+            let d = w[1] - w[0];
+            if d <= max_gap {
+                sum += d;
+                n += 1;
+            }
+        }
+        if n > 0 {
+            sum / n as f64
+        } else {
+            self.mean_step()
+        }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
