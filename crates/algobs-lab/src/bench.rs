@@ -78,7 +78,7 @@ pub fn run(n: usize, repeats: usize) -> Vec<BenchRow> {
             }),
         ),
         (
-            "finite-memory, direct FIR (2 x 101 taps per output)",
+            "finite-memory, window re-summed at every sample (O(N))",
             time(&samples, repeats, || {
                 Box::new(FiniteMemoryObserver::with_kernels(kern.clone()).force_direct())
             }),

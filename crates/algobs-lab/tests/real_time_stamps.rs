@@ -231,3 +231,51 @@ fn sliding_equals_the_direct_sums_on_a_jittered_grid_for_ten_minutes() {
         assert!(late < 10.0 * early.max(1e-12), "{early} {late}");
     }
 }
+
+/// Uniform stretches (served by the uniform kernels' sliding form) and jittered ones (the
+/// general sums, rebuilt from the ring at each switch) alternate; the estimates equal the
+/// window re-summed at every sample throughout.
+#[test]
+fn the_uniform_fast_path_and_the_general_sums_agree_across_switches() {
+    let p = paper();
+    let mut times = vec![0.0];
+    for k in 1..20_000 {
+        let jittered = (k / 700) % 2 == 1;
+        let r = ((k * 7919) % 2001) as f64 / 1000.0 - 1.0;
+        let h = if jittered {
+            1e-3 * (1.0 + 0.2 * r)
+        } else {
+            1e-3
+        };
+        times.push(times[k - 1] + h);
+    }
+    let input = Signal::Sine {
+        offset: 0.0,
+        amplitude: 0.5,
+        frequency: 1.0,
+        phase: 0.0,
+    };
+    let traj = open_loop_at(&Plant::new(p), &input, &times, [0.0, 0.0], 4, 1e-3, 2);
+    let mut cfg = FiniteMemoryConfig::new(p, WINDOW, 1e-3);
+    cfg.coulomb = 2.0;
+    cfg.direction_threshold = 0.05;
+    let mut auto = FiniteMemoryObserver::new(cfg).unwrap();
+    let mut reference = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
+    let (mut worst, mut fast) = (0f64, 0usize);
+    for s in traj.samples() {
+        let (a, b) = (auto.update(s), reference.update(s));
+        assert_eq!(a.ready, b.ready);
+        if a.ready {
+            fast += usize::from(auto.serves_uniform_kernels());
+            worst = worst
+                .max((a.velocity - b.velocity).abs())
+                .max((a.disturbance.unwrap() - b.disturbance.unwrap()).abs() / 10.0);
+        }
+    }
+    println!(
+        "fast path on {fast} of {} rows; largest difference {worst:.2e}",
+        traj.t.len()
+    );
+    assert!(fast > 8000 && fast < 12000, "{fast}");
+    assert!(worst < 1e-9, "{worst}");
+}

@@ -3,7 +3,7 @@
 //! `cargo bench -p algobs`: ns per sample for the finite-memory observer (window 0.1 s at
 //! 1 kHz: velocity, acceleration and disturbance together) with its O(1) sliding update (with
 //! and without the friction-switch model) and with the direct FIR (2 x 101 multiply-adds per
-//! output), the paper's observer, the backward difference and the benchmark loop alone; and
+//! output) and on a +-20 % jittered grid, the paper's observer, the backward difference and the benchmark loop alone; and
 //! samples per second over a 1e6-sample log.
 #![allow(missing_docs)] // criterion's macros generate undocumented items
 
@@ -50,6 +50,13 @@ fn streaming(c: &mut Criterion) {
         "finite_memory_sliding_switch_model",
         fm_switch,
     );
+    // Time stamps jittered by +-20 %: every step gets its own step model.
+    run_jittered(
+        &mut g,
+        &samples,
+        "finite_memory_sliding_jittered_20pct",
+        FiniteMemoryObserver::with_kernels(kernels()),
+    );
     run(
         &mut g,
         &samples,
@@ -89,6 +96,32 @@ fn run<E: StateEstimator>(
         b.iter(|| {
             k = if k + 1 < samples.len() { k + 1 } else { 1000 };
             black_box(est.update(black_box(samples[k])))
+        })
+    });
+}
+
+/// [`run`] with steps of `1e-3 (1 + 0.2 r)`, `r` a fixed pseudo-random sequence in [-1, 1].
+fn run_jittered<E: StateEstimator>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    samples: &[Sample],
+    name: &str,
+    est: E,
+) {
+    let steps: Vec<f64> = (0..samples.len())
+        .map(|k| 1e-3 * (1.0 + 0.2 * (((k * 7919) % 2001) as f64 / 1000.0 - 1.0)))
+        .collect();
+    let mut est = est;
+    let mut t = 0.0;
+    for (s, h) in samples[..1000].iter().zip(&steps) {
+        t += h;
+        est.update(Sample { t, ..*s });
+    }
+    let mut k = 1000;
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            k = if k + 1 < samples.len() { k + 1 } else { 1000 };
+            t += steps[k];
+            black_box(est.update(black_box(Sample { t, ..samples[k] })))
         })
     });
 }

@@ -74,7 +74,7 @@ use crate::algebraic::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, positive, MotorParams, ParamError};
 use crate::sliding::SlidingKernels;
-use crate::time_window::TimeWindow;
+use crate::time_window::{TimeWindow, Uniform};
 
 pub use crate::phi::phi;
 
@@ -375,14 +375,18 @@ impl FiniteMemoryObserver {
         let n = kernels.len();
         let c = kernels.config;
         let engine = if c.lag == 0 {
-            Engine::Time(TimeWindow::new(
+            let w = TimeWindow::new(
                 c.params.a(),
                 c.params.b(),
                 c.window,
                 c.input_model,
                 c.coulomb / c.params.a(),
                 c.capacity(),
-            ))
+            );
+            Engine::Time(match &batch {
+                Some(k) => w.with_uniform(Uniform::new(k.clone(), c.step, n)),
+                None => w,
+            })
         } else {
             Engine::Lagged(Lagged {
                 y: vec![0.0; 2 * n],
@@ -454,6 +458,13 @@ impl FiniteMemoryObserver {
                 l.filled = 0;
             }
         }
+    }
+
+    /// Whether the latest estimate came from the uniform kernels' sliding form (the window was
+    /// a uniform grid at the nominal step) rather than the general sums; the two agree to
+    /// rounding.
+    pub fn serves_uniform_kernels(&self) -> bool {
+        matches!(&self.engine, Engine::Time(w) if w.serves_uniform())
     }
 
     /// Whether the observer runs the O(1) sliding update (else it re-sums the window, or runs

@@ -16,7 +16,8 @@
 //!   (eqs. 13 and 15 in the corrected form of ERRATA, run as the real-time integrator chain);
 //! - [`BackwardDifference`]: the paper's baseline (Simulink's Derivative block, once and twice);
 //! - `FiniteMemoryObserver` (feature `alloc`, on with `std`): the sliding-window observer that is
-//!   exact on samples and of minimum variance, with a friction-switch model for reversals;
+//!   exact on the samples' own time stamps (uneven steps, dropped samples) and of minimum
+//!   variance there, with a friction-switch model for reversals;
 //! - [`quadrature`]: the causal, fourth-order, non-uniform quadrature that discretises the
 //!   integrator chain.
 //!

@@ -56,12 +56,26 @@
 //! re-sums the window at every sample instead (O(N), anchored at the window's oldest sample;
 //! also the reference the tests compare the sliding sums with).
 //!
+//! ## The uniform fast path
+//! Where the window is a uniform grid at the nominal step (every step in it within `1e-7` of
+//! it, and as many samples as the precomputed kernels have), the estimate is the same as the
+//! kernels' FIR ([`crate::FiniteMemoryKernels`]: the same window and model), and the kernels'
+//! own O(1) sliding form ([`crate::sliding`]) computes it for half the cost; the accumulators
+//! then rest. The first step off the nominal one restarts the kernels' sliding form, and the
+//! accumulators are rebuilt from the ring (O(N), once; with the zero-state response afresh
+//! from the window's oldest sample, a different free motion that the regression absorbs).
+//! The two computations agree to rounding (about `1e-11` rad/s, a test), not bit for bit;
+//! which one serves depends only on the samples, so every run of the same samples gives the
+//! same numbers.
+//!
 //! ## Steps and time
 //! Times enter relative to the first sample since the (re)start and positions relative to its
 //! position. Each step's model is computed from the step itself; steps that agree to a
-//! relative `1e-9` share one model (a uniform log pays for one), which moves the model's
-//! clock by at most `1e-9` of a step (the velocity by about `1e-9` of itself: the resolution of
-//! an f64 time stamp after three hours at 1 kHz). A sample whose time does not increase is
+//! relative `1e-7` share one model (a uniform log pays for one, even with f64 stamps at
+//! `t = 1e5 s`, whose 1 ms steps vary by `2e-8` of themselves). A model off by `delta` of its
+//! step perturbs the state by about `delta h (theta', theta'')` per step; what happened before
+//! the window is a change of its initial state, to which the estimate is blind, so only the
+//! window's own steps count, and the velocity moves by about `delta` of itself. A sample whose time does not increase is
 //! rejected (state unchanged). Steps of any length are exact; what a gap does to the window
 //! (fewer samples, or none) is the caller's decision to accept or to restart.
 //!
@@ -82,11 +96,12 @@ use alloc::vec::Vec;
 
 use crate::algebraic::InputModel;
 use crate::phi::{phi, StepModel};
+use crate::sliding::{SlidingKernels, SlidingState};
 
 /// Relative slack of the window's span (see the module docs).
 const SPAN_SLACK: f64 = 1e-6;
 /// Steps that agree to this relative tolerance share one step model.
-const STEP_TOLERANCE: f64 = 1e-9;
+const STEP_TOLERANCE: f64 = 1e-7;
 /// Largest `B T` for the sliding sums (the sums lose about `2 B T e^(B T)` in precision).
 const SLIDING_MAX_BT: f64 = 6.0;
 /// Below this `B T`, `psi` is computed by its series (the closed form cancels).
@@ -211,6 +226,23 @@ impl Accumulator {
     }
 }
 
+/// One sample in the ring (one cache line).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Slot {
+    /// Time and position, relative to the first sample since the (re)start.
+    t: f64,
+    y: f64,
+    /// Raw input and the direction its switch-model shift used (for a replay).
+    u: f64,
+    dir: f64,
+    /// `w = y - z(t)`.
+    w: f64,
+    /// `e^(-B h)` of the step ending here.
+    f: f64,
+    /// `e^(-B tau)` in each accumulator.
+    e: [f64; 2],
+}
+
 /// The three estimates at the newest sample: velocity, acceleration, constant disturbance.
 pub(crate) type Outputs = [f64; 3];
 
@@ -239,15 +271,8 @@ pub(crate) struct TimeWindow {
     f11: f64,
     g0: [f64; 2],
     g1: [f64; 2],
-    // The ring of the window's samples: time, position (both relative), raw input, direction,
-    // w, the step factor e^(-B h) of the step ending there, and e^(-B tau) per accumulator.
-    rt: Vec<f64>,
-    ry: Vec<f64>,
-    ru: Vec<f64>,
-    rdir: Vec<f64>,
-    rw: Vec<f64>,
-    rf: Vec<f64>,
-    re: [Vec<f64>; 2],
+    /// The ring of the window's samples.
+    ring: Vec<Slot>,
     head_slot: usize,
     tail_slot: usize,
     /// Samples since the (re)start, and the index of the window's oldest.
@@ -267,6 +292,35 @@ pub(crate) struct TimeWindow {
     shortened: u64,
     /// Estimates since the (re)start.
     estimates: u64,
+    /// The uniform fast path (see the module docs): the kernels' sliding form at the nominal
+    /// step, its state, that step and the kernels' sample count.
+    uniform: Option<Uniform>,
+    /// Index of the newest sample whose step was off the nominal one (or that started a fill).
+    last_irregular: u64,
+    /// Whether the accumulators are kept up to date (off while the fast path serves).
+    live: bool,
+}
+
+/// The uniform-grid fast path.
+#[derive(Clone, Debug)]
+pub(crate) struct Uniform {
+    kernels: SlidingKernels,
+    state: SlidingState,
+    step: f64,
+    samples: usize,
+}
+
+impl Uniform {
+    /// The fast path for windows of `samples` samples at `step`, from the kernels' sliding
+    /// form.
+    pub(crate) fn new(kernels: SlidingKernels, step: f64, samples: usize) -> Self {
+        Self {
+            kernels,
+            state: SlidingState::default(),
+            step,
+            samples,
+        }
+    }
 }
 
 impl TimeWindow {
@@ -304,13 +358,7 @@ impl TimeWindow {
             f11: 1.0,
             g0: [0.0; 2],
             g1: [0.0; 2],
-            rt: vec![0.0; cap],
-            ry: vec![0.0; cap],
-            ru: vec![0.0; cap],
-            rdir: vec![0.0; cap],
-            rw: vec![0.0; cap],
-            rf: vec![1.0; cap],
-            re: [vec![0.0; cap], vec![0.0; cap]],
+            ring: vec![Slot::default(); cap],
             head_slot: 0,
             tail_slot: 0,
             count: 0,
@@ -326,6 +374,9 @@ impl TimeWindow {
             serving: 0,
             shortened: 0,
             estimates: 0,
+            uniform: None,
+            last_irregular: 0,
+            live: true,
         }
     }
 
@@ -338,11 +389,30 @@ impl TimeWindow {
         self.acc = [Accumulator::default(); 2];
         self.serving = 0;
         self.estimates = 0;
+        self.last_irregular = 0;
+        self.live = true;
+        if let Some(fast) = &mut self.uniform {
+            fast.state.reset();
+        }
     }
 
     /// Estimates since the (re)start.
     pub(crate) fn estimates(&self) -> u64 {
         self.estimates
+    }
+
+    /// Serve uniform windows of `fast.samples` samples at `fast.step` by the kernels' sliding
+    /// form (when the ring can hold such a window, and the sums slide).
+    pub(crate) fn with_uniform(mut self, fast: Uniform) -> Self {
+        if self.sliding && fast.samples < self.cap {
+            self.uniform = Some(fast);
+        }
+        self
+    }
+
+    /// Whether the latest estimate came from the uniform fast path.
+    pub(crate) fn serves_uniform(&self) -> bool {
+        !self.live
     }
 
     /// Whether the sums slide (else the window is re-summed at every sample).
@@ -352,7 +422,13 @@ impl TimeWindow {
 
     /// Re-sum the window at every sample (the reference computation).
     pub(crate) fn force_direct(&mut self) {
+        if !self.live && self.count > 0 {
+            // (The fast path left `w` and the response behind.)
+            self.rebuild();
+        }
         self.sliding = false;
+        self.uniform = None;
+        self.live = true;
     }
 
     /// Samples that left the window early because it was full (see the module docs).
@@ -379,9 +455,9 @@ impl TimeWindow {
             return None;
         }
         let m = self.count as usize;
-        for dir in &mut self.rdir[..m] {
-            if *dir == 0.0 {
-                *dir = d;
+        for slot in &mut self.ring[..m] {
+            if slot.dir == 0.0 {
+                slot.dir = d;
             }
         }
         let (t_base, y_base) = (self.t_base, self.y_base);
@@ -389,7 +465,7 @@ impl TimeWindow {
         let mut out = None;
         for i in 0..m {
             // Sample i sits in slot i (the ring started at slot 0 and has not wrapped).
-            let (t, y, u, dir) = (self.rt[i], self.ry[i], self.ru[i], self.rdir[i]);
+            let Slot { t, y, u, dir, .. } = self.ring[i];
             out = self.push_relative(t, y, u, dir);
         }
         self.t_base = t_base;
@@ -455,6 +531,11 @@ impl TimeWindow {
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
         let u_eff = u - self.coulomb_over_a * dir;
+        if !self.live {
+            if let Some(out) = self.push_fast(t, y, u, dir, u_eff) {
+                return out;
+            }
+        }
         let index = self.count;
         let f = if index == 0 {
             self.zp = 0.0;
@@ -462,22 +543,18 @@ impl TimeWindow {
             1.0
         } else {
             let h = t - self.last_t;
-            // (NaN in `self.h` fails the comparison: the first step sets the model.)
-            if !((h - self.h).abs() <= STEP_TOLERANCE * self.h) {
-                self.set_step(h);
+            if let Some(fast) = &mut self.uniform {
+                if !((h - fast.step).abs() <= STEP_TOLERANCE * fast.step) {
+                    self.last_irregular = index;
+                    fast.state.reset();
+                }
             }
-            // The zero-state response over the step (phi.rs: StepModel::input_effect).
-            let (wp, wv) = match self.model {
-                InputModel::ZeroOrderHold => (self.g0[0] * u_eff, self.g0[1] * u_eff),
-                InputModel::Smooth => (
-                    (self.g0[0] - self.g1[0]) * self.u_prev + self.g1[0] * u_eff,
-                    (self.g0[1] - self.g1[1]) * self.u_prev + self.g1[1] * u_eff,
-                ),
-            };
-            let zv = self.zv;
-            self.zp += self.f01 * zv + wp;
-            self.zv = self.f11 * zv + wv;
-            self.f11
+            if self.live {
+                self.advance_response(h, u_eff)
+            } else {
+                // (While the fast path serves, the response and `w` wait for a rebuild.)
+                0.0
+            }
         };
         self.last_t = t;
         self.u_prev = u_eff;
@@ -486,21 +563,21 @@ impl TimeWindow {
         let keep_from = t - self.span_keep;
         while self.tail < index {
             let ts = self.tail_slot;
+            let old = self.ring[ts];
             let full = (index - self.tail) as usize >= self.cap;
-            if !(self.rt[ts] < keep_from || full) {
+            if !(old.t < keep_from || full) {
                 break;
             }
             if full {
                 self.shortened += 1;
             }
-            if self.sliding {
+            if self.sliding && self.live {
                 for j in 0..2 {
-                    let acc = &self.acc[j];
+                    let acc = self.acc[j];
                     if acc.active && self.tail >= acc.first {
-                        let tau = self.rt[ts] - acc.anchor;
-                        let psi = self.psi(tau, self.re[j][ts]);
-                        let dw = self.rw[ts] - acc.w_ref;
-                        self.acc[j].sums.sub(tau, psi, dw);
+                        let tau = old.t - acc.anchor;
+                        let psi = self.psi(tau, old.e[j]);
+                        self.acc[j].sums.sub(tau, psi, old.w - acc.w_ref);
                     }
                 }
             }
@@ -514,6 +591,11 @@ impl TimeWindow {
             self.acc[0].start(index, t, w);
             self.acc[1].active = false;
             self.serving = 0;
+            self.live = true;
+            self.last_irregular = index;
+            if let Some(fast) = &mut self.uniform {
+                fast.state.reset();
+            }
         }
         let ready = t - self.t_fill >= self.span_ready;
         // Roles: the first accumulator starts with the run and serves from the first estimate;
@@ -524,7 +606,7 @@ impl TimeWindow {
             self.acc[0].start(0, t, w);
             self.acc[1].active = false;
             self.serving = 0;
-        } else if self.sliding && ready {
+        } else if self.sliding && self.live && ready {
             let filler = 1 - self.serving;
             if !self.acc[filler].active {
                 self.acc[filler].start(index, t, w);
@@ -535,30 +617,67 @@ impl TimeWindow {
             }
         }
         let hs = self.head_slot;
-        self.rt[hs] = t;
-        self.ry[hs] = y;
-        self.ru[hs] = u;
-        self.rdir[hs] = dir;
-        self.rw[hs] = w;
-        self.rf[hs] = f;
-        if self.sliding {
+        // The fast path's leaving sample is the one `samples` back (still in its slot).
+        let fast_out = match &mut self.uniform {
+            Some(fast) => {
+                let back_slot = if hs >= fast.samples {
+                    hs - fast.samples
+                } else {
+                    hs + self.cap - fast.samples
+                };
+                let back = self.ring[back_slot];
+                let leaving = (back.y, back.u - self.coulomb_over_a * back.dir);
+                fast.state.update(&fast.kernels, y, u_eff, leaving)
+            }
+            None => None,
+        };
+        let mut slot = Slot {
+            t,
+            y,
+            u,
+            dir,
+            w,
+            f,
+            e: [0.0; 2],
+        };
+        if self.sliding && self.live {
             for j in 0..2 {
-                if self.acc[j].active {
-                    let acc = self.acc[j];
+                let acc = self.acc[j];
+                if acc.active {
                     let e = if acc.first == index { 1.0 } else { acc.e * f };
                     self.acc[j].e = e;
-                    self.re[j][hs] = e;
+                    slot.e[j] = e;
                     let tau = t - acc.anchor;
                     let psi = self.psi(tau, e);
                     self.acc[j].sums.add(tau, psi, w - acc.w_ref);
                 }
             }
         }
+        self.ring[hs] = slot;
         self.head_slot = if hs + 1 == self.cap { 0 } else { hs + 1 };
         self.count = index + 1;
         if !ready || self.len() < MIN_SAMPLES {
             return None;
         }
+        if let (Some(out), Some(fast)) = (fast_out, &self.uniform) {
+            if self.last_irregular <= self.tail && self.len() == fast.samples {
+                // A uniform window at the nominal step: the kernels' sliding form serves, and
+                // the accumulators rest until the grid is uneven again.
+                self.live = false;
+                self.estimates += 1;
+                return Some(out);
+            }
+        }
+        if !self.live {
+            self.rebuild();
+        }
+        self.general_output(t, u_eff)
+    }
+
+    /// The estimates at the newest sample (time `t`, effective input `u_eff`) from the
+    /// accumulators (or the window re-summed).
+    #[inline(always)]
+    fn general_output(&mut self, t: f64, u_eff: f64) -> Option<Outputs> {
         let (sums, tau_k, e_k) = if self.sliding {
             let acc = &self.acc[self.serving];
             (acc.sums, t - acc.anchor, acc.e)
@@ -574,21 +693,148 @@ impl TimeWindow {
         Some([velocity, acceleration, constant])
     }
 
+    /// The fast path's sample: a step at the nominal one while the fast path serves. Only the
+    /// ring's raw values and the kernels' sliding form are kept up; `false` (nothing changed)
+    /// when the step is off the nominal one. When the window is no longer one the fast path
+    /// can serve, the accumulators are rebuilt and answer.
+    #[inline(always)]
+    fn push_fast(
+        &mut self,
+        t: f64,
+        y: f64,
+        u: f64,
+        dir: f64,
+        u_eff: f64,
+    ) -> Option<Option<Outputs>> {
+        let fast = self.uniform.as_mut()?;
+        let h = t - self.last_t;
+        if !((h - fast.step).abs() <= STEP_TOLERANCE * fast.step) {
+            return None;
+        }
+        let index = self.count;
+        self.last_t = t;
+        self.u_prev = u_eff;
+        let keep_from = t - self.span_keep;
+        // (The ring holds more than a uniform window: none is pushed out for room.)
+        while self.tail < index && self.ring[self.tail_slot].t < keep_from {
+            self.tail += 1;
+            self.tail_slot = if self.tail_slot + 1 == self.cap {
+                0
+            } else {
+                self.tail_slot + 1
+            };
+        }
+        let hs = self.head_slot;
+        let back_slot = if hs >= fast.samples {
+            hs - fast.samples
+        } else {
+            hs + self.cap - fast.samples
+        };
+        let back = &self.ring[back_slot];
+        let leaving = (back.y, back.u - self.coulomb_over_a * back.dir);
+        let out = fast.state.update(&fast.kernels, y, u_eff, leaving);
+        let slot = &mut self.ring[hs];
+        slot.t = t;
+        slot.y = y;
+        slot.u = u;
+        slot.dir = dir;
+        self.head_slot = if hs + 1 == self.cap { 0 } else { hs + 1 };
+        self.count = index + 1;
+        if let Some(out) = out {
+            if self.last_irregular <= self.tail && (index + 1 - self.tail) as usize == fast.samples
+            {
+                self.estimates += 1;
+                return Some(Some(out));
+            }
+        }
+        self.rebuild();
+        Some(self.general_output(t, u_eff))
+    }
+
+    /// The zero-state response over a step `h` to the input `u_eff` (the exact sampled model of
+    /// phi.rs, `StepModel::input_effect`); returns the step's `e^(-B h)`.
+    #[inline(always)]
+    fn advance_response(&mut self, h: f64, u_eff: f64) -> f64 {
+        // (NaN in `self.h` fails the comparison: the first step sets the model.)
+        if !((h - self.h).abs() <= STEP_TOLERANCE * self.h) {
+            self.set_step(h);
+        }
+        let (wp, wv) = match self.model {
+            InputModel::ZeroOrderHold => (self.g0[0] * u_eff, self.g0[1] * u_eff),
+            InputModel::Smooth => (
+                (self.g0[0] - self.g1[0]) * self.u_prev + self.g1[0] * u_eff,
+                (self.g0[1] - self.g1[1]) * self.u_prev + self.g1[1] * u_eff,
+            ),
+        };
+        let zv = self.zv;
+        self.zp += self.f01 * zv + wp;
+        self.zv = self.f11 * zv + wv;
+        self.f11
+    }
+
+    /// Take the accumulators up again after the fast path served: the window's sums from
+    /// scratch into the first, anchored at the window's oldest sample (it serves; the other
+    /// starts at the next estimate, as after a fill).
+    #[cold]
+    #[inline(never)]
+    fn rebuild(&mut self) {
+        // The response `z` afresh from the window's oldest sample (a response from another
+        // start differs by a free motion, which the regression absorbs), then `w` and the
+        // sums, anchored there.
+        let mut i = self.tail_slot;
+        self.zp = 0.0;
+        self.zv = 0.0;
+        let (mut prev_t, mut e) = (self.ring[i].t, 1.0);
+        let mut first = None;
+        for j in 0..self.len() {
+            let Slot { t, y, u, dir, .. } = self.ring[i];
+            let u_eff = u - self.coulomb_over_a * dir;
+            let f = if j == 0 {
+                1.0
+            } else {
+                self.advance_response(t - prev_t, u_eff)
+            };
+            self.u_prev = u_eff;
+            prev_t = t;
+            let w = y - self.zp;
+            if j > 0 {
+                e *= f;
+            }
+            let (anchor, w_ref) = *first.get_or_insert((t, w));
+            let tau = t - anchor;
+            let psi = self.psi(tau, e);
+            let slot = &mut self.ring[i];
+            slot.w = w;
+            slot.f = f;
+            slot.e[0] = e;
+            if j == 0 {
+                self.acc[0].start(self.tail, t, w);
+            }
+            self.acc[0].sums.add(tau, psi, w - w_ref);
+            i = if i + 1 == self.cap { 0 } else { i + 1 };
+        }
+        self.acc[0].e = e;
+        self.acc[1].active = false;
+        self.serving = 0;
+        self.live = true;
+    }
+
     /// The window's sums from scratch, anchored at its oldest sample, with `tau` and
     /// `e^(-B tau)` at the newest.
     fn direct_sums(&self) -> (Sums, f64, f64) {
         let mut s = Sums::default();
-        let mut slot = self.tail_slot;
-        let (anchor, w_ref) = (self.rt[slot], self.rw[slot]);
+        let mut i = self.tail_slot;
+        let (anchor, w_ref) = (self.ring[i].t, self.ring[i].w);
         let mut e = 1.0;
         let mut tau = 0.0;
         for j in 0..self.len() {
+            let slot = &self.ring[i];
             if j > 0 {
-                e *= self.rf[slot];
+                e *= slot.f;
             }
-            tau = self.rt[slot] - anchor;
-            s.add(tau, self.psi(tau, e), self.rw[slot] - w_ref);
-            slot = if slot + 1 == self.cap { 0 } else { slot + 1 };
+            tau = slot.t - anchor;
+            s.add(tau, self.psi(tau, e), slot.w - w_ref);
+            i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
         (s, tau, e)
     }
@@ -603,11 +849,22 @@ impl TimeWindow {
         {
             return None;
         }
-        let (sums, tau_k, e_k) = if self.sliding {
+        let (sums, tau_k, e_k) = if self.sliding && self.live {
             let acc = &self.acc[self.serving];
             (acc.sums, self.last_t - acc.anchor, acc.e)
         } else {
-            self.direct_sums()
+            // From the time stamps alone (the Gram matrix does not depend on the positions).
+            let mut s = Sums::default();
+            let mut i = self.tail_slot;
+            let anchor = self.ring[i].t;
+            let (mut tau, mut e) = (0.0, 1.0);
+            for _ in 0..self.len() {
+                tau = self.ring[i].t - anchor;
+                e = libm::exp(-self.b * tau);
+                s.add(tau, self.psi(tau, e), 0.0);
+                i = if i + 1 == self.cap { 0 } else { i + 1 };
+            }
+            (s, tau, e)
         };
         let ([vtt, vtp, vpp], det) = sums.gram();
         if !(det > 0.0) {
