@@ -56,9 +56,7 @@ pub struct StepModel {
 impl StepModel {
     /// The model of `theta'' + B theta' + Gamma = A u` over a step `h`.
     pub fn new(a: f64, b: f64, h: f64) -> Self {
-        let x = b * h;
-        let (p1, p2, p3) = (phi(1, x), phi(2, x), phi(3, x));
-        let e = libm::exp(-x);
+        let [e, p1, p2, p3] = phi_0123(b * h);
         let (fa, fb, fc) = (h * p1, -h * h * p2, -h * p1);
         Self {
             f: [[1.0, fa, fb], [0.0, e, fc], [0.0, 0.0, 1.0]],
@@ -83,6 +81,37 @@ impl StepModel {
                 0.0,
             ],
         }
+    }
+}
+
+/// `1/(j + 3)!` for `j = 0..14`: the series of `phi_3(-x)`.
+const PHI3_SERIES: [f64; 14] = {
+    let mut c = [0.0; 14];
+    let mut fact = 6.0;
+    let mut j = 0;
+    while j < 14 {
+        c[j] = 1.0 / fact;
+        fact *= (j + 4) as f64;
+        j += 1;
+    }
+    c
+};
+
+/// `(phi_0, phi_1, phi_2, phi_3)` at `-x`, `x >= 0`, without divisions for `x < 0.5`: the series
+/// of `phi_3` (14 terms: the first left out, `0.5^14/17!`, is below `1e-19`), then the
+/// recurrence `phi_k(-x) = 1/k! - x phi_(k+1)(-x)` downwards (stable: each step multiplies the
+/// error by `x`). From `x = 0.5` on, [`phi`].
+pub fn phi_0123(x: f64) -> [f64; 4] {
+    if x < 0.5 {
+        let mut p3 = PHI3_SERIES[13];
+        for c in PHI3_SERIES[..13].iter().rev() {
+            p3 = c - x * p3;
+        }
+        let p2 = 0.5 - x * p3;
+        let p1 = 1.0 - x * p2;
+        [1.0 - x * p1, p1, p2, p3]
+    } else {
+        [libm::exp(-x), phi(1, x), phi(2, x), phi(3, x)]
     }
 }
 
@@ -131,6 +160,19 @@ mod tests {
             (x[0] - th).abs() < 1e-9 && (x[1] - om).abs() < 1e-6,
             "{x:?} vs {th} {om}"
         );
+        // The division-free phi_0..3 against the series/closed forms of `phi`.
+        for &x in &[0.0, 1e-9, 1e-3, 0.015, 0.1, 0.3, 0.4999, 0.5, 2.0] {
+            let q = phi_0123(x);
+            assert!((q[0] - libm::exp(-x)).abs() < 2e-16, "{x}");
+            for k in 1..4 {
+                let p = phi(k, x);
+                assert!(
+                    (q[k as usize] - p).abs() < 4e-16 * p,
+                    "{x} {k}: {} {p}",
+                    q[k as usize]
+                );
+            }
+        }
         // Continuity across the switch from series to closed form at x = 0.5.
         for k in 1..4 {
             assert!((phi(k, 0.5 - 1e-12) - phi(k, 0.5 + 1e-12)).abs() < 1e-12);

@@ -9,7 +9,7 @@
 //! `z'' + B z' = A u(t)` to the input since the (re)start, `u(t)` interpolated between the
 //! samples by the [`InputModel`] (linear for `Smooth`, held for `ZeroOrderHold`), computed
 //! step by step with the exact sampled model of each step's own length `h_i`
-//! ([`StepModel`]: `z_(i+1) = F(h_i) z_i + w(h_i)`). Every trajectory of
+//! ([`crate::phi::StepModel`]: `z_(i+1) = F(h_i) z_i + w(h_i)`). Every trajectory of
 //! `theta'' + B theta' + Gamma = A u` with a constant `Gamma` differs from `z` by a solution
 //! of `x'' + B x' = -Gamma`, and relative to any anchor time `a` (`tau = t - a`) those are
 //! (derivation in [`psi`]'s docs)
@@ -95,7 +95,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::algebraic::InputModel;
-use crate::phi::{phi, StepModel};
+use crate::phi::{phi, phi_0123};
 use crate::sliding::{SlidingKernels, SlidingState};
 
 /// Relative slack of the window's span (see the module docs).
@@ -473,16 +473,16 @@ impl TimeWindow {
         out
     }
 
-    /// Set the step model for a step `h`.
-    #[cold]
-    #[inline(never)]
+    /// Set the step model for a step `h` (every sample on an uneven grid: kept lean).
     fn set_step(&mut self, h: f64) {
-        let m = StepModel::new(self.a, self.b, h);
+        // StepModel's F and G (phi.rs), without its inverse.
+        let [e, p1, p2, p3] = phi_0123(self.b * h);
+        let ah = self.a * h;
         self.h = h;
-        self.f01 = m.f[0][1];
-        self.f11 = m.f[1][1];
-        self.g0 = m.g0;
-        self.g1 = m.g1;
+        self.f01 = h * p1;
+        self.f11 = e;
+        self.g0 = [ah * h * p2, ah * p1];
+        self.g1 = [ah * h * p3, ah * p2];
     }
 
     /// `psi(tau)` from `tau` and `e = e^(-B tau)`.
