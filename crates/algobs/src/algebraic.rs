@@ -48,26 +48,9 @@
 //! grow like `t^4` and never forget: this observer is meant for runs of seconds, not hours, and
 //! passes position noise straight through its `(6/t - B) theta` term.
 
-use crate::estimator::{Estimate, Sample, StateEstimator};
+use crate::estimator::{Estimate, InputModel, Sample, StateEstimator};
 use crate::params::{non_negative, MotorParams, ParamError};
 use crate::quadrature::CubicWeights;
-
-/// How the input behaves between two samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum InputModel {
-    /// The input is a smooth signal sampled at the sample times (interpolated by cubics, like the
-    /// position). Right for logged analogue signals and open-loop simulations.
-    #[default]
-    Smooth,
-    /// The input is piecewise constant, as a digital controller's output through a zero-order
-    /// hold, and a sample's `input` is the value that was held over the interval *ending* at
-    /// that sample, `[t[k-1], t[k])`: what a control loop knows when it samples at `t[k]`,
-    /// before it computes its next output. (A log whose row `k` holds the output computed at
-    /// `t[k]` is shifted by one row to this convention; the lab crate's log estimation does it.)
-    /// The acceleration reported at `t[k]` is the one just before `t[k]`. The first sample's
-    /// input is not used.
-    ZeroOrderHold,
-}
 
 /// Configuration of an [`AlgebraicObserver`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,5 +1,32 @@
 //! The streaming estimator interface: one sample of position and input in, one estimate out.
 
+/// How the input behaves between two samples: one meaning for every estimator.
+///
+/// A [`Sample`]'s `input` at `t_k` is
+/// - [`InputModel::Smooth`]: the value at `t_k` of a smooth signal (a logged analogue input, a
+///   simulation's input). Each estimator interpolates between samples to its own order: the
+///   paper's observer integrates the cubic through the last four samples (its quadrature), the
+///   model-based observers (finite memory, growing window) the straight line between two,
+///   for which their sampled model is exact. The acceleration at `t_k` is the model's, with
+///   the input's value at `t_k`.
+/// - [`InputModel::ZeroOrderHold`]: a piecewise-constant input, as a digital controller's
+///   output through a zero-order hold, and the sample's `input` is the value that was held
+///   over the interval *ending* at that sample, `(t_(k-1), t_k]`: what a control loop knows
+///   when it samples at `t_k`, before it computes its next output. The acceleration reported
+///   at `t_k` is the one just *before* `t_k`, under that input. The first sample's input is
+///   not used. A log whose row `k` holds the output computed at `t_k` and held until `t_(k+1)`
+///   (what a controller writes) is shifted by one row to this convention: the user-path
+///   library's pipeline does it for `--input-model hold`, so there row `k`'s reported
+///   acceleration is the one under row `k - 1`'s command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum InputModel {
+    /// A smooth input sampled at the sample times.
+    #[default]
+    Smooth,
+    /// A held input; a sample carries the value held over the interval ending at it.
+    ZeroOrderHold,
+}
+
 /// One measurement: time, measured position and input voltage.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Sample {
@@ -8,7 +35,7 @@ pub struct Sample {
     /// Measured position `theta` (rad, or whatever length unit the model uses).
     pub position: f64,
     /// Input `V` at time `t` (volts). How the input behaves between samples is a property of
-    /// the estimator's configuration (see [`crate::InputModel`]).
+    /// the estimator's configuration (see [`InputModel`]).
     pub input: f64,
 }
 

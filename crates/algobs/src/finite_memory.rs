@@ -70,9 +70,9 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::algebraic::InputModel;
+use crate::estimator::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
-use crate::params::{non_negative, positive, MotorParams, ParamError};
+use crate::params::{in_range, non_negative, positive, MotorParams, ParamError};
 use crate::sliding::SlidingKernels;
 use crate::time_window::{TimeWindow, Uniform};
 
@@ -143,19 +143,20 @@ impl FiniteMemoryConfig {
         positive("step", self.step)?;
         non_negative("Coulomb coefficient of the switch model", self.coulomb)?;
         non_negative("direction threshold", self.direction_threshold)?;
+        // (Samples in a uniform window at the nominal step: round(T/h) + 1.)
         let n = self.window / self.step;
-        if self.lag >= self.samples() {
-            return Err(ParamError::NotPositive(
-                "window samples - lag",
-                self.samples() as f64 - self.lag as f64,
-            ));
-        }
-        if !(3.0..=1e7).contains(&n) {
-            return Err(ParamError::NotPositive(
-                "window/step - 3 (the window must hold at least 4 and at most 1e7 samples)",
-                n - 3.0,
-            ));
-        }
+        in_range(
+            "window/step (the nominal steps in a window: it holds window/step + 1 samples)",
+            n,
+            3.0,
+            1e7,
+        )?;
+        in_range(
+            "lag (samples between the window's end and the estimate)",
+            self.lag as f64,
+            0.0,
+            self.samples() as f64 - 1.0,
+        )?;
         Ok(())
     }
 }
@@ -211,10 +212,9 @@ impl FiniteMemoryKernels {
         let mut position: [Vec<f64>; 3] = [vec![0.0; n1], vec![0.0; n1], vec![0.0; n1]];
         let mut variance_factor = [0.0; 3];
         for (q, g) in gs.iter().enumerate() {
-            let coef = crate::sliding::solve(xtx, *g).ok_or(ParamError::NotFinite(
-                "window (its regression is singular)",
-                config.window,
-            ))?;
+            let coef = crate::sliding::solve(xtx, *g).ok_or(ParamError::Singular {
+                what: "the window's regression cannot separate its three unknowns",
+            })?;
             variance_factor[q] = g[0] * coef[0] + g[1] * coef[1] + g[2] * coef[2];
             for (j, k) in position[q].iter_mut().enumerate() {
                 let x = col(j);

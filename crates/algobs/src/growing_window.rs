@@ -96,7 +96,7 @@
 // 3x3 matrix algebra reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
-use crate::algebraic::InputModel;
+use crate::estimator::InputModel;
 use crate::estimator::{Estimate, Sample, StateEstimator};
 use crate::params::{non_negative, MotorParams, ParamError};
 use crate::phi::StepModel;

@@ -1,5 +1,28 @@
 //! # algobs: algebraic state estimation for DC motors
 //!
+//! ```
+//! use algobs::{FiniteMemoryConfig, FiniteMemoryObserver, MotorParams, Sample, StateEstimator};
+//!
+//! // The paper's motor: theta'' + B theta' + mu sign(theta') = A V.
+//! let params = MotorParams::new(61.14, 15.14, 2.0)?;
+//! // A 0.1 s window; the nominal step (1 ms) only sizes the buffers: any steps are exact.
+//! let mut observer = FiniteMemoryObserver::new(FiniteMemoryConfig::new(params, 0.1, 1e-3))?;
+//! // Turning at 2 rad/s against the friction: V = (B 2 + mu)/A holds the speed. The log's
+//! // time stamps are uneven (a jittered clock).
+//! let volts = (15.14 * 2.0 + 2.0) / 61.14;
+//! let mut t = 0.0;
+//! for k in 0..300 {
+//!     t += 1e-3 * (1.0 + 0.2 * ((k * 37 % 11) as f64 / 10.0 - 0.5));
+//!     let estimate = observer.update(Sample::new(t, 5.0 + 2.0 * t, volts));
+//!     if let Some((velocity, acceleration)) = estimate.state() {
+//!         assert!((velocity - 2.0).abs() < 1e-9 && acceleration.abs() < 1e-6);
+//!         // The friction (and any offset), in acceleration units:
+//!         assert!((estimate.disturbance.unwrap() - 2.0).abs() < 1e-6);
+//!     }
+//! }
+//! # Ok::<(), algobs::ParamError>(())
+//! ```
+//!
 //! A DC motor driven by a current-controlled servo amplifier obeys
 //!
 //! ```text
@@ -27,6 +50,11 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+// The README's Rust snippets are doctests too.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;
+
 #[cfg(feature = "std")]
 extern crate std;
 
@@ -49,10 +77,10 @@ pub mod sliding;
 #[cfg(feature = "alloc")]
 mod time_window;
 
-pub use algebraic::{AlgebraicConfig, AlgebraicObserver, InputModel};
+pub use algebraic::{AlgebraicConfig, AlgebraicObserver};
 pub use backward_difference::BackwardDifference;
 pub use control::{PdConfig, PdController};
-pub use estimator::{Estimate, Sample, StateEstimator};
+pub use estimator::{Estimate, InputModel, Sample, StateEstimator};
 #[cfg(feature = "alloc")]
 pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};

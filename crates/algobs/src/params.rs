@@ -2,7 +2,9 @@
 
 use core::fmt;
 
-/// Why a set of parameters was refused.
+/// Why a set of parameters was refused. Each variant names the parameter (by the name the
+/// configuration gives it) and the value; [`ParamError::OutOfRange`] also gives the range
+/// that would be accepted, [`ParamError::Singular`] says what cannot be computed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ParamError {
     /// The named parameter is NaN or infinite.
@@ -11,6 +13,24 @@ pub enum ParamError {
     NotPositive(&'static str, f64),
     /// The named parameter must not be negative.
     Negative(&'static str, f64),
+    /// The named parameter (or a quantity derived from the parameters, such as the samples in
+    /// a window) is outside `[min, max]`.
+    OutOfRange {
+        /// What is out of range.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The smallest accepted value.
+        min: f64,
+        /// The largest accepted value.
+        max: f64,
+    },
+    /// The parameters make a computation singular (for example a window whose regression
+    /// cannot separate its unknowns).
+    Singular {
+        /// What is singular, and why.
+        what: &'static str,
+    },
 }
 
 impl fmt::Display for ParamError {
@@ -23,12 +43,37 @@ impl fmt::Display for ParamError {
             ParamError::Negative(name, v) => {
                 write!(f, "parameter {name} = {v} must not be negative")
             }
+            ParamError::OutOfRange {
+                name,
+                value,
+                min,
+                max,
+            } => {
+                write!(
+                    f,
+                    "{name} = {value} is out of range: it must be in [{min}, {max}]"
+                )
+            }
+            ParamError::Singular { what } => write!(f, "singular: {what}"),
         }
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for ParamError {}
+impl core::error::Error for ParamError {}
+
+/// Check that `value` lies in `[min, max]` (NaN does not).
+pub fn in_range(name: &'static str, value: f64, min: f64, max: f64) -> Result<f64, ParamError> {
+    if value >= min && value <= max {
+        Ok(value)
+    } else {
+        Err(ParamError::OutOfRange {
+            name,
+            value,
+            min,
+            max,
+        })
+    }
+}
 
 /// Check that `value` is finite and strictly positive.
 pub fn positive(name: &'static str, value: f64) -> Result<f64, ParamError> {
@@ -175,6 +220,12 @@ mod tests {
             Err(ParamError::Negative("mu", _))
         ));
         assert!(MotorParams::new(1.0, 0.0, 0.0).is_ok());
+        let e = in_range("window samples", 2.0, 4.0, 1e7).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "window samples = 2 is out of range: it must be in [4, 10000000]"
+        );
+        assert!(in_range("x", f64::NAN, 0.0, 1.0).is_err());
         assert!(MotorParams::from_physical(0.0, 1.0, 1.0, 1.0, 0.0).is_err());
     }
 }

@@ -94,7 +94,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::algebraic::InputModel;
+use crate::estimator::InputModel;
 use crate::phi::{phi, phi_0123};
 use crate::sliding::{SlidingKernels, SlidingState};
 
