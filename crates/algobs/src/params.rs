@@ -181,6 +181,7 @@ impl MotorParams {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
 
     #[test]
@@ -222,7 +223,7 @@ mod tests {
         assert!(MotorParams::new(1.0, 0.0, 0.0).is_ok());
         let e = in_range("window samples", 2.0, 4.0, 1e7).unwrap_err();
         assert_eq!(
-            e.to_string(),
+            std::format!("{e}"),
             "window samples = 2 is out of range: it must be in [4, 10000000]"
         );
         assert!(in_range("x", f64::NAN, 0.0, 1.0).is_err());
