@@ -1,0 +1,162 @@
+//! The paper's claims as checks, each with a threshold fixed in code before any result is seen.
+
+use super::summary::{ByEstimator, Summary};
+use serde::Serialize;
+
+/// One checked number of a claim.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Check {
+    /// What is measured.
+    pub what: String,
+    /// The measured value.
+    pub value: f64,
+    /// The threshold, as text (`<= 1e-3`, `>= 30`).
+    pub threshold: String,
+    /// Whether the value meets the threshold.
+    pub pass: bool,
+}
+
+/// One claim of the paper (ERRATA, "What the paper claims") with its checks.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Claim {
+    /// Number in ERRATA's list.
+    pub id: u8,
+    /// The claim in words.
+    pub statement: &'static str,
+    /// Why the thresholds are what they are (fixed before looking at the results).
+    pub justification: &'static str,
+    /// The checks.
+    pub checks: Vec<Check>,
+    /// Figures that show it (file stems).
+    pub figures: Vec<&'static str>,
+}
+
+impl Claim {
+    /// True when every check passes.
+    pub fn pass(&self) -> bool {
+        self.checks.iter().all(|c| c.pass)
+    }
+}
+
+fn at_most(what: &str, value: f64, limit: f64) -> Check {
+    Check {
+        what: what.into(),
+        value,
+        threshold: format!("<= {limit:e}"),
+        pass: value <= limit,
+    }
+}
+
+fn at_least(what: &str, value: f64, limit: f64) -> Check {
+    Check {
+        what: what.into(),
+        value,
+        threshold: format!(">= {limit:e}"),
+        pass: value >= limit,
+    }
+}
+
+fn between(what: &str, value: f64, lo: f64, hi: f64) -> Check {
+    Check {
+        what: what.into(),
+        value,
+        threshold: format!("in [{lo:e}, {hi:e}]"),
+        pass: value >= lo && value <= hi,
+    }
+}
+
+/// The paper's claims, checked against the summary. The thresholds are constants of this
+/// function, set from the paper's words and the issue's acceptance criteria, not from results.
+pub fn claims(s: &Summary) -> Vec<Claim> {
+    let o = &s.open_loop;
+    let f = &s.friction;
+    let c = &s.control;
+    let ratio = |b: &ByEstimator| b.backward_difference / b.algebraic;
+    vec![
+        Claim {
+            id: 1,
+            statement: "Without noise the algebraic velocity matches the numerical derivative to about 1e-3; the acceleration differs more, because the numerical method differentiates twice.",
+            justification: "'Of the order of 1e-3' is read as within a factor 10 either side: [1e-4, 1e-2]. 'Differs more': the acceleration difference must exceed the velocity difference. Also the algebraic estimate must be the accurate one: its own errors within the acceptance limits of part 1 (2e-3 rad/s, 0.1 rad/s^2 on [0.05, 2] s).",
+            checks: vec![
+                between("max abs velocity difference on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_difference, 1e-4, 1e-2),
+                at_least(
+                    "acceleration difference / velocity difference",
+                    o.noiseless.acceleration_max_abs_difference / o.noiseless.velocity_max_abs_difference,
+                    1.0,
+                ),
+                at_most("algebraic max velocity error on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_error, 2e-3),
+                at_most("algebraic max acceleration error on [0.05, 2] s (rad/s^2)", o.noiseless.acceleration_max_abs_error, 0.1),
+            ],
+            figures: vec!["fig03_noiseless_estimates"],
+        },
+        Claim {
+            id: 2,
+            statement: "With position noise of standard deviation 1e-3, numerical derivatives are useless (the acceleration especially) while the algebraic estimates stay accurate without any filter.",
+            justification: "Issue acceptance: algebraic velocity RMS <= 0.03 rad/s and 30x better than the backward difference; acceleration RMS <= 0.3 rad/s^2 and 1000x better (RMS over [0.1, 2] s).",
+            checks: vec![
+                at_most("algebraic velocity RMS error (rad/s)", o.noisy.velocity_rms_error.algebraic, 0.03),
+                at_least("backward / algebraic velocity RMS", ratio(&o.noisy.velocity_rms_error), 30.0),
+                at_most("algebraic acceleration RMS error (rad/s^2)", o.noisy.acceleration_rms_error.algebraic, 0.3),
+                at_least("backward / algebraic acceleration RMS", ratio(&o.noisy.acceleration_rms_error), 1000.0),
+            ],
+            figures: vec!["fig04_noisy_estimates"],
+        },
+        Claim {
+            id: 3,
+            statement: "The Coulomb coefficient estimated with algebraic states is right from (almost) the start and stays right; with numerical states it is wrong until the trajectory ends, and with noise it is unreadable.",
+            justification: "'Right': error <= 1e-3 after 0.5 s (issue acceptance) and <= 5 % of mu from 0.05 s on ('almost the start'). 'Wrong until the trajectory ends': the backward-difference error during the move [0.05, 1] s exceeds 5 % of mu. 'Unreadable': with noise, the backward-difference RMS error is 1000x the algebraic one, which is <= 0.3.",
+            checks: vec![
+                at_most("algebraic mu max error on [0.5, 2] s", f.noiseless.mu_max_abs_error_after_0_5s.algebraic, 1e-3),
+                at_most("algebraic mu max error on [0.05, 2] s", f.noiseless.mu_max_abs_error.algebraic, 0.05 * f.mu),
+                at_least("backward-difference mu max error on [0.05, 1] s", f.noiseless.mu_max_abs_error_during_move.backward_difference, 0.05 * f.mu),
+                at_most("algebraic mu RMS error with noise", f.noisy.mu_rms_error.algebraic, 0.3),
+                at_least("backward / algebraic mu RMS with noise", ratio(&f.noisy.mu_rms_error), 1000.0),
+            ],
+            figures: vec!["fig06_coulomb_noiseless", "fig07_coulomb_noisy"],
+        },
+        Claim {
+            id: 4,
+            statement: "In PD control both methods track alike without noise; with noise the numerical PD's voltage is rough and would saturate the amplifier, the algebraic PD's is smooth with less effort.",
+            justification: "Issue acceptance: noiseless tracking RMS within 10 %; with noise within 1.5x, backward-difference voltage total variation >= 10x the algebraic one, algebraic voltage never at the limit, and (Fig. 14a) the backward-difference voltage reaches the limit. Compensation must reduce the tracking error (sign check).",
+            checks: vec![
+                at_most(
+                    "noiseless tracking RMS: abs(algebraic / backward - 1)",
+                    (c.noiseless.tracking_rms_error.algebraic / c.noiseless.tracking_rms_error.backward_difference - 1.0).abs(),
+                    0.1,
+                ),
+                at_most(
+                    "noisy tracking RMS: algebraic / backward",
+                    c.noisy.tracking_rms_error.algebraic / c.noisy.tracking_rms_error.backward_difference,
+                    1.5,
+                ),
+                at_least("noisy voltage total variation: backward / algebraic", ratio(&c.noisy.voltage_total_variation), 10.0),
+                at_most("noisy algebraic saturated fraction", c.noisy.saturated_fraction.algebraic, 0.0),
+                at_least("noisy backward-difference saturated fraction", c.noisy.saturated_fraction.backward_difference, 1e-3),
+                at_most(
+                    "algebraic tracking RMS with / without compensation",
+                    c.noiseless.tracking_rms_error.algebraic / c.uncompensated_tracking_rms_error.algebraic,
+                    1.0,
+                ),
+            ],
+            figures: vec!["fig09_tracking_noiseless", "fig11_voltage_noiseless", "fig13_tracking_error_noisy", "fig14_voltage_noisy"],
+        },
+        Claim {
+            id: 5,
+            statement: "The method is independent of initial conditions, robust to the constant (Coulomb) disturbance and to zero-mean noise, and needs no filter and no special input.",
+            justification: "The part-1 limits (2e-3 rad/s, 0.1 rad/s^2 on [0.05, 2] s) must hold for every initial state and Coulomb value tried (theta0 from -1000 to 100, omega0 from 0 to 20, mu from 0 to 10), with the same unfiltered observer; noise: claim 2.",
+            checks: vec![
+                at_most(
+                    "worst max velocity error over the cases (rad/s)",
+                    s.initial_conditions.iter().map(|c| c.velocity_max_abs_error).fold(0.0, f64::max),
+                    2e-3,
+                ),
+                at_most(
+                    "worst max acceleration error over the cases (rad/s^2)",
+                    s.initial_conditions.iter().map(|c| c.acceleration_max_abs_error).fold(0.0, f64::max),
+                    0.1,
+                ),
+            ],
+            figures: vec!["fig02_open_loop"],
+        },
+    ]
+}
