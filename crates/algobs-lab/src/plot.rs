@@ -1,11 +1,12 @@
 //! Figures: stacked panels of line series, written as SVG and, for documents, PNG.
 //!
 //! SVG comes from `plotters`; PNG is the same SVG rendered by `resvg` (pure Rust) with the
-//! system's fonts, so both files show the same figure.
+//! system's fonts, so both files show the same figure. PNG needs the crate's `png` feature (on
+//! by default, see [`PNG`]); without it [`svg_to_png`] returns an error and the paper's outputs
+//! are SVG only.
 
 use plotters::prelude::*;
 use std::path::Path;
-use std::sync::OnceLock;
 
 use crate::output::{write_bytes, WriteError};
 
@@ -181,8 +182,13 @@ impl Figure {
     }
 }
 
+/// Whether this build renders PNG (the `png` feature).
+pub const PNG: bool = cfg!(feature = "png");
+
+#[cfg(feature = "png")]
 fn fonts() -> std::sync::Arc<resvg::usvg::fontdb::Database> {
-    static DB: OnceLock<std::sync::Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
+    static DB: std::sync::OnceLock<std::sync::Arc<resvg::usvg::fontdb::Database>> =
+        std::sync::OnceLock::new();
     DB.get_or_init(|| {
         let mut db = resvg::usvg::fontdb::Database::new();
         db.load_system_fonts();
@@ -192,7 +198,14 @@ fn fonts() -> std::sync::Arc<resvg::usvg::fontdb::Database> {
     .clone()
 }
 
-/// Render SVG text to PNG bytes.
+/// Render SVG text to PNG bytes (an error when the crate is built without the `png` feature).
+#[cfg(not(feature = "png"))]
+pub fn svg_to_png(_svg: &str) -> Result<Vec<u8>, String> {
+    Err("PNG output needs algobs-lab's `png` feature (resvg); this build writes SVG only".into())
+}
+
+/// Render SVG text to PNG bytes (an error when the crate is built without the `png` feature).
+#[cfg(feature = "png")]
 pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
     let opt = resvg::usvg::Options {
         fontdb: fonts(),
@@ -209,4 +222,26 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
         &mut pixmap.as_mut(),
     );
     pixmap.encode_png().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_follows_the_feature() {
+        let fig = Figure {
+            name: "t".into(),
+            panels: vec![Panel::new(
+                "p",
+                "y",
+                vec![Series::new("s", vec![0.0, 1.0], vec![0.0, 1.0])],
+            )],
+        };
+        let png = svg_to_png(&fig.to_svg().unwrap());
+        assert_eq!(png.is_ok(), PNG);
+        if let Err(e) = png {
+            assert!(e.contains("`png` feature"), "{e}");
+        }
+    }
 }

@@ -347,7 +347,8 @@ pub fn write_paper(
     progress("figures");
     let mut svgs = Vec::new();
     for fig in figures(results) {
-        let svg = fig.write(dir, PNG_FIGURES.contains(&fig.name.as_str()))?;
+        let png = crate::plot::PNG && PNG_FIGURES.contains(&fig.name.as_str());
+        let svg = fig.write(dir, png)?;
         svgs.push((fig.name.clone(), svg));
     }
     progress("report");
