@@ -10,13 +10,22 @@ fn emps_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/emps/DATA_EMPS.mat")
 }
 
-fn emps() -> Log {
+/// The EMPS log, or None (with a message) when the data set is not beside the checkout.
+fn emps() -> Option<Log> {
+    let path = emps_path();
+    if !path.exists() {
+        eprintln!(
+            "skipped: EMPS data set {} not found (../shared/data/emps beside the checkout)",
+            path.display()
+        );
+        return None;
+    }
     let cols = Columns {
         time: "t".into(),
         position: "qm".into(),
         input: "vir".into(),
     };
-    read_log(&emps_path(), &cols).expect("EMPS data set beside the checkout (../shared/data/emps)")
+    Some(read_log(&path, &cols).expect("EMPS data set beside the checkout (../shared/data/emps)"))
 }
 
 fn within(x: f64, reference: f64, rel: f64) -> bool {
@@ -25,7 +34,9 @@ fn within(x: f64, reference: f64, rel: f64) -> bool {
 
 #[test]
 fn emps_parameters_match_the_published_ones() {
-    let log = emps();
+    let Some(log) = emps() else {
+        return;
+    };
     assert_eq!(log.len(), 24841);
     let id = identify(&log, &IdentifyOptions::default()).unwrap();
     let (p, s) = id.physical(GTAU);
@@ -68,7 +79,9 @@ fn emps_parameters_match_the_published_ones() {
 
 #[test]
 fn emps_halves_agree() {
-    let log = emps();
+    let Some(log) = emps() else {
+        return;
+    };
     let mid = log.len() / 2;
     let (a, b) = (log.slice(0..mid), log.slice(mid..log.len()));
     let ia = identify(&a, &IdentifyOptions::default()).unwrap();
@@ -96,7 +109,9 @@ fn emps_halves_agree() {
 #[test]
 fn emps_explanation_side_by_side() {
     use algobs_lab::emps::{compare, LoadModel, PUBLISHED, PUBLISHED_PER_DIRECTION};
-    let log = emps();
+    let Some(log) = emps() else {
+        return;
+    };
     let id = identify(&log, &IdentifyOptions::default()).unwrap();
     let one = LoadModel::from_identification(&id, GTAU).unwrap();
     let per = LoadModel::per_direction(&id, GTAU).unwrap();
