@@ -5,8 +5,10 @@
 //! the same log and options, one line out per line in, and a rig can pipe its samples through
 //! `algobs stream` and read the estimates back as they come.
 
-use crate::log::{BadSamples, Columns, EstimateOptions, Stamp};
 use crate::pipeline::{Pipeline, PipelineError, Prep};
+use crate::read::row::{self, FieldError, Header};
+use crate::read::{BadSamples, Columns, Stamp};
+use crate::run::EstimateOptions;
 
 /// A line that could not be used.
 #[derive(Debug, thiserror::Error)]
@@ -38,7 +40,9 @@ pub enum StreamError {
 
 /// The streaming state: column positions, the pipeline, the previous time stamp.
 pub struct Stream {
-    idx: Option<[usize; 3]>,
+    idx: Option<[Option<usize>; 3]>,
+    /// The fields of the current line (kept to reuse its buffers).
+    record: csv::StringRecord,
     columns: Columns,
     pipeline: Pipeline,
     policy: BadSamples,
@@ -59,6 +63,7 @@ impl Stream {
     pub fn new(columns: Columns, options: EstimateOptions, prep: Prep) -> Self {
         Self {
             idx: None,
+            record: csv::StringRecord::new(),
             columns,
             pipeline: Pipeline::new(options, prep, "stdin"),
             policy: prep.policy,
@@ -86,74 +91,63 @@ impl Stream {
     /// go on), any other `Err` stops the run.
     pub fn push(&mut self, text: &str) -> Result<Option<String>, StreamError> {
         self.line += 1;
+        let line = self.line;
+        let bad = |reason: String| StreamError::BadLine { line, reason };
         let text = text.trim_end_matches(['\r', '\n']);
+        let record = &mut self.record;
+        row::split_line(text, record).map_err(|e| bad(format!("malformed CSV: {e}")))?;
         let Some(idx) = self.idx else {
-            let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+            let header = Header::new(record);
             let find = |c: &str, role| {
-                fields
-                    .iter()
-                    .position(|f| *f == c)
-                    .ok_or_else(|| StreamError::MissingColumn {
-                        column: c.to_string(),
-                        role,
-                        found: fields.join(", "),
+                header
+                    .find(c, role)
+                    .map_err(|m| StreamError::MissingColumn {
+                        column: m.column,
+                        role: m.role,
+                        found: m.found,
                     })
             };
             let time = match (find(&self.columns.time, "time"), self.step) {
-                (Ok(i), _) => i,
+                (Ok(i), _) => Some(i),
                 // No time column: with a step, row k is at k * step.
-                (Err(_), Some(_)) => usize::MAX,
+                (Err(_), Some(_)) => None,
                 (Err(e), None) => return Err(e),
             };
             self.idx = Some([
                 time,
-                find(&self.columns.position, "position")?,
-                find(&self.columns.input, "input")?,
+                Some(find(&self.columns.position, "position")?),
+                Some(find(&self.columns.input, "input")?),
             ]);
             return Ok(None);
         };
-        if text.trim().is_empty() {
+        if row::is_blank(record) {
             return Ok(None);
         }
-        let line = self.line;
-        let bad = |reason: String| StreamError::BadLine { line, reason };
-        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
         let names = [
             &self.columns.time,
             &self.columns.position,
             &self.columns.input,
         ];
-        let mut v = [0.0; 3];
-        let mut stamp = Stamp::from_f64(0.0);
-        for (j, (&i, name)) in idx.iter().zip(names).enumerate() {
-            if i == usize::MAX {
-                // Synthesised time, in seconds: the time scale does not apply.
-                let h = self.step.unwrap_or(1.0) / self.time_scale;
-                v[0] = self.rows as f64 * h;
-                stamp = Stamp::from_f64(v[0]);
-                continue;
-            }
-            let f = fields.get(i).ok_or_else(|| {
-                bad(format!(
-                    "column '{name}' is missing (the row has {} fields)",
-                    fields.len()
-                ))
-            })?;
-            v[j] = match f.parse::<f64>() {
-                Ok(x) if x.is_finite() => x,
-                // A bad position or input is kept under the restart policy; a bad time never.
-                Ok(x) if j > 0 && self.policy == BadSamples::Restart => x,
-                Ok(_) => {
-                    return Err(bad(format!(
-                        "column '{name}': '{f}' is not a finite number"
-                    )))
+        // Synthesised time, in seconds: the time scale does not apply.
+        let h = self.step.unwrap_or(1.0) / self.time_scale;
+        let r = row::parse_row(record, idx, self.rows as f64 * h, self.policy).map_err(|e| {
+            bad(match e {
+                FieldError::Short { column, found } => format!(
+                    "column '{}' is missing (the row has {found} fields)",
+                    names[column]
+                ),
+                FieldError::NotANumber { column, text } => {
+                    format!("column '{}': '{text}' is not a number", names[column])
                 }
-                Err(_) => return Err(bad(format!("column '{name}': '{f}' is not a number"))),
-            };
-            if j == 0 {
-                stamp = Stamp::parse(f, v[0]);
-            }
-        }
+                FieldError::NotFinite { column, text } => {
+                    format!(
+                        "column '{}': '{text}' is not a finite number",
+                        names[column]
+                    )
+                }
+            })
+        })?;
+        let (v, stamp) = (r.values, r.stamp);
         if let Some(prev) = self.last {
             if stamp.since(&prev) <= 0.0 {
                 return Err(bad(format!(

@@ -88,6 +88,24 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// An output path that is the input file.
+#[derive(Debug, thiserror::Error)]
+#[error("{} is the input file; choose another output path (the input is never modified)", .0.display())]
+pub struct SameFile(pub PathBuf);
+
+/// Refuse an output path that is the input file (the same file by its canonical path, or the
+/// same path when either does not exist yet).
+pub fn refuse_overwriting(input: &Path, output: &Path) -> Result<(), SameFile> {
+    let same = match (fs::canonicalize(input), fs::canonicalize(output)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => input == output,
+    };
+    if same {
+        return Err(SameFile(output.to_path_buf()));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,17 +1,11 @@
 //! # algobs-lab: simulation, experiments, metrics, I/O and plots around `algobs`
 //!
-//! - [`ode`]: the fixed-step Dormand-Prince integrator (Simulink's `ode5`);
-//! - [`plant`]: the DC motor with viscous and Coulomb (Karnopp stick-slip) friction and a
-//!   saturating amplifier;
-//! - [`signal`]: inputs and references (the rest-to-rest Bezier polynomial, constants, sines);
-//! - [`noise`]: seeded, portable Gaussian measurement noise;
-//! - [`simulate`]: open- and closed-loop runs that feed estimators only what a sensor gives;
+//! The user path (logs, the estimator factory, `estimate`/`stream`'s pipeline, identification,
+//! output writing) and the simulation live in [`algobs_io`]; they are re-exported here under
+//! their old names ([`log`], [`pipeline`], [`stream`], [`identify`], [`linalg`], [`output`],
+//! [`ode`], [`plant`], [`signal`], [`noise`], [`simulate`]). The research side:
 //! - [`metrics`]: error statistics over time ranges, control-effort measures;
-//! - [`log`]: reading motor logs (CSV) with validation, and running estimators on them;
-//! - [`pipeline`]: the per-sample path of `estimate` and `stream` (time base, units,
-//!   unwrapping, gaps, held input, the estimator, output rows);
-//! - [`output`]: atomic file writing and CSV number formatting;
-//! - [`plot`]: figures (SVG, and PNG for documents);
+//! - [`plot`]: figures (SVG, and PNG for documents); [`estimate_plot`]: `estimate --plot`'s;
 //! - [`paper`]: the paper's experiments as data, their summary and figures.
 #![forbid(unsafe_code)]
 
@@ -19,19 +13,20 @@ pub mod baselines;
 pub mod bench;
 pub mod compare;
 pub mod emps;
-pub mod identify;
-pub mod idim;
-pub mod linalg;
-pub mod log;
+pub mod estimate_plot;
 pub mod metrics;
-pub mod noise;
-pub mod ode;
-pub mod output;
 pub mod paper;
-pub mod pipeline;
-pub mod plant;
 pub mod plot;
 pub mod report;
-pub mod signal;
-pub mod simulate;
-pub mod stream;
+
+pub use algobs_io::identify::{self, linalg};
+pub use algobs_io::sim::{noise, ode, plant, signal, simulate};
+pub use algobs_io::write as output;
+pub use algobs_io::{pipeline, stream};
+pub use emps::idim;
+
+/// Motor logs and the estimators they can run: [`algobs_io::read`] and [`algobs_io::run`].
+pub mod log {
+    pub use algobs_io::read::*;
+    pub use algobs_io::run::*;
+}

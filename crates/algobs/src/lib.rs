@@ -38,9 +38,13 @@
 //! - [`AlgebraicObserver`]: the paper's algebraic velocity and acceleration observer
 //!   (eqs. 13 and 15 in the corrected form of ERRATA, run as the real-time integrator chain);
 //! - [`BackwardDifference`]: the paper's baseline (Simulink's Derivative block, once and twice);
-//! - `FiniteMemoryObserver` (feature `alloc`, on with `std`): the sliding-window observer that is
-//!   exact on the samples' own time stamps (uneven steps, dropped samples) and of minimum
-//!   variance there, with a friction-switch model for reversals;
+//! - [`FiniteMemoryObserver`] (feature `alloc`, on with `std`): the sliding-window observer
+//!   that is exact on the samples' own time stamps (uneven steps, dropped samples) and of
+//!   minimum variance there, with a friction-switch model for reversals; [`WindowObserver`] is
+//!   the same estimate on a ring the caller provides ([`WindowSlot`]s), with no heap at all;
+//! - [`GrowingWindowObserver`]: the window that never closes (all data since the last
+//!   reversal), at the Cramer-Rao bound of all that data;
+//! - [`CoulombEstimator`] (eq. 21) and [`PdController`] (eqs. 22-27);
 //! - [`quadrature`]: the causal, fourth-order, non-uniform quadrature that discretises the
 //!   integrator chain.
 //!
@@ -65,24 +69,20 @@ pub mod algebraic;
 pub mod backward_difference;
 pub mod control;
 pub mod estimator;
-#[cfg(feature = "alloc")]
 pub mod finite_memory;
 pub mod friction;
 pub mod growing_window;
 pub mod params;
 pub mod phi;
 pub mod quadrature;
-#[cfg(feature = "alloc")]
-pub mod sliding;
-#[cfg(feature = "alloc")]
-mod time_window;
 
 pub use algebraic::{AlgebraicConfig, AlgebraicObserver};
 pub use backward_difference::BackwardDifference;
 pub use control::{PdConfig, PdController};
 pub use estimator::{Estimate, InputModel, Sample, StateEstimator};
+pub use finite_memory::{FiniteMemoryConfig, WindowObserver, WindowSlot};
 #[cfg(feature = "alloc")]
-pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryKernels, FiniteMemoryObserver};
+pub use finite_memory::{FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};
 pub use growing_window::{GrowingWindowConfig, GrowingWindowObserver};
 pub use params::{MotorParams, ParamError};

@@ -30,8 +30,11 @@
 //! is integrated exactly per sample interval for a held input (`w` has a polynomial
 //! antiderivative), by trapezoid for a smooth one.
 
-use crate::linalg::{cholesky, least_squares};
-use crate::log::Log;
+pub mod json;
+pub mod linalg;
+
+use self::linalg::{cholesky, least_squares};
+use crate::read::Log;
 use algobs::InputModel;
 use serde::Serialize;
 
@@ -479,6 +482,15 @@ pub struct Physical {
     pub offset: Option<f64>,
     /// `G (mu s + c) / A`, when not separable.
     pub coulomb_plus_offset: Option<f64>,
+}
+
+/// The warning that bad samples and gaps left windows out (`None` when there is none).
+pub fn left_out_warning(log: &Log, max_gap: f64, source_name: &str) -> Option<String> {
+    let bad = (0..log.len()).filter(|&k| log.is_bad(k)).count();
+    let gaps = log.gaps(max_gap).len();
+    (bad + gaps > 0).then(|| {
+        format!("{source_name}: {bad} bad sample(s) and {gaps} gap(s); the windows that contain one are left out")
+    })
 }
 
 impl Identification {

@@ -1,10 +1,10 @@
 //! Open- and closed-loop simulation: the plant integrated by `ode5`, sampled every step, with
 //! position noise, feeding estimators only what a sensor gives (time, noisy position, input).
 
-use crate::noise::GaussianNoise;
-use crate::ode::dormand_prince_step;
-use crate::plant::Plant;
-use crate::signal::Signal;
+use super::noise::GaussianNoise;
+use super::ode::dormand_prince_step;
+use super::plant::Plant;
+use super::signal::Signal;
 use algobs::{Estimate, PdController, Sample, StateEstimator};
 
 /// Time grid and measurement of a simulation.

@@ -48,7 +48,7 @@
 
 use alloc::vec::Vec;
 
-use crate::finite_memory::FiniteMemoryKernels;
+use super::FiniteMemoryKernels;
 
 /// Basis functions per channel: position (3), input (5).
 const POS: usize = 3;

@@ -1,0 +1,205 @@
+//! `algobs identify --json`'s object, as a `Serialize` struct. The keys are declared in the
+//! order `serde_json` sorts a map's keys (byte order), the order the output has always had;
+//! `None` fields marked `skip` are absent, the others are `null`.
+
+use super::Identification;
+use serde::Serialize;
+
+/// The whole object.
+#[derive(Clone, Debug, Serialize)]
+pub struct IdentifyJson {
+    /// A (1/(V s^2)).
+    #[serde(rename = "A")]
+    pub a: f64,
+    /// B (1/s).
+    #[serde(rename = "B")]
+    pub b: f64,
+    /// Coulomb coefficient; null when not separable from the offset.
+    pub coulomb: Option<f64>,
+    /// Coulomb plus offset, when they are not separable.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coulomb_plus_offset: Option<f64>,
+    /// Fractions of the windows moving forward and backward.
+    pub direction_fractions: Directions,
+    /// The gain given (`--gain`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain: Option<f64>,
+    /// A note on the identification.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// Offset; null when not separable.
+    pub offset: Option<f64>,
+    /// The per-direction model, when identified.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub per_direction: Option<PerDirectionJson>,
+    /// The physical parameters (with `--gain`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physical: Option<PhysicalJson>,
+    /// Their standard deviations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physical_std: Option<PhysicalJson>,
+    /// RMS of the residuals.
+    pub residual_rms: f64,
+    /// Standard deviations of the model's parameters.
+    pub std: StdJson,
+    /// Windows used.
+    pub windows: usize,
+}
+
+/// Forward and backward fractions.
+#[derive(Clone, Debug, Serialize)]
+pub struct Directions {
+    /// Backward.
+    pub backward: f64,
+    /// Forward.
+    pub forward: f64,
+}
+
+/// Standard deviations (null where not finite or not separable).
+#[derive(Clone, Debug, Serialize)]
+pub struct StdJson {
+    /// Of A.
+    #[serde(rename = "A")]
+    pub a: Option<f64>,
+    /// Of B.
+    #[serde(rename = "B")]
+    pub b: Option<f64>,
+    /// Of the Coulomb coefficient.
+    pub coulomb: Option<f64>,
+    /// Of Coulomb plus offset, when not separable.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coulomb_plus_offset: Option<Option<f64>>,
+    /// Of the offset.
+    pub offset: Option<f64>,
+}
+
+/// The per-direction model.
+#[derive(Clone, Debug, Serialize)]
+pub struct PerDirectionJson {
+    /// A.
+    #[serde(rename = "A")]
+    pub a: f64,
+    /// B moving backward.
+    #[serde(rename = "B_backward")]
+    pub b_backward: f64,
+    /// B moving forward.
+    #[serde(rename = "B_forward")]
+    pub b_forward: f64,
+    /// Coulomb moving backward.
+    pub coulomb_backward: f64,
+    /// Coulomb moving forward.
+    pub coulomb_forward: f64,
+    /// Their standard deviations.
+    pub std: PerDirectionStd,
+}
+
+/// Standard deviations of the per-direction model.
+#[derive(Clone, Debug, Serialize)]
+pub struct PerDirectionStd {
+    /// Of A.
+    #[serde(rename = "A")]
+    pub a: f64,
+    /// Of B backward.
+    #[serde(rename = "B_backward")]
+    pub b_backward: f64,
+    /// Of B forward.
+    #[serde(rename = "B_forward")]
+    pub b_forward: f64,
+    /// Of Coulomb backward.
+    pub coulomb_backward: f64,
+    /// Of Coulomb forward.
+    pub coulomb_forward: f64,
+}
+
+/// Physical parameters (or their standard deviations).
+#[derive(Clone, Debug, Serialize)]
+pub struct PhysicalJson {
+    /// Coulomb friction.
+    pub coulomb: Option<f64>,
+    /// Coulomb plus offset, when not separable.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coulomb_plus_offset: Option<f64>,
+    /// Inertia.
+    pub inertia: f64,
+    /// Offset.
+    pub offset: Option<f64>,
+    /// Viscous coefficient.
+    pub viscous: f64,
+}
+
+impl IdentifyJson {
+    /// The object for an identification and, when given, the gain (force or torque per unit
+    /// of input).
+    pub fn new(id: &Identification, gain: Option<f64>) -> Self {
+        let sd = |x: f64| x.is_finite().then_some(x);
+        let separable = id.coulomb.is_some();
+        let (physical, physical_std) = match gain {
+            Some(g) => {
+                let (p, s) = id.physical(g);
+                let both = p.coulomb_plus_offset.is_some() && s.coulomb_plus_offset.is_some();
+                let phys = |inertia, viscous, coulomb, offset, k: Option<f64>| PhysicalJson {
+                    coulomb,
+                    coulomb_plus_offset: k.filter(|_| both),
+                    inertia,
+                    offset,
+                    viscous,
+                };
+                (
+                    Some(phys(
+                        p.inertia,
+                        p.viscous,
+                        p.coulomb,
+                        p.offset,
+                        p.coulomb_plus_offset,
+                    )),
+                    Some(phys(
+                        s.inertia,
+                        s.viscous,
+                        s.coulomb,
+                        s.offset,
+                        s.coulomb_plus_offset,
+                    )),
+                )
+            }
+            None => (None, None),
+        };
+        Self {
+            a: id.a,
+            b: id.b,
+            coulomb: id.coulomb,
+            coulomb_plus_offset: id.coulomb_plus_offset,
+            direction_fractions: Directions {
+                backward: id.direction_fractions[1],
+                forward: id.direction_fractions[0],
+            },
+            gain,
+            note: id.note.clone(),
+            offset: id.offset,
+            per_direction: id.per_direction.as_ref().map(|pd| PerDirectionJson {
+                a: pd.a,
+                b_backward: pd.b[1],
+                b_forward: pd.b[0],
+                coulomb_backward: pd.coulomb[1],
+                coulomb_forward: pd.coulomb[0],
+                std: PerDirectionStd {
+                    a: pd.std[0],
+                    b_backward: pd.std[2],
+                    b_forward: pd.std[1],
+                    coulomb_backward: pd.std[4],
+                    coulomb_forward: pd.std[3],
+                },
+            }),
+            physical,
+            physical_std,
+            residual_rms: id.residual_rms,
+            std: StdJson {
+                a: sd(id.std[0]),
+                b: sd(id.std[1]),
+                coulomb: if separable { sd(id.std[2]) } else { None },
+                coulomb_plus_offset: id.coulomb_plus_offset.map(|_| sd(id.std[3])),
+                offset: if separable { sd(id.std[3]) } else { None },
+            },
+            windows: id.windows,
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The estimator factory and "estimate a log": which estimator, its options, the samples it gets, the output rows.
+
+use crate::identify::Identification;
+use crate::read::Log;
+use crate::write::number;
+use algobs::{
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
+    FiniteMemoryObserver, InputModel, MotorParams, ParamError, Sample, StateEstimator,
+};
+use std::fmt;
+use std::io::{self, Write};
+
+/// The estimators `estimate` can run on a log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EstimatorKind {
+    /// The sliding-window observer ([`FiniteMemoryObserver`]) with this window (s); an infinite
+    /// window is the growing-window observer ([`algobs::GrowingWindowObserver`]).
+    FiniteMemory {
+        /// Window length (s).
+        window: f64,
+    },
+    /// The paper's algebraic observer ([`AlgebraicObserver`]).
+    Algebraic,
+    /// The backward difference ([`BackwardDifference`]).
+    BackwardDifference,
+}
+
+impl fmt::Display for EstimatorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EstimatorKind::FiniteMemory { window } => {
+                write!(f, "finite-memory (window {window} s)")
+            }
+            EstimatorKind::Algebraic => f.write_str("algebraic"),
+            EstimatorKind::BackwardDifference => f.write_str("backward-difference"),
+        }
+    }
+}
+
+/// How to estimate from a log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimateOptions {
+    /// Which estimator.
+    pub kind: EstimatorKind,
+    /// The motor model.
+    pub params: MotorParams,
+    /// Start-up time of the algebraic observer (s).
+    pub startup: f64,
+    /// How the input acts between samples. For [`InputModel::ZeroOrderHold`] the log's row `k`
+    /// is taken as the value output at `t[k]` and held until `t[k+1]`.
+    pub input_model: InputModel,
+    /// Coulomb coefficient for the finite-memory observer's friction-switch model (0: none).
+    pub coulomb: f64,
+    /// Velocity below which the finite-memory observer takes the motor as at rest.
+    pub direction_threshold: f64,
+    /// Nominal sampling step of the finite-memory observer (s): it sizes the observer's
+    /// buffers; the estimates use the samples' own times. 0: the log's first interval
+    /// ([`crate::pipeline::Pipeline`]).
+    pub step: f64,
+}
+
+impl EstimateOptions {
+    /// Options for `kind` on motor `params` with the defaults (start-up 0.05 s, smooth input).
+    pub fn new(kind: EstimatorKind, params: MotorParams) -> Self {
+        Self {
+            kind,
+            params,
+            startup: AlgebraicConfig::DEFAULT_STARTUP,
+            input_model: InputModel::Smooth,
+            coulomb: 0.0,
+            direction_threshold: 0.0,
+            step: 0.0,
+        }
+    }
+
+    /// The streaming estimator these options describe (`step` must be set for finite memory).
+    pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+        Ok(match self.kind {
+            EstimatorKind::FiniteMemory { window } if window == f64::INFINITY => {
+                let mut c = algobs::GrowingWindowConfig::new(self.params);
+                c.input_model = self.input_model;
+                c.direction_threshold = self.direction_threshold;
+                c.startup = self.startup;
+                Box::new(algobs::GrowingWindowObserver::new(c)?)
+            }
+            EstimatorKind::FiniteMemory { window } => {
+                let mut c = FiniteMemoryConfig::new(self.params, window, self.step);
+                c.input_model = self.input_model;
+                c.coulomb = self.coulomb;
+                c.direction_threshold = self.direction_threshold;
+                Box::new(FiniteMemoryObserver::new(c)?)
+            }
+            EstimatorKind::Algebraic => Box::new(AlgebraicObserver::new(
+                AlgebraicConfig::new(self.params)
+                    .with_startup(self.startup)?
+                    .with_input_model(self.input_model),
+            )),
+            EstimatorKind::BackwardDifference => Box::new(BackwardDifference::new()),
+        })
+    }
+}
+
+/// A step measured from time stamps, rounded to the nanosecond (the nominal step: the first
+/// interval, the same in `estimate` and `stream`).
+pub fn round_step(h: f64) -> f64 {
+    let r = (h * 1e9).round() / 1e9;
+    if r > 0.0 {
+        r
+    } else {
+        h
+    }
+}
+
+/// The samples an estimator gets from a log: for a held input, sample `k` carries the value of
+/// row `k - 1`, the one that acted over `[t[k-1], t[k])` ([`InputModel::ZeroOrderHold`]).
+pub fn samples(log: &Log, input_model: InputModel) -> Vec<Sample> {
+    (0..log.len())
+        .map(|k| {
+            // After a bad sample or a gap the held value is unknown: the sample's own is used
+            // (the first sample after a restart only starts the estimator).
+            let held = if k > 0 && !log.is_bad(k - 1) {
+                k - 1
+            } else {
+                k
+            };
+            let v = match input_model {
+                InputModel::Smooth => log.input[k],
+                InputModel::ZeroOrderHold => log.input[held],
+            };
+            Sample::new(log.t[k], log.position[k], v)
+        })
+        .collect()
+}
+
+/// The header of `estimate`'s output.
+pub const ESTIMATE_HEADER: &str = "t,position,input,velocity,acceleration,ready,disturbance";
+
+/// One row of `estimate`'s output (no newline): the input values echoed exactly, the estimates
+/// empty where not ready (and the disturbance empty where the estimator has none).
+pub fn estimate_row(t: f64, position: f64, input: f64, e: &Estimate) -> String {
+    let head = format!("{},{},{}", number(t), number(position), number(input));
+    if e.ready {
+        let d = e.disturbance.map(number).unwrap_or_default();
+        let (v, a) = (number(e.velocity), number(e.acceleration));
+        format!("{head},{v},{a},1,{d}")
+    } else {
+        format!("{head},,,0,")
+    }
+}
+
+/// Write `estimate`'s output with extra columns after the standard ones (name, one text per row).
+pub fn write_estimates_with(
+    w: &mut dyn Write,
+    log: &Log,
+    estimates: &[Estimate],
+    extra: &[(&str, Vec<String>)],
+) -> io::Result<()> {
+    let names: String = extra.iter().map(|(n, _)| format!(",{n}")).collect();
+    writeln!(w, "{ESTIMATE_HEADER}{names}")?;
+    for (k, e) in estimates.iter().enumerate() {
+        let more: String = extra.iter().map(|(_, v)| format!(",{}", v[k])).collect();
+        writeln!(
+            w,
+            "{}{more}",
+            estimate_row(log.t[k], log.position[k], log.input[k], e)
+        )?;
+    }
+    Ok(())
+}
+
+/// Write `estimate`'s output for a log and its estimates.
+pub fn write_estimates(w: &mut dyn Write, log: &Log, estimates: &[Estimate]) -> io::Result<()> {
+    writeln!(w, "{ESTIMATE_HEADER}")?;
+    for (k, e) in estimates.iter().enumerate() {
+        writeln!(
+            w,
+            "{}",
+            estimate_row(log.t[k], log.position[k], log.input[k], e)
+        )?;
+    }
+    Ok(())
+}
+
+/// Which estimator, as a user names it (the window is a separate setting).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Estimator {
+    /// The sliding-window (finite-memory) observer; `window = inf` is the growing window.
+    FiniteMemory,
+    /// The paper's algebraic observer.
+    Algebraic,
+    /// The backward difference.
+    BackwardDifference,
+}
+
+/// The estimator settings as given by a user (the CLI's flags, a binding's keywords), checked
+/// and turned into [`EstimateOptions`] by [`EstimatorSpec::options`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimatorSpec {
+    /// Which estimator.
+    pub estimator: Estimator,
+    /// Model input gain A (`None` with an identification).
+    pub a: Option<f64>,
+    /// Model viscous coefficient B.
+    pub b: Option<f64>,
+    /// Window of the finite-memory observer (s), `inf` for the growing window.
+    pub window: f64,
+    /// Coulomb coefficient of the finite-memory observer's friction-switch model.
+    pub mu: f64,
+    /// Velocity below which the finite-memory observer takes the motor as at rest.
+    pub direction_threshold: f64,
+    /// Start-up time of the algebraic observer (s).
+    pub startup: f64,
+}
+
+/// Why an [`EstimatorSpec`] is refused (the messages name the CLI's flags).
+#[derive(Debug, thiserror::Error)]
+pub enum SpecError {
+    /// Neither a model nor an identification.
+    #[error("give the model with --a and --b, or --identify to identify it from the log")]
+    NoModel,
+    /// A or B out of range.
+    #[error("invalid model parameters: {0}")]
+    Params(ParamError),
+    /// A bad start-up time.
+    #[error("--startup {0} must be a finite number of seconds >= 0")]
+    Startup(f64),
+    /// A bad window.
+    #[error("--window {0} must be a number of seconds > 0, or inf for the growing window")]
+    Window(f64),
+    /// A bad friction setting.
+    #[error("--mu {0} and --direction-threshold {1} must be finite and >= 0")]
+    Friction(f64, f64),
+}
+
+impl EstimatorSpec {
+    /// The window when the estimator is the finite-memory one.
+    pub fn finite_memory_window(&self) -> Option<f64> {
+        (self.estimator == Estimator::FiniteMemory).then_some(self.window)
+    }
+
+    /// Checked options for `input_model`; with an identification its A, B and Coulomb
+    /// coefficient (negative taken as 0) replace `a`, `b` and `mu`.
+    pub fn options(
+        &self,
+        input_model: InputModel,
+        id: Option<&Identification>,
+    ) -> Result<EstimateOptions, SpecError> {
+        let (a, b, mu) = match id {
+            Some(id) => (id.a, id.b, id.coulomb.unwrap_or(0.0).max(0.0)),
+            None => match (self.a, self.b) {
+                (Some(a), Some(b)) => (a, b, self.mu),
+                _ => return Err(SpecError::NoModel),
+            },
+        };
+        let params = MotorParams::new(a, b, 0.0).map_err(SpecError::Params)?;
+        if !(self.startup.is_finite() && self.startup >= 0.0) {
+            return Err(SpecError::Startup(self.startup));
+        }
+        if self.window.is_nan() || self.window <= 0.0 {
+            return Err(SpecError::Window(self.window));
+        }
+        let finite_non_negative = |x: f64| x.is_finite() && x >= 0.0;
+        if !finite_non_negative(mu) || !finite_non_negative(self.direction_threshold) {
+            return Err(SpecError::Friction(mu, self.direction_threshold));
+        }
+        let kind = match self.estimator {
+            Estimator::FiniteMemory => EstimatorKind::FiniteMemory {
+                window: self.window,
+            },
+            Estimator::Algebraic => EstimatorKind::Algebraic,
+            Estimator::BackwardDifference => EstimatorKind::BackwardDifference,
+        };
+        let mut options = EstimateOptions::new(kind, params);
+        options.startup = self.startup;
+        options.coulomb = mu;
+        options.direction_threshold = self.direction_threshold;
+        options.input_model = input_model;
+        Ok(options)
+    }
+}
+
+/// The friction of an identified model at each estimate's direction (`None` where the estimate
+/// is not ready): `mu sign(velocity) + offset`, or the inseparable `coulomb + offset` alone.
+pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<Option<f64>> {
+    let (mu, c) = match (id.coulomb, id.offset, id.coulomb_plus_offset) {
+        (Some(mu), Some(c), _) => (mu, c),
+        (_, _, Some(k)) => (0.0, k),
+        _ => (0.0, 0.0),
+    };
+    let sign = |v: f64| {
+        if v > 0.0 {
+            1.0
+        } else if v < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
+    estimates
+        .iter()
+        .map(|e| e.ready.then(|| mu * sign(e.velocity) + c))
+        .collect()
+}
+
+/// The log's span in seconds (its stamps' difference times the time scale).
+pub fn span(log: &Log, time_scale: Option<f64>) -> f64 {
+    log.stamp(log.len() - 1).since(&log.stamp(0)) * time_scale.unwrap_or(1.0)
+}

@@ -1,0 +1,89 @@
+//! `algobs estimate --plot`'s figure: position, velocity, acceleration, and the estimated
+//! disturbance (with the identified friction when there is one).
+
+use crate::output::{write_bytes, WriteError};
+use crate::plot::{svg_to_png, Figure, Panel, PlotError, Series};
+use algobs::Estimate;
+use algobs_io::read::Log;
+use std::path::Path;
+
+/// Why the figure could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// Drawing failed.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// The PNG conversion failed.
+    #[error("{0}")]
+    Png(String),
+    /// The file could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// The figure of a log's estimates (NaN where an estimate is not ready).
+pub fn estimate_figure(log: &Log, est: &[Estimate], friction: Option<&[Option<f64>]>) -> Figure {
+    let t = log.t.clone();
+    let ys = |f: &dyn Fn(&Estimate) -> f64| {
+        est.iter()
+            .map(|e| if e.ready { f(e) } else { f64::NAN })
+            .collect::<Vec<_>>()
+    };
+    let mut panels = vec![
+        Panel::new(
+            "Position (measured)",
+            "position",
+            vec![Series::new("position", t.clone(), log.position.clone())],
+        ),
+        Panel::new(
+            "Estimated velocity",
+            "velocity",
+            vec![Series::new("velocity", t.clone(), ys(&|e| e.velocity))],
+        ),
+        Panel::new(
+            "Estimated acceleration",
+            "acceleration",
+            vec![Series::new(
+                "acceleration",
+                t.clone(),
+                ys(&|e| e.acceleration),
+            )],
+        ),
+    ];
+    let mut dist = vec![Series::new(
+        "estimated disturbance",
+        t.clone(),
+        ys(&|e| e.disturbance.unwrap_or(f64::NAN)),
+    )];
+    if let Some(f) = friction {
+        dist.push(Series::new(
+            "identified friction",
+            t.clone(),
+            f.iter().map(|x| x.unwrap_or(f64::NAN)).collect(),
+        ));
+    }
+    panels.push(Panel::new(
+        "Friction and disturbance (per unit of inertia)",
+        "acceleration units",
+        dist,
+    ));
+    Figure {
+        name: "estimate".into(),
+        panels,
+    }
+}
+
+/// Write a figure to `path`: PNG when the name ends in `.png`, SVG otherwise.
+pub fn write_figure(fig: &Figure, path: &Path) -> Result<(), FigureError> {
+    let svg = fig.to_svg()?;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        let png = svg_to_png(&svg).map_err(FigureError::Png)?;
+        write_bytes(path, &png)?;
+    } else {
+        write_bytes(path, svg.as_bytes())?;
+    }
+    Ok(())
+}

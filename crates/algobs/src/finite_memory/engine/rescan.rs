@@ -1,0 +1,115 @@
+//! The window summed afresh from the ring: the rebuild after the fast path, the reference
+//! computation, and the bound from the time stamps alone.
+
+use super::TimeWindow;
+use crate::finite_memory::sums::{Sums, WindowSlot, MIN_SAMPLES};
+
+impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
+    /// Take the accumulators up again after the fast path served: the window's sums from
+    /// scratch into the first, anchored at the window's oldest sample (it serves; the other
+    /// starts at the next estimate, as after a fill).
+    #[cold]
+    #[inline(never)]
+    pub(super) fn rebuild(&mut self) {
+        // The response `z` afresh from the window's oldest sample (a response from another
+        // start differs by a free motion, which the regression absorbs), then `w` and the
+        // sums, anchored there.
+        let mut i = self.tail_slot;
+        self.zp = 0.0;
+        self.zv = 0.0;
+        let (mut prev_t, mut e) = (self.ring.as_ref()[i].t, 1.0);
+        let mut first = None;
+        for j in 0..self.len() {
+            let WindowSlot { t, y, u, dir, .. } = self.ring.as_ref()[i];
+            let u_eff = u - self.coulomb_over_a * dir;
+            let f = if j == 0 {
+                1.0
+            } else {
+                self.advance_response(t - prev_t, u_eff)
+            };
+            self.u_prev = u_eff;
+            prev_t = t;
+            let w = y - self.zp;
+            if j > 0 {
+                e *= f;
+            }
+            let (anchor, w_ref) = *first.get_or_insert((t, w));
+            let tau = t - anchor;
+            let psi = self.psi(tau, e);
+            let slot = &mut self.ring.as_mut()[i];
+            slot.w = w;
+            slot.f = f;
+            slot.e[0] = e;
+            if j == 0 {
+                self.acc[0].start(self.tail, t, w);
+            }
+            self.acc[0].sums.add(tau, psi, w - w_ref);
+            i = if i + 1 == self.cap { 0 } else { i + 1 };
+        }
+        self.acc[0].e = e;
+        self.acc[1].active = false;
+        self.serving = 0;
+        self.live = true;
+    }
+
+    /// The window's sums from scratch, anchored at its oldest sample, with `tau` and
+    /// `e^(-B tau)` at the newest.
+    pub(super) fn direct_sums(&self) -> (Sums, f64, f64) {
+        let mut s = Sums::default();
+        let mut i = self.tail_slot;
+        let (anchor, w_ref) = (self.ring.as_ref()[i].t, self.ring.as_ref()[i].w);
+        let mut e = 1.0;
+        let mut tau = 0.0;
+        for j in 0..self.len() {
+            let slot = &self.ring.as_ref()[i];
+            if j > 0 {
+                e *= slot.f;
+            }
+            tau = slot.t - anchor;
+            s.add(tau, self.psi(tau, e), slot.w - w_ref);
+            i = if i + 1 == self.cap { 0 } else { i + 1 };
+        }
+        (s, tau, e)
+    }
+
+    /// For the newest estimate, `sqrt(g' V^-1 g)` for velocity, acceleration and constant
+    /// disturbance (times the noise's standard deviation: the Cramer-Rao bound of the window on
+    /// its own time stamps, which the estimate attains); `None` when there is no estimate.
+    pub(crate) fn bound_factors(&self) -> Option<[f64; 3]> {
+        if self.count == 0
+            || self.last_t - self.t_fill < self.span_ready
+            || self.len() < MIN_SAMPLES
+        {
+            return None;
+        }
+        let (sums, tau_k, e_k) = if self.sliding && self.live {
+            let acc = &self.acc[self.serving];
+            (acc.sums, self.last_t - acc.anchor, acc.e)
+        } else {
+            // From the time stamps alone (the Gram matrix does not depend on the positions).
+            let mut s = Sums::default();
+            let mut i = self.tail_slot;
+            let anchor = self.ring.as_ref()[i].t;
+            let (mut tau, mut e) = (0.0, 1.0);
+            for _ in 0..self.len() {
+                tau = self.ring.as_ref()[i].t - anchor;
+                e = libm::exp(-self.b * tau);
+                s.add(tau, self.psi(tau, e), 0.0);
+                i = if i + 1 == self.cap { 0 } else { i + 1 };
+            }
+            (s, tau, e)
+        };
+        let ([vtt, vtp, vpp], det) = sums.gram();
+        if !(det > 0.0) {
+            return None;
+        }
+        let p1 = self.psi_prime(tau_k, e_k);
+        let b = self.b;
+        let quad = |g0: f64, g1: f64| (g0 * g0 * vpp - 2.0 * g0 * g1 * vtp + g1 * g1 * vtt) / det;
+        Some([
+            libm::sqrt(quad(1.0, p1).max(0.0)),
+            libm::sqrt(quad(0.0, e_k).max(0.0)),
+            libm::sqrt(quad(b, 1.0).max(0.0)),
+        ])
+    }
+}

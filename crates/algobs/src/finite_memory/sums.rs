@@ -1,0 +1,154 @@
+//! The sums of the window's normal equations and the ring's slots (see `window.rs`).
+
+// `!(x > y)` is meant: it is true for NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+/// Relative slack of the window's span (see the module docs).
+pub(super) const SPAN_SLACK: f64 = 1e-6;
+/// Steps that agree to this relative tolerance share one step model.
+pub(super) const STEP_TOLERANCE: f64 = 1e-7;
+/// Largest `B T` for the sliding sums (the sums lose about `2 B T e^(B T)` in precision).
+pub(super) const SLIDING_MAX_BT: f64 = 6.0;
+/// Below this `B T`, `psi` is computed by its series (the closed form cancels).
+pub(super) const SERIES_BT: f64 = 0.05;
+/// Terms of `psi`'s series: `(B tau)^12 / 14!` is below `1e-27` for `B tau <= 0.5`.
+pub(super) const SERIES_TERMS: usize = 12;
+/// Fewest samples a window must hold for an estimate (one more than its unknowns).
+pub const MIN_SAMPLES: usize = 4;
+
+/// `1/(j + 2)!` for the series of `psi`.
+pub(super) const PSI_SERIES: [f64; SERIES_TERMS] = {
+    let mut c = [0.0; SERIES_TERMS];
+    let mut fact = 2.0;
+    let mut j = 0;
+    while j < SERIES_TERMS {
+        c[j] = 1.0 / fact;
+        fact *= (j + 3) as f64;
+        j += 1;
+    }
+    c
+};
+
+/// The nine sums of one accumulator (positions `w` relative to its reference).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Sums {
+    pub(super) n: f64,
+    pub(super) st: f64,
+    pub(super) stt: f64,
+    pub(super) sp: f64,
+    pub(super) stp: f64,
+    pub(super) spp: f64,
+    pub(super) sw: f64,
+    pub(super) stw: f64,
+    pub(super) spw: f64,
+}
+
+impl Sums {
+    #[inline(always)]
+    pub(super) fn add(&mut self, tau: f64, psi: f64, w: f64) {
+        self.n += 1.0;
+        self.st += tau;
+        self.stt += tau * tau;
+        self.sp += psi;
+        self.stp += tau * psi;
+        self.spp += psi * psi;
+        self.sw += w;
+        self.stw += tau * w;
+        self.spw += psi * w;
+    }
+
+    #[inline(always)]
+    pub(super) fn sub(&mut self, tau: f64, psi: f64, w: f64) {
+        self.n -= 1.0;
+        self.st -= tau;
+        self.stt -= tau * tau;
+        self.sp -= psi;
+        self.stp -= tau * psi;
+        self.spp -= psi * psi;
+        self.sw -= w;
+        self.stw -= tau * w;
+        self.spw -= psi * w;
+    }
+
+    /// The centred Gram matrix `(V_tt, V_tp, V_pp)` and its determinant.
+    #[inline(always)]
+    pub(super) fn gram(&self) -> ([f64; 3], f64) {
+        let inv_n = 1.0 / self.n;
+        let (mt, mp) = (self.st * inv_n, self.sp * inv_n);
+        let vtt = self.stt - self.st * mt;
+        let vtp = self.stp - self.st * mp;
+        let vpp = self.spp - self.sp * mp;
+        ([vtt, vtp, vpp], vtt * vpp - vtp * vtp)
+    }
+
+    /// The least-squares `(b1, b2)`: Cramer's rule on the centred normal equations. `None`
+    /// when the window cannot separate its three unknowns (fewer than three distinct times,
+    /// or a Gram matrix singular to rounding).
+    #[inline(always)]
+    pub(super) fn solve(&self) -> Option<(f64, f64)> {
+        let inv_n = 1.0 / self.n;
+        let (mt, mp, mw) = (self.st * inv_n, self.sp * inv_n, self.sw * inv_n);
+        let vtt = self.stt - self.st * mt;
+        let vtp = self.stp - self.st * mp;
+        let vpp = self.spp - self.sp * mp;
+        let vtw = self.stw - self.st * mw;
+        let vpw = self.spw - self.sp * mw;
+        let det = vtt * vpp - vtp * vtp;
+        // (NaN fails the comparison too.)
+        if !(det > 1e-13 * vtt * vpp) {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some(((vpp * vtw - vtp * vpw) * inv, (vtt * vpw - vtp * vtw) * inv))
+    }
+}
+
+/// One accumulator: the sums of the samples since its first, minus those that left.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Accumulator {
+    pub(super) sums: Sums,
+    /// Time of its first sample (the anchor of `tau`).
+    pub(super) anchor: f64,
+    /// `w` of its first sample.
+    pub(super) w_ref: f64,
+    /// `e^(-B tau)` at the newest sample.
+    pub(super) e: f64,
+    /// Index (since the restart) of its first sample.
+    pub(super) first: u64,
+    pub(super) active: bool,
+}
+
+impl Accumulator {
+    pub(super) fn start(&mut self, index: u64, t: f64, w: f64) {
+        *self = Accumulator {
+            sums: Sums::default(),
+            anchor: t,
+            w_ref: w,
+            e: 1.0,
+            first: index,
+            active: true,
+        };
+    }
+}
+
+/// One sample in a [`WindowObserver`]'s ring (one cache line, 64 bytes): the storage a caller
+/// provides for a no-heap observer, e.g. `[WindowSlot::default(); 220]` for a 0.1 s window at
+/// 1 kHz (see [`FiniteMemoryConfig::capacity`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WindowSlot {
+    /// Time and position, relative to the first sample since the (re)start.
+    pub(super) t: f64,
+    pub(super) y: f64,
+    /// Raw input and the direction its switch-model shift used (for a replay).
+    pub(super) u: f64,
+    pub(super) dir: f64,
+    /// `w = y - z(t)`.
+    pub(super) w: f64,
+    /// `e^(-B h)` of the step ending here.
+    pub(super) f: f64,
+    /// `e^(-B tau)` in each accumulator.
+    pub(super) e: [f64; 2],
+}
+
+/// The three estimates at the newest sample: velocity, acceleration, constant disturbance.
+pub(crate) type Outputs = [f64; 3];

@@ -1,0 +1,70 @@
+//! The uniform fast path of the causal observer: where the window is a uniform grid at the
+//! nominal step, the precomputed kernels' sliding form serves (see `window.rs`).
+
+use super::sums::Outputs;
+
+/// The uniform-grid fast path: the kernels' sliding form at the nominal step, its state,
+/// that step and the kernels' sample count.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Debug)]
+pub(crate) struct Uniform {
+    kernels: super::sliding::SlidingKernels,
+    state: super::sliding::SlidingState,
+    step: f64,
+    samples: usize,
+}
+
+#[cfg(feature = "alloc")]
+impl Uniform {
+    /// The fast path for windows of `samples` samples at `step`, from the kernels' sliding
+    /// form.
+    pub(crate) fn new(kernels: super::sliding::SlidingKernels, step: f64, samples: usize) -> Self {
+        Self {
+            kernels,
+            state: super::sliding::SlidingState::default(),
+            step,
+            samples,
+        }
+    }
+
+    pub(super) fn step(&self) -> f64 {
+        self.step
+    }
+
+    pub(super) fn samples(&self) -> usize {
+        self.samples
+    }
+
+    pub(super) fn reset(&mut self) {
+        self.state.reset();
+    }
+
+    #[inline(always)]
+    pub(super) fn update(&mut self, y: f64, u: f64, leaving: (f64, f64)) -> Option<Outputs> {
+        self.state.update(&self.kernels, y, u, leaving)
+    }
+}
+
+/// Without `alloc` there are no precomputed kernels, and so no fast path.
+#[cfg(not(feature = "alloc"))]
+#[derive(Clone, Debug)]
+pub(crate) enum Uniform {}
+
+#[cfg(not(feature = "alloc"))]
+impl Uniform {
+    pub(super) fn step(&self) -> f64 {
+        match *self {}
+    }
+
+    pub(super) fn samples(&self) -> usize {
+        match *self {}
+    }
+
+    pub(super) fn reset(&mut self) {
+        match *self {}
+    }
+
+    pub(super) fn update(&mut self, _: f64, _: f64, _: (f64, f64)) -> Option<Outputs> {
+        match *self {}
+    }
+}
