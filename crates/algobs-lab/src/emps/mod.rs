@@ -1,12 +1,15 @@
 //! The EMPS benchmark (Janot, Gautier, Brunot 2019): published values and the side-by-side
-//! comparison of how well each model explains the measured force `gtau * vir`.
+//! comparison of how well each model explains the measured force `gtau * vir`; [`idim`] is the
+//! benchmark's reference pipeline (filtered states by central differences).
+
+pub mod idim;
 
 use crate::identify::Identification;
-use crate::idim::{butterworth_filtfilt, central_difference, relative_error};
 use crate::log::Log;
 use algobs::{
     FiniteMemoryConfig, FiniteMemoryObserver, InputModel, MotorParams, ParamError, StateEstimator,
 };
+use idim::{butterworth_filtfilt, central_difference, relative_error};
 use serde::Serialize;
 
 /// Force per volt of the EMPS drive (N/V).
