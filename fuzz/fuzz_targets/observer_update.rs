@@ -3,7 +3,8 @@
 #![no_main]
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, FiniteMemoryConfig,
-    FiniteMemoryObserver, InputModel, MotorParams, Sample, StateEstimator,
+    FiniteMemoryObserver, GrowingWindowConfig, GrowingWindowObserver, InputModel, MotorParams,
+    Sample, StateEstimator, WindowObserver, WindowSlot,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -25,7 +26,15 @@ fuzz_target!(|data: &[u8]| {
     fm.input_model = model;
     fm.coulomb = (head[3] >> 1) as f64 / 16.0;
     fm.lag = (head[3] as usize >> 2) % n;
+    let mut gw = GrowingWindowConfig::new(p);
+    gw.input_model = model;
+    gw.direction_threshold = (head[2] >> 4) as f64 / 8.0;
+    let mut causal = fm;
+    causal.lag = 0;
+    let ring = vec![WindowSlot::default(); 5 + (head[2] as usize >> 3)];
     let mut ests: Vec<Box<dyn StateEstimator>> = vec![
+        Box::new(GrowingWindowObserver::new(gw).unwrap()),
+        Box::new(WindowObserver::new(causal, ring).unwrap()),
         Box::new(AlgebraicObserver::new(
             AlgebraicConfig::new(p).with_input_model(model),
         )),

@@ -3,7 +3,8 @@
 
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
-    FiniteMemoryObserver, InputModel, MotorParams, Sample, StateEstimator,
+    FiniteMemoryObserver, GrowingWindowConfig, GrowingWindowObserver, InputModel, MotorParams,
+    Sample, StateEstimator, WindowObserver, WindowSlot,
 };
 use proptest::prelude::*;
 
@@ -74,6 +75,27 @@ proptest! {
         c.lag = ((n as f64) * lag_frac) as usize;
         c.input_model = if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth };
         let mut o = FiniteMemoryObserver::new(c).unwrap();
+        run(&mut o, &data)?;
+    }
+
+    #[test]
+    fn growing_window_observer_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, startup in 0.0f64..0.1, threshold in 0.0f64..1.0, hold in any::<bool>()) {
+        let p = MotorParams::new(a, b, 0.0).unwrap();
+        let mut c = GrowingWindowConfig::new(p);
+        c.startup = startup;
+        c.direction_threshold = threshold;
+        c.input_model = if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth };
+        let mut o = GrowingWindowObserver::new(c).unwrap();
+        run(&mut o, &data)?;
+    }
+
+    #[test]
+    fn window_observer_on_a_small_static_ring_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, n in 3usize..40, mu in 0.0f64..10.0, ring_len in 5usize..64) {
+        let p = MotorParams::new(a, b, 0.0).unwrap();
+        let mut c = FiniteMemoryConfig::new(p, n as f64 * 1e-3, 1e-3);
+        c.coulomb = mu;
+        let mut ring = [WindowSlot::default(); 64];
+        let mut o = WindowObserver::new(c, &mut ring[..ring_len]).unwrap();
         run(&mut o, &data)?;
     }
 
