@@ -1,0 +1,227 @@
+//! The arguments shared by the commands (clap structs) and their conversion to the library's
+//! options.
+
+use algobs::InputModel;
+use algobs_io::identify::IdentifyOptions;
+use algobs_io::pipeline::{Prep, PrepError};
+use algobs_io::read::{BadSamples, Columns};
+use algobs_io::run::{Estimator, EstimatorSpec};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum EstimatorArg {
+    /// The sliding-window (finite-memory) observer: exact on samples, minimum variance.
+    FiniteMemory,
+    /// The paper's algebraic observer.
+    Algebraic,
+    /// Backward difference (Simulink's Derivative block), once and twice.
+    BackwardDifference,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum InputModelArg {
+    /// The input is a smooth signal sampled at the rows' times.
+    Smooth,
+    /// The input of a row is held until the next row (a digital controller's output).
+    Hold,
+}
+
+impl InputModelArg {
+    pub fn model(self) -> InputModel {
+        match self {
+            InputModelArg::Smooth => InputModel::Smooth,
+            InputModelArg::Hold => InputModel::ZeroOrderHold,
+        }
+    }
+}
+
+#[derive(Args, Clone)]
+pub struct ColumnArgs {
+    /// Name of the time column (seconds, or see --time-scale), or of the MAT variable.
+    #[arg(long, default_value = "t")]
+    pub time_col: String,
+    /// Name of the position column.
+    #[arg(long, default_value = "position")]
+    pub position_col: String,
+    /// Name of the input column.
+    #[arg(long, default_value = "input")]
+    pub input_col: String,
+    /// How the input acts between rows.
+    #[arg(long, value_enum, default_value = "smooth")]
+    pub input_model: InputModelArg,
+    /// A NaN or infinite position or input, or a gap in time (a step over --max-gap):
+    /// `error` refuses the log naming the row; `restart` restarts the estimators there, flags
+    /// the rows in a `restarted` column and warns with the count.
+    #[arg(long, value_enum, default_value = "error")]
+    pub on_bad_sample: BadSampleArg,
+    /// The log's time times S is in seconds (e.g. 1e-3 for a log in milliseconds). The echoed
+    /// `t` column stays the log's value.
+    #[arg(long, value_name = "S")]
+    pub time_scale: Option<f64>,
+    /// The log's position (after --wrap) times S is in the model's unit (e.g.
+    /// 0.0015339807878856412 = 2 pi/4096 for counts of a 4096-count encoder with A, B in rad).
+    /// The echoed `position` column stays the log's value; the estimates are in the model's
+    /// unit.
+    #[arg(long, value_name = "S")]
+    pub position_scale: Option<f64>,
+    /// The log's input times S is in the model's unit (A's). The echoed `input` column stays
+    /// the log's value.
+    #[arg(long, value_name = "S")]
+    pub input_scale: Option<f64>,
+    /// The position wraps modulo P (a counter; P in the log's unit, before --position-scale,
+    /// e.g. 65536 for a 16-bit counter): it is unwrapped exactly, at any speed below P/2 per
+    /// step.
+    #[arg(long, value_name = "P")]
+    pub wrap: Option<f64>,
+    /// A step longer than this (s, after --time-scale) is a gap: an error, or a restart with
+    /// --on-bad-sample restart; shorter steps are simply uneven steps. Default: a quarter of
+    /// --window (at least twice the log's first step); for --window inf, the other estimators
+    /// and identify, 50 times the log's first step.
+    #[arg(long, value_name = "SECONDS")]
+    pub max_gap: Option<f64>,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum BadSampleArg {
+    /// Refuse the log.
+    Error,
+    /// Restart the estimators after the bad sample or gap.
+    Restart,
+}
+
+impl ColumnArgs {
+    pub fn policy(&self) -> BadSamples {
+        match self.on_bad_sample {
+            BadSampleArg::Error => BadSamples::Error,
+            BadSampleArg::Restart => BadSamples::Restart,
+        }
+    }
+
+    /// The preprocessing options, checked.
+    pub fn prep(&self) -> Result<Prep, PrepError> {
+        let prep = Prep {
+            time_scale: self.time_scale,
+            position_scale: self.position_scale,
+            input_scale: self.input_scale,
+            wrap: self.wrap,
+            max_gap: self.max_gap,
+            step: None,
+            policy: self.policy(),
+        };
+        prep.check()?;
+        Ok(prep)
+    }
+
+    pub fn columns(&self) -> Columns {
+        Columns {
+            time: self.time_col.clone(),
+            position: self.position_col.clone(),
+            input: self.input_col.clone(),
+        }
+    }
+}
+
+#[derive(Args, Clone)]
+pub struct EstimatorArgs {
+    /// Model input gain A (1/(V s^2)), > 0.
+    #[arg(long)]
+    pub a: Option<f64>,
+    /// Model viscous coefficient B (1/s), >= 0.
+    #[arg(long)]
+    pub b: Option<f64>,
+    /// Which estimator.
+    #[arg(long, value_enum, default_value = "finite-memory")]
+    pub estimator: EstimatorArg,
+    /// Window of the finite-memory observer (s); `inf`: the growing window (all data since the
+    /// last restart, which happens at each reversal).
+    #[arg(long, default_value_t = 0.1)]
+    pub window: f64,
+    /// Coulomb coefficient mu (1/s^2) for the finite-memory observer's friction-switch model;
+    /// 0 leaves the friction to the constant disturbance term.
+    #[arg(long, default_value_t = 0.0)]
+    pub mu: f64,
+    /// Velocity below which the finite-memory observer takes the motor as at rest.
+    #[arg(long, default_value_t = 0.0)]
+    pub direction_threshold: f64,
+    /// Start-up time of the algebraic observer (s), >= 0.
+    #[arg(long, default_value_t = algobs::AlgebraicConfig::DEFAULT_STARTUP)]
+    pub startup: f64,
+}
+
+impl EstimatorArgs {
+    /// The estimator as the user gave it (checked by [`EstimatorSpec::options`]).
+    pub fn spec(&self) -> EstimatorSpec {
+        EstimatorSpec {
+            estimator: match self.estimator {
+                EstimatorArg::FiniteMemory => Estimator::FiniteMemory,
+                EstimatorArg::Algebraic => Estimator::Algebraic,
+                EstimatorArg::BackwardDifference => Estimator::BackwardDifference,
+            },
+            a: self.a,
+            b: self.b,
+            window: self.window,
+            mu: self.mu,
+            direction_threshold: self.direction_threshold,
+            startup: self.startup,
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct EstimateArgs {
+    /// The log (CSV with a header line, or a .mat file).
+    #[arg(long)]
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub columns: ColumnArgs,
+    #[command(flatten)]
+    pub estimator: EstimatorArgs,
+    /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed, and they are
+    /// ignored if given); adds the column `friction` (the identified friction at the estimated
+    /// direction) and uses the identified Coulomb coefficient for the switch model.
+    #[arg(long)]
+    pub identify: bool,
+    /// Output CSV file (written only if everything succeeds); stdout when absent.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// Also draw position, velocity, acceleration and disturbance (and friction) into this
+    /// figure: SVG, or PNG when the name ends in .png.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct IdentifyArgs {
+    /// The log (CSV with a header line, or a .mat file).
+    #[arg(long)]
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub columns: ColumnArgs,
+    /// Force or torque per unit of input: also print the physical parameters.
+    #[arg(long)]
+    pub gain: Option<f64>,
+    /// Length of each modulating window (s).
+    #[arg(long, default_value_t = IdentifyOptions::default().window)]
+    pub mf_window: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args)]
+pub struct StreamArgs {
+    #[command(flatten)]
+    pub columns: ColumnArgs,
+    #[command(flatten)]
+    pub estimator: EstimatorArgs,
+    /// Nominal step of the finite-memory observer (s, after --time-scale); it sizes the
+    /// observer's buffers and checks --window (the estimates use the rows' own times).
+    /// Default: the first interval. For a rig that does not send time (no time column in the
+    /// header), row k is at k times this.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Stop at the first bad line instead of reporting and skipping it.
+    #[arg(long)]
+    pub strict: bool,
+}

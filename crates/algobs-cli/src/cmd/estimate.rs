@@ -1,0 +1,98 @@
+//! `algobs estimate`: velocity, acceleration and disturbance from a log.
+
+use super::{read_log, warn};
+use crate::args::EstimateArgs;
+use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
+use algobs_io::pipeline;
+use algobs_io::run::{identified_friction, span};
+use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
+use algobs_lab::estimate_plot::{estimate_figure, write_figure};
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+
+/// Run the command.
+pub fn run(args: &EstimateArgs) -> Result<()> {
+    for out in args.output.iter().chain(&args.plot) {
+        refuse_overwriting(&args.input, out)?;
+    }
+    let prep = args.columns.prep()?;
+    let data = read_log(&args.input, &args.columns)?;
+    let name = args.input.display().to_string();
+    let model = args.columns.input_model.model();
+    let spec = args.estimator.spec();
+    let window = spec.finite_memory_window();
+    let id = if args.identify {
+        // The same preprocessing as the estimates (its warnings come with those).
+        let (prepared, max_gap, _) = pipeline::prepare(&data, prep, &name, window)?;
+        let opts = IdentifyOptions {
+            input_model: model,
+            max_gap,
+            ..IdentifyOptions::default()
+        };
+        match identify(&prepared, &opts) {
+            Ok(id) => Some(id),
+            Err(e @ IdentifyError::TooShort { .. }) => {
+                bail!("identifying the model (--identify): {e}; or give --a and --b instead of --identify")
+            }
+            Err(e) => return Err(e).context("identifying the model (--identify)"),
+        }
+    } else {
+        None
+    };
+    let options = spec.options(model, id.as_ref())?;
+    if let Some(w) = window.filter(|w| w.is_finite()) {
+        let span = span(&data, prep.time_scale);
+        if w > span {
+            bail!("--window {w} s is longer than the log ({span} s): use a shorter --window");
+        }
+    }
+    let (outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
+    let estimates: Vec<algobs::Estimate> = outputs.iter().map(|o| o.estimate).collect();
+    // With an identification: the friction of the identified model at the estimated direction.
+    let friction = id.as_ref().map(|id| identified_friction(id, &estimates));
+    let friction_text: Option<Vec<String>> = friction.as_ref().map(|f| {
+        f.iter()
+            .map(|x| x.map(number).unwrap_or_default())
+            .collect()
+    });
+    let write = |w: &mut dyn Write| {
+        pipeline::write_rows(w, &pipe, &data, &outputs, friction_text.as_deref())
+    };
+    if let Some(path) = &args.plot {
+        write_figure(
+            &estimate_figure(&data, &estimates, friction.as_deref()),
+            path,
+        )?;
+    }
+    match &args.output {
+        Some(path) => write_atomically(path, |w: &mut dyn Write| {
+            write(w).map_err(|source| WriteError {
+                path: path.clone(),
+                source,
+            })
+        })?,
+        None => {
+            let stdout = std::io::stdout();
+            let mut w = std::io::BufWriter::new(stdout.lock());
+            write(&mut w).context("writing to stdout")?;
+            w.flush().context("writing to stdout")?;
+        }
+    }
+    warn(pipe.take_warnings());
+    warn(pipe.preprocessor().restart_summary());
+    warn(pipe.missing_summary());
+    if let Some(id) = &id {
+        eprintln!(
+            "identified: A = {:.6}, B = {:.6}, coulomb = {}, offset = {}",
+            id.a,
+            id.b,
+            opt(id.coulomb),
+            opt(id.offset)
+        );
+    }
+    Ok(())
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("not separable".into(), |v| format!("{v:.6}"))
+}

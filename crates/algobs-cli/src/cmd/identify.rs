@@ -1,0 +1,80 @@
+//! `algobs identify`: A, B, Coulomb friction and offset from a log.
+
+use super::{read_log, warn};
+use crate::args::IdentifyArgs;
+use algobs_io::identify::json::IdentifyJson;
+use algobs_io::identify::{identify, left_out_warning, IdentifyError, IdentifyOptions};
+use algobs_io::pipeline;
+use algobs_io::read::BadSamples;
+use anyhow::{bail, Result};
+
+/// Run the command.
+pub fn run(args: &IdentifyArgs) -> Result<()> {
+    if let Some(g) = args.gain {
+        if !(g.is_finite() && g > 0.0) {
+            bail!("--gain {g} must be a finite number > 0");
+        }
+    }
+    let prep = args.columns.prep()?;
+    let raw = read_log(&args.input, &args.columns)?;
+    let name = args.input.display().to_string();
+    let (data, max_gap, warnings) = pipeline::prepare(&raw, prep, &name, None)?;
+    warn(warnings);
+    let opts = IdentifyOptions {
+        window: args.mf_window,
+        input_model: args.columns.input_model.model(),
+        max_gap,
+        ..IdentifyOptions::default()
+    };
+    let id = match identify(&data, &opts) {
+        Ok(id) => id,
+        Err(e @ IdentifyError::TooShort { .. }) => {
+            bail!("{e}; use a shorter --mf-window or a longer log")
+        }
+        Err(e) => return Err(e.into()),
+    };
+    if prep.policy == BadSamples::Restart {
+        warn(left_out_warning(&data, max_gap, &name));
+    }
+    if args.json {
+        let out = IdentifyJson::new(&id, args.gain);
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "Identified from {} ({} windows of {} s, modulating functions):",
+        args.input.display(),
+        id.windows,
+        opts.window
+    );
+    let row = |name: &str, v: Option<f64>, s: f64| match v {
+        Some(v) => println!("  {name:<10} = {v:>14.6} +- {s:.6}"),
+        None => println!("  {name:<10} = {:>14}", "not separable"),
+    };
+    row("A", Some(id.a), id.std[0]);
+    row("B", Some(id.b), id.std[1]);
+    row("coulomb", id.coulomb, id.std[2]);
+    row("offset", id.offset, id.std[3]);
+    if let Some(k) = id.coulomb_plus_offset {
+        row("coulomb+offset", Some(k), id.std[3]);
+    }
+    if let Some(g) = args.gain {
+        let (p, s) = id.physical(g);
+        println!("Physical (gain {g}):");
+        row("inertia", Some(p.inertia), s.inertia);
+        row("viscous", Some(p.viscous), s.viscous);
+        row("coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN));
+        row("offset", p.offset, s.offset.unwrap_or(f64::NAN));
+        if let Some(k) = p.coulomb_plus_offset {
+            row(
+                "coulomb+offset",
+                Some(k),
+                s.coulomb_plus_offset.unwrap_or(f64::NAN),
+            );
+        }
+    }
+    if let Some(note) = &id.note {
+        println!("Note: {note}");
+    }
+    Ok(())
+}

@@ -1,0 +1,29 @@
+//! One file per command: parsing done, each wires the libraries together.
+
+pub mod bench;
+pub mod compare;
+pub mod estimate;
+pub mod identify;
+pub mod paper;
+pub mod stream;
+
+use crate::args::ColumnArgs;
+use algobs_io::read::{self, Log};
+use anyhow::Result;
+use std::path::Path;
+
+/// Read the log named by `--input` with the column options.
+fn read_log(input: &Path, columns: &ColumnArgs) -> Result<Log> {
+    Ok(read::read_log_with(
+        input,
+        &columns.columns(),
+        columns.policy(),
+    )?)
+}
+
+/// Print warnings to stderr.
+fn warn(messages: impl IntoIterator<Item = String>) {
+    for m in messages {
+        eprintln!("warning: {m}");
+    }
+}

@@ -1,0 +1,52 @@
+//! `algobs stream`: line-by-line estimation, CSV on stdin, the columns of `estimate` on stdout.
+
+use super::warn;
+use crate::args::StreamArgs;
+use algobs_io::stream::{Stream, StreamError};
+use anyhow::{Context, Result};
+use std::io::{BufRead, Write};
+
+/// Run the command.
+pub fn run(args: &StreamArgs) -> Result<()> {
+    let mut prep = args.columns.prep()?;
+    let options = args
+        .estimator
+        .spec()
+        .options(args.columns.input_model.model(), None)?;
+    if let Some(h) = args.step {
+        prep.step = Some(h);
+        prep.check_step()?;
+    }
+    let mut stream = Stream::new(args.columns.columns(), options, prep);
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let mut header_written = false;
+    let mut skipped = 0u64;
+    for line in stdin.lock().lines() {
+        let line = line.context("reading stdin")?;
+        let pushed = stream.push(&line);
+        warn(stream.pipeline().take_warnings());
+        match pushed {
+            Ok(Some(row)) => writeln!(out, "{row}")?,
+            Ok(None) => {
+                if !header_written {
+                    writeln!(out, "{}", stream.header())?;
+                    header_written = true;
+                }
+            }
+            Err(e @ StreamError::BadLine { .. }) if !args.strict => {
+                eprintln!("warning: {e} (skipped)");
+                skipped += 1;
+            }
+            Err(e) => return Err(e.into()),
+        }
+        out.flush()?;
+    }
+    if skipped > 0 {
+        eprintln!("warning: {skipped} bad line(s) skipped");
+    }
+    warn(stream.pipeline().preprocessor().restart_summary());
+    warn(stream.pipeline().missing_summary());
+    Ok(())
+}
