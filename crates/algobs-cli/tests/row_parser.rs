@@ -1,0 +1,80 @@
+//! One row parser for `estimate` and `stream` (issue 11): a CSV with a quoted header, a UTF-8
+//! byte-order mark, CRLF line ends, quoted and padded fields and extra columns (one holding
+//! a quoted comma) gives the same output through both commands, and the same as the plain CSV.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+const MODEL: [&str; 4] = ["--a", "61.14", "--b", "15.14"];
+
+fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut pipe = child.stdin.take().unwrap();
+    let data = stdin.unwrap_or_default().to_vec();
+    let w = std::thread::spawn(move || {
+        let _ = pipe.write_all(&data);
+    });
+    let out = child.wait_with_output().unwrap();
+    w.join().unwrap();
+    assert!(
+        out.status.success(),
+        "algobs {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// `estimate` on a file and `stream` on its bytes: both outputs.
+fn both(path: &Path) -> (Vec<u8>, Vec<u8>) {
+    let p = path.to_str().unwrap();
+    let mut args = vec!["estimate", "--input", p];
+    args.extend(MODEL);
+    let est = run(&args, None).stdout;
+    let mut args = vec!["stream"];
+    args.extend(MODEL);
+    let bytes = std::fs::read(path).unwrap();
+    let st = run(&args, Some(&bytes)).stdout;
+    (est, st)
+}
+
+#[test]
+fn quoted_header_bom_crlf_and_extra_columns_read_alike_in_estimate_and_stream() {
+    let rows: Vec<(f64, f64, f64)> = (0..400)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            (
+                t,
+                0.3 * t * t + (7.0 * t).sin(),
+                0.5 + 0.2 * (5.0 * t).cos(),
+            )
+        })
+        .collect();
+    let mut plain = String::from("t,position,input\n");
+    let mut odd = String::from("\u{feff}\"note\",\"input\",\"t\", position ,\"more\"\r\n");
+    for (k, (t, x, u)) in rows.iter().enumerate() {
+        plain += &format!("{t},{x},{u}\n");
+        odd += &format!("\"a, {k}\",\"{u}\", {t} ,\"{x}\",extra {k}\r\n");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (p, o) = (dir.path().join("plain.csv"), dir.path().join("odd.csv"));
+    std::fs::write(&p, plain).unwrap();
+    std::fs::write(&o, odd).unwrap();
+    let (plain_estimate, plain_stream) = both(&p);
+    let (odd_estimate, odd_stream) = both(&o);
+    let text = String::from_utf8(plain_estimate.clone()).unwrap();
+    assert_eq!(text.lines().count(), rows.len() + 1, "{text}");
+    assert!(
+        text.lines().last().unwrap().contains(",1,"),
+        "ready at the end"
+    );
+    assert_eq!(plain_stream, plain_estimate, "plain: stream = estimate");
+    assert_eq!(odd_estimate, plain_estimate, "odd file: estimate = plain");
+    assert_eq!(odd_stream, plain_estimate, "odd file: stream = plain");
+}
