@@ -7,19 +7,19 @@
 //! 1e-2; windows 0.02, 0.05, 0.1, 0.2 s for the windowed estimators. Errors are taken from
 //! 0.25 s on (past every start-up). The finite-memory observer is given the Coulomb coefficient
 //! for its friction-switch model (direction threshold 0.05 rad/s); the Kalman filter is tuned
-//! as [`KalmanFilter::tuned`] says.
+//! as [`KalmanFilter::tuned`](crate::baselines::KalmanFilter::tuned) says.
 
-use crate::baselines::{JacobiDifferentiator, KalmanFilter};
-use crate::metrics::error_stats;
+mod lineup;
+mod table;
+
+pub use table::markdown;
+
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, Series};
 use crate::signal::Signal;
-use crate::simulate::{closed_loop, open_loop, RunSpec, Trajectory};
-use algobs::{
-    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
-    FiniteMemoryKernels, FiniteMemoryObserver, GrowingWindowConfig, GrowingWindowObserver,
-    InputModel, MotorParams, PdConfig, PdController, StateEstimator,
-};
+use crate::simulate::{closed_loop, open_loop, RunSpec};
+use algobs::{Estimate, InputModel, MotorParams, PdConfig, PdController};
+use lineup::{bound, estimators, row};
 use serde::Serialize;
 
 /// One row of the comparison.
@@ -47,98 +47,6 @@ pub struct Row {
 pub const WINDOWS: [f64; 4] = [0.02, 0.05, 0.1, 0.2];
 /// The noise levels compared.
 pub const NOISES: [f64; 3] = [1e-4, 1e-3, 1e-2];
-
-fn estimators(
-    p: MotorParams,
-    model: InputModel,
-    noise: f64,
-    windows: &[f64],
-) -> Vec<(String, Option<f64>, Box<dyn StateEstimator>)> {
-    let mut v: Vec<(String, Option<f64>, Box<dyn StateEstimator>)> = Vec::new();
-    for &w in windows {
-        let mut c = FiniteMemoryConfig::new(p, w, 1e-3);
-        c.input_model = model;
-        c.coulomb = p.mu();
-        c.direction_threshold = 0.05;
-        v.push((
-            "finite-memory".into(),
-            Some(w),
-            Box::new(FiniteMemoryObserver::new(c).expect("valid")),
-        ));
-    }
-    let mut g = GrowingWindowConfig::new(p);
-    g.input_model = model;
-    g.direction_threshold = 0.05;
-    v.push((
-        "growing window (inf)".into(),
-        None,
-        Box::new(GrowingWindowObserver::new(g).expect("valid")),
-    ));
-    v.push((
-        "paper's algebraic".into(),
-        None,
-        Box::new(AlgebraicObserver::new(
-            AlgebraicConfig::new(p).with_input_model(model),
-        )),
-    ));
-    v.push((
-        "Kalman filter".into(),
-        None,
-        Box::new(KalmanFilter::tuned(p, model, noise)),
-    ));
-    for &w in windows {
-        v.push((
-            "Jacobi differentiator".into(),
-            Some(w),
-            Box::new(JacobiDifferentiator::new(w, 1e-3, 2, 1.0, 1.0)),
-        ));
-    }
-    v.push((
-        "backward difference".into(),
-        None,
-        Box::new(BackwardDifference::new()),
-    ));
-    v
-}
-
-fn row(
-    scenario: &str,
-    noise: f64,
-    name: &str,
-    window: Option<f64>,
-    traj: &Trajectory,
-    est: &[Estimate],
-    bound: Option<f64>,
-) -> Row {
-    let end = *traj.t.last().unwrap_or(&0.0);
-    let v: Vec<Option<f64>> = est.iter().map(|e| e.ready.then_some(e.velocity)).collect();
-    let a: Vec<Option<f64>> = est
-        .iter()
-        .map(|e| e.ready.then_some(e.acceleration))
-        .collect();
-    let sv = error_stats(&traj.t, &v, &traj.omega, 0.25, end);
-    let sa = error_stats(&traj.t, &a, &traj.alpha, 0.25, end);
-    Row {
-        scenario: scenario.into(),
-        noise,
-        estimator: name.into(),
-        window,
-        velocity_rms: sv.rms,
-        velocity_max: sv.max_abs,
-        acceleration_rms: sa.rms,
-        bound,
-    }
-}
-
-fn bound(p: MotorParams, window: Option<f64>, name: &str, noise: f64) -> Option<f64> {
-    (name == "finite-memory")
-        .then(|| {
-            FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, window.unwrap_or(0.1), 1e-3))
-                .map(|k| k.bound(noise)[0])
-                .ok()
-        })
-        .flatten()
-}
 
 /// Everything `compare` measures, with the figures' data (noise 1e-3).
 pub struct Comparison {
@@ -285,37 +193,4 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
         ));
     }
     Comparison { rows, figures }
-}
-
-fn fmt(x: f64) -> String {
-    if x.is_nan() {
-        "-".into()
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// The table as markdown, one section per scenario and noise level.
-pub fn markdown(rows: &[Row]) -> String {
-    let mut md = String::new();
-    let mut last = (String::new(), -1.0);
-    for r in rows {
-        if (r.scenario.clone(), r.noise) != last {
-            md += &format!("\n### {}, noise {:e}\n\n| estimator | window (s) | velocity RMS | velocity max | acceleration RMS | bound (velocity) | RMS / bound |\n|---|---|---|---|---|---|---|\n", r.scenario, r.noise);
-            last = (r.scenario.clone(), r.noise);
-        }
-        let b = r.bound.map_or("-".into(), fmt);
-        let ratio = r
-            .bound
-            .map_or("-".into(), |b| format!("{:.2}", r.velocity_rms / b));
-        md += &format!(
-            "| {} | {} | {} | {} | {} | {b} | {ratio} |\n",
-            r.estimator,
-            r.window.map_or("-".into(), |w| w.to_string()),
-            fmt(r.velocity_rms),
-            fmt(r.velocity_max),
-            fmt(r.acceleration_rms)
-        );
-    }
-    md
 }

@@ -1,0 +1,103 @@
+//! The estimators compared, each as the user would configure it, and one row of errors.
+
+use super::Row;
+use crate::baselines::{JacobiDifferentiator, KalmanFilter};
+use crate::metrics::error_stats;
+use crate::simulate::Trajectory;
+use algobs::{
+    AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
+    FiniteMemoryKernels, FiniteMemoryObserver, GrowingWindowConfig, GrowingWindowObserver,
+    InputModel, MotorParams, StateEstimator,
+};
+
+pub(super) fn estimators(
+    p: MotorParams,
+    model: InputModel,
+    noise: f64,
+    windows: &[f64],
+) -> Vec<(String, Option<f64>, Box<dyn StateEstimator>)> {
+    let mut v: Vec<(String, Option<f64>, Box<dyn StateEstimator>)> = Vec::new();
+    for &w in windows {
+        let mut c = FiniteMemoryConfig::new(p, w, 1e-3);
+        c.input_model = model;
+        c.coulomb = p.mu();
+        c.direction_threshold = 0.05;
+        v.push((
+            "finite-memory".into(),
+            Some(w),
+            Box::new(FiniteMemoryObserver::new(c).expect("valid")),
+        ));
+    }
+    let mut g = GrowingWindowConfig::new(p);
+    g.input_model = model;
+    g.direction_threshold = 0.05;
+    v.push((
+        "growing window (inf)".into(),
+        None,
+        Box::new(GrowingWindowObserver::new(g).expect("valid")),
+    ));
+    v.push((
+        "paper's algebraic".into(),
+        None,
+        Box::new(AlgebraicObserver::new(
+            AlgebraicConfig::new(p).with_input_model(model),
+        )),
+    ));
+    v.push((
+        "Kalman filter".into(),
+        None,
+        Box::new(KalmanFilter::tuned(p, model, noise)),
+    ));
+    for &w in windows {
+        v.push((
+            "Jacobi differentiator".into(),
+            Some(w),
+            Box::new(JacobiDifferentiator::new(w, 1e-3, 2, 1.0, 1.0)),
+        ));
+    }
+    v.push((
+        "backward difference".into(),
+        None,
+        Box::new(BackwardDifference::new()),
+    ));
+    v
+}
+
+pub(super) fn row(
+    scenario: &str,
+    noise: f64,
+    name: &str,
+    window: Option<f64>,
+    traj: &Trajectory,
+    est: &[Estimate],
+    bound: Option<f64>,
+) -> Row {
+    let end = *traj.t.last().unwrap_or(&0.0);
+    let v: Vec<Option<f64>> = est.iter().map(|e| e.ready.then_some(e.velocity)).collect();
+    let a: Vec<Option<f64>> = est
+        .iter()
+        .map(|e| e.ready.then_some(e.acceleration))
+        .collect();
+    let sv = error_stats(&traj.t, &v, &traj.omega, 0.25, end);
+    let sa = error_stats(&traj.t, &a, &traj.alpha, 0.25, end);
+    Row {
+        scenario: scenario.into(),
+        noise,
+        estimator: name.into(),
+        window,
+        velocity_rms: sv.rms,
+        velocity_max: sv.max_abs,
+        acceleration_rms: sa.rms,
+        bound,
+    }
+}
+
+pub(super) fn bound(p: MotorParams, window: Option<f64>, name: &str, noise: f64) -> Option<f64> {
+    (name == "finite-memory")
+        .then(|| {
+            FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, window.unwrap_or(0.1), 1e-3))
+                .map(|k| k.bound(noise)[0])
+                .ok()
+        })
+        .flatten()
+}
