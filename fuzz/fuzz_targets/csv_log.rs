@@ -1,7 +1,7 @@
 //! The CSV log reader on arbitrary bytes: an error or a valid log, never a panic.
 #![no_main]
-use algobs_lab::log::{parse_csv_with, BadSamples, Columns};
-use algobs_lab::pipeline::{prepare, Prep};
+use algobs_io::read::{parse_csv_with, BadSamples, Columns};
+use algobs_io::pipeline::{prepare, Prep};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

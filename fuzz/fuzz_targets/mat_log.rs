@@ -1,6 +1,6 @@
 //! The MAT-file reader on arbitrary bytes (after a valid header, so the fuzzer gets past it).
 #![no_main]
-use algobs_lab::log::{parse_mat_with, BadSamples, Columns};
+use algobs_io::read::{parse_mat_with, BadSamples, Columns};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
