@@ -43,6 +43,7 @@ pub struct Stream {
     idx: Option<[Option<usize>; 3]>,
     /// The fields of the current line (kept to reuse its buffers).
     record: csv::StringRecord,
+    splitter: row::Splitter,
     columns: Columns,
     pipeline: Pipeline,
     policy: BadSamples,
@@ -64,6 +65,7 @@ impl Stream {
         Self {
             idx: None,
             record: csv::StringRecord::new(),
+            splitter: row::Splitter::new(),
             columns,
             pipeline: Pipeline::new(options, prep, "stdin"),
             policy: prep.policy,
@@ -95,7 +97,7 @@ impl Stream {
         let bad = |reason: String| StreamError::BadLine { line, reason };
         let text = text.trim_end_matches(['\r', '\n']);
         let record = &mut self.record;
-        row::split_line(text, record).map_err(|e| bad(format!("malformed CSV: {e}")))?;
+        self.splitter.split(text, record);
         let Some(idx) = self.idx else {
             let header = Header::new(record);
             let find = |c: &str, role| {

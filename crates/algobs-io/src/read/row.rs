@@ -1,8 +1,9 @@
 //! The one row parser of CSV logs, used by the file reader ([`super::csv`]) and by
 //! [`crate::stream`] alike, so that quoting, a UTF-8 byte-order mark, CRLF line ends, blank
 //! lines and extra columns behave the same through `estimate` and `stream`:
-//! - **fields**: split by the `csv` crate with one configuration ([`builder`]: RFC 4180
-//!   quoting, `\n`, `\r` or `\r\n` line ends, a leading UTF-8 BOM dropped, every field trimmed,
+//! - **fields**: split by the `csv` crate's parser (`csv-core`) with one configuration
+//!   ([`builder`] for files, [`Splitter`] line by line: RFC 4180 quoting, `\n`, `\r` or
+//!   `\r\n` line ends, a leading UTF-8 BOM dropped, every field trimmed of ASCII whitespace,
 //!   rows of any length);
 //! - **columns**: looked up by name in the header ([`Header`]); other columns are ignored;
 //! - **numbers**: [`parse_row`] reads the time, position and input of a row (a bad position or
@@ -19,18 +20,82 @@ pub fn builder() -> csv::ReaderBuilder {
     b
 }
 
-/// Split one line (without or with its line end) into `record`, as the file reader splits a
-/// file's lines; a blank line gives a record with one empty field ([`is_blank`]).
-pub fn split_line(line: &str, record: &mut StringRecord) -> Result<(), csv::Error> {
-    let mut rdr = builder()
-        .has_headers(false)
-        .buffer_capacity(line.len() + 1)
-        .from_reader(line.as_bytes());
-    if !rdr.read_record(record)? {
-        record.clear();
-        record.push_field("");
+/// Splits lines one at a time as the file reader splits a file: the same `csv-core` parser
+/// with the same configuration (quoting, a UTF-8 BOM at the start of the first line, fields
+/// trimmed of ASCII whitespace), kept from line to line so that a stream pays for it once.
+/// A line is one record: a quote left open at its end closes there.
+pub struct Splitter {
+    rdr: csv_core::Reader,
+    input: Vec<u8>,
+    out: Vec<u8>,
+    ends: Vec<usize>,
+}
+
+impl Default for Splitter {
+    fn default() -> Self {
+        Self::new()
     }
-    Ok(())
+}
+
+impl Splitter {
+    /// A splitter for a new stream.
+    pub fn new() -> Self {
+        Self {
+            rdr: csv_core::Reader::new(),
+            input: Vec::new(),
+            out: vec![0; 256],
+            ends: vec![0; 16],
+        }
+    }
+
+    /// Split one line (with or without its line end) into `record`; a blank line gives a
+    /// record with one empty field ([`is_blank`]).
+    pub fn split(&mut self, line: &str, record: &mut StringRecord) {
+        use csv_core::ReadRecordResult as R;
+        self.input.clear();
+        self.input
+            .extend_from_slice(line.trim_end_matches(['\r', '\n']).as_bytes());
+        self.input.push(b'\n');
+        let (mut at, mut nout, mut nend) = (0, 0, 0);
+        loop {
+            let (res, i, o, e) = self.rdr.read_record(
+                &self.input[at..],
+                &mut self.out[nout..],
+                &mut self.ends[nend..],
+            );
+            (at, nout, nend) = (at + i, nout + o, nend + e);
+            match res {
+                R::OutputFull => self.out.resize(2 * self.out.len(), 0),
+                R::OutputEndsFull => self.ends.resize(2 * self.ends.len(), 0),
+                R::Record => break,
+                // A blank line (the parser skips it) or a quote left open: end the record here.
+                R::InputEmpty if at >= self.input.len() && nend == 0 && nout == 0 => break,
+                R::InputEmpty | R::End => {
+                    let (res, _, o, e) =
+                        self.rdr
+                            .read_record(&[], &mut self.out[nout..], &mut self.ends[nend..]);
+                    (nout, nend) = (nout + o, nend + e);
+                    if matches!(res, R::OutputFull | R::OutputEndsFull) {
+                        self.out.resize(2 * self.out.len(), 0);
+                        self.ends.resize(2 * self.ends.len(), 0);
+                        continue;
+                    }
+                    self.rdr.reset();
+                    break;
+                }
+            }
+        }
+        record.clear();
+        let mut start = 0;
+        for &end in &self.ends[..nend] {
+            let field = String::from_utf8_lossy(&self.out[start..end]);
+            record.push_field(field.trim_matches(|c: char| c.is_ascii_whitespace()));
+            start = end;
+        }
+        if nend == 0 {
+            record.push_field("");
+        }
+    }
 }
 
 /// Whether a record is a blank line.
@@ -174,15 +239,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_quote_left_open_ends_with_its_line() {
+        let (mut sp, mut r) = (Splitter::new(), StringRecord::new());
+        sp.split("1,\"2", &mut r);
+        assert_eq!(r.iter().collect::<Vec<_>>(), ["1", "2"]);
+        sp.split("3,4", &mut r);
+        assert_eq!(r.iter().collect::<Vec<_>>(), ["3", "4"]);
+        let long = "x".repeat(1000);
+        sp.split(&format!("{long},{long}"), &mut r);
+        assert_eq!(r.len(), 2);
+        assert_eq!(&r[1], long);
+    }
+
+    #[test]
     fn quoting_bom_crlf_and_extra_columns() {
         let mut r = StringRecord::new();
-        split_line("\u{feff}\"t\", position ,\"in,put\",x\r\n", &mut r).unwrap();
+        let mut sp = Splitter::new();
+        sp.split("\u{feff}\"t\", position ,\"in,put\",x\r\n", &mut r);
         let h = Header::new(&r);
         assert_eq!(h.found(), "t, position, in,put, x");
         assert_eq!(h.find("in,put", "input"), Ok(2));
-        split_line("  ", &mut r).unwrap();
+        sp.split("  ", &mut r);
         assert!(is_blank(&r));
-        split_line("\"1.5\",2,3,junk", &mut r).unwrap();
+        sp.split("\"1.5\",2,3,junk", &mut r);
         let row = parse_row(&r, [Some(0), Some(1), Some(2)], 0.0, BadSamples::Error).unwrap();
         assert_eq!(row.values, [1.5, 2.0, 3.0]);
         let e = parse_row(&r, [Some(0), Some(7), Some(2)], 0.0, BadSamples::Error);
