@@ -38,7 +38,7 @@
 //! - [`stream`]: line-by-line estimation for a live rig;
 //! - [`identify`]: A, B, Coulomb friction and offset from a log (modulating functions), with
 //!   its small dense linear algebra ([`identify::linalg`]);
-//! - [`write`]: atomic file writing and CSV number formatting;
+//! - [`write`](mod@write): atomic file writing and CSV number formatting;
 //! - [`sim`]: the DC motor, its inputs, noise, and open- and closed-loop runs.
 //!
 //! ## What the bindings call

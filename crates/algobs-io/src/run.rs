@@ -302,7 +302,28 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
         .collect()
 }
 
-/// The log's span in seconds (its stamps' difference times the time scale).
-pub fn span(log: &Log, time_scale: Option<f64>) -> f64 {
-    log.stamp(log.len() - 1).since(&log.stamp(0)) * time_scale.unwrap_or(1.0)
+/// A finite window longer than the log.
+#[derive(Debug, thiserror::Error)]
+#[error("--window {window} s is longer than the log ({span} s): use a shorter --window")]
+pub struct WindowTooLong {
+    /// The window (s).
+    pub window: f64,
+    /// The log's span (s).
+    pub span: f64,
+}
+
+/// Refuse a finite window longer than the log's span (its stamps' difference times the time
+/// scale); `None` and an infinite window always fit.
+pub fn check_window(
+    window: Option<f64>,
+    log: &Log,
+    time_scale: Option<f64>,
+) -> Result<(), WindowTooLong> {
+    if let Some(w) = window.filter(|w| w.is_finite()) {
+        let span = log.stamp(log.len() - 1).since(&log.stamp(0)) * time_scale.unwrap_or(1.0);
+        if w > span {
+            return Err(WindowTooLong { window: w, span });
+        }
+    }
+    Ok(())
 }

@@ -4,7 +4,7 @@ use super::{read_log, warn};
 use crate::args::EstimateArgs;
 use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline;
-use algobs_io::run::{identified_friction, span};
+use algobs_io::run::{check_window, identified_friction};
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
 use algobs_lab::estimate_plot::{estimate_figure, write_figure};
 use anyhow::{bail, Context, Result};
@@ -40,12 +40,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         None
     };
     let options = spec.options(model, id.as_ref())?;
-    if let Some(w) = window.filter(|w| w.is_finite()) {
-        let span = span(&data, prep.time_scale);
-        if w > span {
-            bail!("--window {w} s is longer than the log ({span} s): use a shorter --window");
-        }
-    }
+    check_window(window, &data, prep.time_scale)?;
     let (outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
     let estimates: Vec<algobs::Estimate> = outputs.iter().map(|o| o.estimate).collect();
     // With an identification: the friction of the identified model at the estimated direction.

@@ -3,18 +3,14 @@
 use super::{read_log, warn};
 use crate::args::IdentifyArgs;
 use algobs_io::identify::json::IdentifyJson;
-use algobs_io::identify::{identify, left_out_warning, IdentifyError, IdentifyOptions};
+use algobs_io::identify::{check_gain, identify, left_out_warning, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline;
 use algobs_io::read::BadSamples;
 use anyhow::{bail, Result};
 
 /// Run the command.
 pub fn run(args: &IdentifyArgs) -> Result<()> {
-    if let Some(g) = args.gain {
-        if !(g.is_finite() && g > 0.0) {
-            bail!("--gain {g} must be a finite number > 0");
-        }
-    }
+    check_gain(args.gain)?;
     let prep = args.columns.prep()?;
     let raw = read_log(&args.input, &args.columns)?;
     let name = args.input.display().to_string();

@@ -484,6 +484,19 @@ pub struct Physical {
     pub coulomb_plus_offset: Option<f64>,
 }
 
+/// A gain (force or torque per unit of input) that is not a finite number > 0.
+#[derive(Debug, thiserror::Error)]
+#[error("--gain {0} must be a finite number > 0")]
+pub struct BadGain(pub f64);
+
+/// Check a gain for [`Identification::physical`], when given.
+pub fn check_gain(gain: Option<f64>) -> Result<(), BadGain> {
+    match gain {
+        Some(g) if !(g.is_finite() && g > 0.0) => Err(BadGain(g)),
+        _ => Ok(()),
+    }
+}
+
 /// The warning that bad samples and gaps left windows out (`None` when there is none).
 pub fn left_out_warning(log: &Log, max_gap: f64, source_name: &str) -> Option<String> {
     let bad = (0..log.len()).filter(|&k| log.is_bad(k)).count();
