@@ -40,8 +40,8 @@ fn streaming(c: &mut Criterion) {
     // With the friction-switch model each sample's input depends on the previous estimate's
     // direction, so consecutive updates overlap less.
     let mut switch = FiniteMemoryConfig::new(MotorParams::PAPER, 0.1, 1e-3);
-    switch.coulomb = 2.0;
-    switch.direction_threshold = 0.05;
+    switch = switch.with_coulomb(2.0);
+    switch = switch.with_direction_threshold(0.05);
     let fm_switch = FiniteMemoryObserver::new(switch).unwrap();
     assert!(fm_switch.is_sliding());
     run(
@@ -67,7 +67,7 @@ fn streaming(c: &mut Criterion) {
         &mut g,
         &samples,
         "paper_algebraic",
-        AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER)),
+        AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER)).unwrap(),
     );
     run(
         &mut g,

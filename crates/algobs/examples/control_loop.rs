@@ -46,12 +46,10 @@ fn reference(t: f64, amplitude: f64) -> (f64, f64) {
 fn main() -> Result<(), algobs::ParamError> {
     let params = MotorParams::new(61.14, 15.14, 2.0)?;
     let h = 1e-3;
-    let observer_config = FiniteMemoryConfig::new(params, 0.05, h);
-    let mut observer = FiniteMemoryObserver::new(FiniteMemoryConfig {
-        input_model: InputModel::ZeroOrderHold,
-        ..observer_config
-    })?;
-    let controller = PdController::new(PdConfig::new(params, 80.0)?)?;
+    let mut observer = FiniteMemoryObserver::new(
+        FiniteMemoryConfig::new(params, 0.05, h).with_input_model(InputModel::ZeroOrderHold),
+    )?;
+    let controller = PdController::new(PdConfig::new(params, 80.0))?;
     let (a, b, mu) = (params.a(), params.b(), params.mu());
     let mut noise = Noise(0x9E37_79B9_7F4A_7C15);
     let (mut theta, mut omega, mut held) = (0.0f64, 0.0f64, 0.0f64);

@@ -30,7 +30,7 @@
 //! ## Discretisation
 //! Each step integrates the chain exactly in structure over `[t[k-1], t[k]]`:
 //! `z2 += int g2`, `z1 += int g1 + h z2(t[k-1]) + int (t[k] - r) g2(r) dr`, with the integrals
-//! of the cubic through the last four samples ([`CubicWeights`]): fourth order on any,
+//! of the cubic through the last four samples (`CubicWeights` in `quadrature.rs`): fourth order on any,
 //! possibly jittered, time grid, causal, no delay. The first three intervals are integrated when
 //! the fourth sample arrives. Two choices keep it accurate in floating point:
 //! - time runs from the first sample (`t = t_k - t_0`) and the position is taken relative to the
@@ -55,12 +55,9 @@ use crate::quadrature::CubicWeights;
 /// Configuration of an [`AlgebraicObserver`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlgebraicConfig {
-    /// The motor model.
-    pub params: MotorParams,
-    /// Start-up time in seconds from the first sample during which no estimate is reported.
-    pub startup: f64,
-    /// How the input acts between samples.
-    pub input_model: InputModel,
+    params: MotorParams,
+    startup: f64,
+    input_model: InputModel,
 }
 
 impl AlgebraicConfig {
@@ -76,10 +73,32 @@ impl AlgebraicConfig {
         }
     }
 
-    /// Set the start-up time (finite, not negative).
-    pub fn with_startup(mut self, startup: f64) -> Result<Self, ParamError> {
-        self.startup = non_negative("startup time", startup)?;
-        Ok(self)
+    /// Set the start-up time in seconds from the first sample during which no estimate is
+    /// reported (finite, not negative: checked by [`AlgebraicObserver::new`]).
+    pub fn with_startup(mut self, startup: f64) -> Self {
+        self.startup = startup;
+        self
+    }
+
+    /// The motor model.
+    pub fn params(&self) -> MotorParams {
+        self.params
+    }
+
+    /// The start-up time (s).
+    pub fn startup(&self) -> f64 {
+        self.startup
+    }
+
+    /// How the input acts between samples.
+    pub fn input_model(&self) -> InputModel {
+        self.input_model
+    }
+
+    /// Check the configuration.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        non_negative("startup time", self.startup)?;
+        Ok(())
     }
 
     /// Set the input model.
@@ -115,7 +134,12 @@ pub struct AlgebraicObserver {
 
 impl AlgebraicObserver {
     /// A new observer.
-    pub fn new(config: AlgebraicConfig) -> Self {
+    pub fn new(config: AlgebraicConfig) -> Result<Self, ParamError> {
+        config.validate()?;
+        Ok(Self::unchecked(config))
+    }
+
+    fn unchecked(config: AlgebraicConfig) -> Self {
         Self {
             config,
             count: 0,
@@ -223,7 +247,7 @@ impl StateEstimator for AlgebraicObserver {
     }
 
     fn reset(&mut self) {
-        *self = Self::new(self.config);
+        *self = Self::unchecked(self.config);
     }
 }
 
@@ -245,7 +269,7 @@ mod tests {
 
     fn run(cfg: AlgebraicConfig, th0: f64, om0: f64, g: f64, v: f64, h: f64) -> f64 {
         let p = cfg.params;
-        let mut obs = AlgebraicObserver::new(cfg);
+        let mut obs = AlgebraicObserver::new(cfg).unwrap();
         let mut worst: f64 = 0.0;
         let mut k = 0;
         loop {
@@ -289,7 +313,7 @@ mod tests {
         let p = MotorParams::new(61.14, 15.14, 2.0).unwrap();
         let mut cfg = AlgebraicConfig::new(MotorParams::new(61.14, 16.65, 2.0).unwrap());
         cfg.startup = 0.05;
-        let mut obs = AlgebraicObserver::new(cfg);
+        let mut obs = AlgebraicObserver::new(cfg).unwrap();
         let mut err: f64 = 0.0;
         for k in 0..1000 {
             let t = k as f64 * 1e-3;
@@ -304,7 +328,7 @@ mod tests {
 
     #[test]
     fn rejects_non_finite_and_non_increasing_samples() {
-        let mut obs = AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER));
+        let mut obs = AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER)).unwrap();
         for k in 0..100 {
             obs.update(Sample::new(k as f64 * 1e-3, 0.0, 0.0));
         }

@@ -23,16 +23,11 @@ use crate::params::{non_negative, positive, MotorParams, ParamError};
 /// Configuration of a [`PdController`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PdConfig {
-    /// The motor model (its `A` and `B` set the gains).
-    pub params: MotorParams,
-    /// Closed-loop pole location `a` [1/s], both poles at `-a`; must exceed `B/2` so that `kv > 0`.
-    pub pole: f64,
-    /// Coulomb coefficient `mu` used for the compensation (0 disables it).
-    pub coulomb: f64,
-    /// Velocity magnitude below which the compensation follows the sign of the PD action.
-    pub velocity_threshold: f64,
-    /// Amplifier limit: the output is clamped to `[-limit, limit]` volts.
-    pub limit: f64,
+    params: MotorParams,
+    pole: f64,
+    compensation: bool,
+    direction_threshold: f64,
+    limit: f64,
 }
 
 impl PdConfig {
@@ -41,20 +36,68 @@ impl PdConfig {
     /// Default amplifier limit: 10 V.
     pub const DEFAULT_LIMIT: f64 = 10.0;
 
-    /// Poles at `-pole`, compensation with `params.mu()`, default threshold and limit.
-    pub fn new(params: MotorParams, pole: f64) -> Result<Self, ParamError> {
-        let cfg = Self {
+    /// Poles at `-pole` [1/s] (both at `-a`; `a` must exceed `B/2` so that `kv > 0`), Coulomb
+    /// compensation with the model's `mu` ([`MotorParams::mu`]), default threshold and limit.
+    pub fn new(params: MotorParams, pole: f64) -> Self {
+        Self {
             params,
             pole,
-            coulomb: params.mu(),
-            velocity_threshold: Self::DEFAULT_THRESHOLD,
+            compensation: true,
+            direction_threshold: Self::DEFAULT_THRESHOLD,
             limit: Self::DEFAULT_LIMIT,
-        };
-        cfg.validate()?;
-        Ok(cfg)
+        }
     }
 
-    fn validate(&self) -> Result<(), ParamError> {
+    /// Compensate the Coulomb friction with the model's `mu` (eqs. 26-27; on by default).
+    pub fn with_compensation(mut self, on: bool) -> Self {
+        self.compensation = on;
+        self
+    }
+
+    /// Velocity magnitude below which the compensation follows the sign of the PD action,
+    /// `>= 0`.
+    pub fn with_direction_threshold(mut self, threshold: f64) -> Self {
+        self.direction_threshold = threshold;
+        self
+    }
+
+    /// Amplifier limit: the output is clamped to `[-limit, limit]` volts, `> 0`.
+    pub fn with_limit(mut self, limit: f64) -> Self {
+        self.limit = limit;
+        self
+    }
+
+    /// The motor model.
+    pub fn params(&self) -> MotorParams {
+        self.params
+    }
+
+    /// The pole `a` (1/s).
+    pub fn pole(&self) -> f64 {
+        self.pole
+    }
+
+    /// The compensation's Coulomb coefficient: the model's `mu`, or 0 without compensation.
+    pub fn coulomb(&self) -> f64 {
+        if self.compensation {
+            self.params.mu()
+        } else {
+            0.0
+        }
+    }
+
+    /// The direction threshold (rad/s).
+    pub fn direction_threshold(&self) -> f64 {
+        self.direction_threshold
+    }
+
+    /// The amplifier limit (V).
+    pub fn limit(&self) -> f64 {
+        self.limit
+    }
+
+    /// Check the configuration.
+    pub fn validate(&self) -> Result<(), ParamError> {
         positive("pole a", self.pole)?;
         if self.pole * 2.0 <= self.params.b() {
             return Err(ParamError::NotPositive(
@@ -62,8 +105,7 @@ impl PdConfig {
                 (2.0 * self.pole - self.params.b()) / self.params.a(),
             ));
         }
-        non_negative("Coulomb compensation mu", self.coulomb)?;
-        non_negative("velocity threshold", self.velocity_threshold)?;
+        non_negative("direction threshold", self.direction_threshold)?;
         positive("amplifier limit", self.limit)?;
         Ok(())
     }
@@ -115,9 +157,9 @@ impl PdController {
     ) -> f64 {
         let velocity = if state.ready { state.velocity } else { 0.0 };
         let pd = self.kp * (reference - measured) + self.kv * (reference_velocity - velocity);
-        let vc = self.config.coulomb / self.config.params.a();
+        let vc = self.config.coulomb() / self.config.params.a();
         // Eqs. (26)-(27) with ERRATA's sign: the compensation pushes in the direction of motion.
-        let direction = if velocity.abs() > self.config.velocity_threshold {
+        let direction = if velocity.abs() > self.config.direction_threshold {
             velocity
         } else {
             pd
@@ -144,17 +186,17 @@ mod tests {
     #[test]
     fn gains_place_both_poles_at_minus_a() {
         let p = MotorParams::new(61.14, 15.14, 2.0).unwrap();
-        let c = PdConfig::new(p, 80.0).unwrap();
+        let c = PdConfig::new(p, 80.0);
         // s^2 + (kv A + B) s + kp A = s^2 + 2 a s + a^2.
         assert!((c.kv() * p.a() + p.b() - 160.0).abs() < 1e-12);
         assert!((c.kp() * p.a() - 6400.0).abs() < 1e-9);
-        assert!(PdConfig::new(p, 7.0).is_err());
+        assert!(PdController::new(PdConfig::new(p, 7.0)).is_err());
     }
 
     #[test]
     fn compensation_has_the_sign_of_motion_and_output_is_limited() {
         let p = MotorParams::new(50.0, 10.0, 5.0).unwrap();
-        let c = PdController::new(PdConfig::new(p, 20.0).unwrap()).unwrap();
+        let c = PdController::new(PdConfig::new(p, 20.0)).unwrap();
         // On target, moving forward: only the compensation, +mu/A = +0.1 V, minus kv * v.
         let v = c.control(0.0, 1.0, 0.0, &Estimate::ready(1.0, 0.0));
         assert!((v - 0.1).abs() < 1e-12, "{v}");

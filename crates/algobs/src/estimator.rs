@@ -27,6 +27,37 @@ pub enum InputModel {
     ZeroOrderHold,
 }
 
+/// One value for each of the three estimates (a bound, a kernel, an output array).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PerOutput<T> {
+    /// For the velocity `theta'`.
+    pub velocity: T,
+    /// For the acceleration `theta''`.
+    pub acceleration: T,
+    /// For the disturbance `Gamma`.
+    pub disturbance: T,
+}
+
+impl<T> PerOutput<T> {
+    /// From the three values in the order velocity, acceleration, disturbance.
+    pub fn from_array([velocity, acceleration, disturbance]: [T; 3]) -> Self {
+        Self {
+            velocity,
+            acceleration,
+            disturbance,
+        }
+    }
+
+    /// Apply `f` to each value.
+    pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> PerOutput<U> {
+        PerOutput {
+            velocity: f(self.velocity),
+            acceleration: f(self.acceleration),
+            disturbance: f(self.disturbance),
+        }
+    }
+}
+
 /// One measurement: time, measured position and input voltage.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Sample {

@@ -67,7 +67,7 @@
 //! overflowed and no estimate ever came (the default start-up 0.05 s with `B = 1e6`). About `x_0`,
 //! `Phi_k = F(t_k - t_0)` runs the motor forwards and only shrinks what is uncertain: for `B >= 0`
 //! and `tau = t_k - t_0` its entries are `1`, `tau phi_1(B tau) <= min(tau, 1/B)`,
-//! `tau^2 phi_2(B tau) <= tau^2/2`, `e^(-B tau) <= 1` and `tau phi_1(B tau)` ([`crate::phi`]),
+//! `tau^2 phi_2(B tau) <= tau^2/2`, `e^(-B tau) <= 1` and `tau phi_1(B tau)` (`phi.rs`),
 //! bounded or polynomial in `tau` for every `B`, so nothing grows exponentially, whatever
 //! `B startup` or `B h`, and the noiseless error is the same floor (the smooth input's linear
 //! interpolation between samples, `O(h^2)`) for any start-up: in the tests `B = 900` gives 2.7e-6
@@ -104,14 +104,10 @@ use crate::phi::StepModel;
 /// Configuration of a [`GrowingWindowObserver`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GrowingWindowConfig {
-    /// The motor model.
-    pub params: MotorParams,
-    /// How the input acts between samples.
-    pub input_model: InputModel,
-    /// Velocity below which the motor counts as at rest (no direction, no restart).
-    pub direction_threshold: f64,
-    /// Time after a (re)start during which nothing is reported (s).
-    pub startup: f64,
+    params: MotorParams,
+    input_model: InputModel,
+    direction_threshold: f64,
+    startup: f64,
 }
 
 impl GrowingWindowConfig {
@@ -125,7 +121,46 @@ impl GrowingWindowConfig {
         }
     }
 
-    fn validate(&self) -> Result<(), ParamError> {
+    /// How the input acts between samples.
+    pub fn with_input_model(mut self, input_model: InputModel) -> Self {
+        self.input_model = input_model;
+        self
+    }
+
+    /// Velocity below which the motor counts as at rest (no direction, no restart), `>= 0`.
+    pub fn with_direction_threshold(mut self, threshold: f64) -> Self {
+        self.direction_threshold = threshold;
+        self
+    }
+
+    /// Time after a (re)start during which nothing is reported (s), `>= 0`.
+    pub fn with_startup(mut self, startup: f64) -> Self {
+        self.startup = startup;
+        self
+    }
+
+    /// The motor model.
+    pub fn params(&self) -> MotorParams {
+        self.params
+    }
+
+    /// How the input acts between samples.
+    pub fn input_model(&self) -> InputModel {
+        self.input_model
+    }
+
+    /// The direction threshold.
+    pub fn direction_threshold(&self) -> f64 {
+        self.direction_threshold
+    }
+
+    /// The start-up time (s).
+    pub fn startup(&self) -> f64 {
+        self.startup
+    }
+
+    /// Check the configuration.
+    pub fn validate(&self) -> Result<(), ParamError> {
         non_negative("direction threshold", self.direction_threshold)?;
         non_negative("startup time", self.startup)?;
         Ok(())

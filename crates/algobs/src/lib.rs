@@ -45,8 +45,8 @@
 //! - [`GrowingWindowObserver`]: the window that never closes (all data since the last
 //!   reversal), at the Cramer-Rao bound of all that data;
 //! - [`CoulombEstimator`] (eq. 21) and [`PdController`] (eqs. 22-27);
-//! - [`quadrature`]: the causal, fourth-order, non-uniform quadrature that discretises the
-//!   integrator chain.
+//! - [`StepModel`]: the exact sampled model of one step, which every model-based estimator
+//!   here shares (and a Kalman filter could use).
 //!
 //! The crate is `#![no_std]` without its default `std` feature and uses [`libm`] for the few
 //! transcendental functions it needs. Nothing allocates per sample; only the finite-memory
@@ -73,16 +73,17 @@ pub mod finite_memory;
 pub mod friction;
 pub mod growing_window;
 pub mod params;
-pub mod phi;
-pub mod quadrature;
+mod phi;
+mod quadrature;
 
 pub use algebraic::{AlgebraicConfig, AlgebraicObserver};
 pub use backward_difference::BackwardDifference;
 pub use control::{PdConfig, PdController};
-pub use estimator::{Estimate, InputModel, Sample, StateEstimator};
+pub use estimator::{Estimate, InputModel, PerOutput, Sample, StateEstimator};
 pub use finite_memory::{FiniteMemoryConfig, WindowObserver, WindowSlot};
 #[cfg(feature = "alloc")]
 pub use finite_memory::{FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};
 pub use growing_window::{GrowingWindowConfig, GrowingWindowObserver};
 pub use params::{MotorParams, ParamError};
+pub use phi::StepModel;

@@ -173,6 +173,12 @@ impl MotorParams {
         self.mu
     }
 
+    /// The same motor with another Coulomb coefficient, not checked (a configuration's
+    /// `validate` checks it).
+    pub(crate) fn with_mu_unchecked(self, mu: f64) -> Self {
+        Self { mu, ..self }
+    }
+
     /// The same motor with another Coulomb coefficient (validated).
     pub fn with_mu(self, mu: f64) -> Result<Self, ParamError> {
         Self::new(self.a, self.b, mu)

@@ -44,13 +44,13 @@ pub fn phi(k: u32, x: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepModel {
     /// `F`.
-    pub f: [[f64; 3]; 3],
+    pub(crate) f: [[f64; 3]; 3],
     /// `F^-1` (upper triangular, in closed form).
-    pub f_inv: [[f64; 3]; 3],
+    pub(crate) f_inv: [[f64; 3]; 3],
     /// `G0` (position and velocity parts).
-    pub g0: [f64; 2],
+    pub(crate) g0: [f64; 2],
     /// `G1` (position and velocity parts).
-    pub g1: [f64; 2],
+    pub(crate) g1: [f64; 2],
 }
 
 impl StepModel {
@@ -68,6 +68,21 @@ impl StepModel {
             g0: [a * h * h * p2, a * h * p1],
             g1: [a * h * h * p3, a * h * p2],
         }
+    }
+
+    /// The transition matrix `F` of the state `(theta, theta', Gamma)` over the step.
+    pub fn transition(&self) -> [[f64; 3]; 3] {
+        self.f
+    }
+
+    /// `F^-1` (upper triangular, in closed form).
+    pub fn inverse(&self) -> [[f64; 3]; 3] {
+        self.f_inv
+    }
+
+    /// The input gains `(G0, G1)` (position and velocity parts) of the docs above.
+    pub fn input_gains(&self) -> ([f64; 2], [f64; 2]) {
+        (self.g0, self.g1)
     }
 
     /// The input's effect `w` over the step from the sample with input `u_prev` to the one with

@@ -58,7 +58,7 @@ proptest! {
     fn algebraic_observer_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, startup in 0.0f64..0.1, hold in any::<bool>()) {
         let p = MotorParams::new(a, b, 0.0).unwrap();
         let model = if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth };
-        let mut o = AlgebraicObserver::new(AlgebraicConfig::new(p).with_startup(startup).unwrap().with_input_model(model));
+        let mut o = AlgebraicObserver::new(AlgebraicConfig::new(p).with_startup(startup).with_input_model(model)).unwrap();
         run(&mut o, &data)?;
     }
 
@@ -71,9 +71,9 @@ proptest! {
     fn finite_memory_observer_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, n in 3usize..40, mu in 0.0f64..10.0, lag_frac in 0.0f64..1.0, hold in any::<bool>()) {
         let p = MotorParams::new(a, b, 0.0).unwrap();
         let mut c = FiniteMemoryConfig::new(p, n as f64 * 1e-3, 1e-3);
-        c.coulomb = mu;
-        c.lag = ((n as f64) * lag_frac) as usize;
-        c.input_model = if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth };
+        c = c.with_coulomb(mu);
+        c = c.with_lag(((n as f64) * lag_frac) as usize);
+        c = c.with_input_model(if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth });
         let mut o = FiniteMemoryObserver::new(c).unwrap();
         run(&mut o, &data)?;
     }
@@ -82,9 +82,9 @@ proptest! {
     fn growing_window_observer_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, startup in 0.0f64..0.1, threshold in 0.0f64..1.0, hold in any::<bool>()) {
         let p = MotorParams::new(a, b, 0.0).unwrap();
         let mut c = GrowingWindowConfig::new(p);
-        c.startup = startup;
-        c.direction_threshold = threshold;
-        c.input_model = if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth };
+        c = c.with_startup(startup);
+        c = c.with_direction_threshold(threshold);
+        c = c.with_input_model(if hold { InputModel::ZeroOrderHold } else { InputModel::Smooth });
         let mut o = GrowingWindowObserver::new(c).unwrap();
         run(&mut o, &data)?;
     }
@@ -93,7 +93,7 @@ proptest! {
     fn window_observer_on_a_small_static_ring_is_total(data in samples(), a in 1e-3f64..1e4, b in 0.0f64..1e3, n in 3usize..40, mu in 0.0f64..10.0, ring_len in 5usize..64) {
         let p = MotorParams::new(a, b, 0.0).unwrap();
         let mut c = FiniteMemoryConfig::new(p, n as f64 * 1e-3, 1e-3);
-        c.coulomb = mu;
+        c = c.with_coulomb(mu);
         let mut ring = [WindowSlot::default(); 64];
         let mut o = WindowObserver::new(c, &mut ring[..ring_len]).unwrap();
         run(&mut o, &data)?;
@@ -102,7 +102,7 @@ proptest! {
     #[test]
     fn non_finite_samples_are_rejected_and_change_nothing(pos in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]) {
         let p = MotorParams::PAPER;
-        let mut a = AlgebraicObserver::new(AlgebraicConfig::new(p));
+        let mut a = AlgebraicObserver::new(AlgebraicConfig::new(p)).unwrap();
         let mut f = FiniteMemoryObserver::new(FiniteMemoryConfig::new(p, 0.02, 1e-3)).unwrap();
         let mut b = BackwardDifference::new();
         let ests: [&mut dyn StateEstimator; 3] = [&mut a, &mut f, &mut b];

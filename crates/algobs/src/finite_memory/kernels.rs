@@ -6,7 +6,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use super::FiniteMemoryConfig;
-use crate::estimator::InputModel;
+use crate::estimator::{InputModel, PerOutput};
 use crate::params::ParamError;
 use crate::phi::{phi, StepModel};
 
@@ -26,7 +26,7 @@ impl FiniteMemoryKernels {
     /// Compute the kernels (allocates `6 N` numbers).
     pub fn new(config: FiniteMemoryConfig) -> Result<Self, ParamError> {
         config.validate()?;
-        let (a, b, h) = (config.params.a(), config.params.b(), config.step);
+        let (a, b, h) = (config.params().a(), config.params().b(), config.step());
         let n1 = config.samples();
         let n = n1 - 1;
         let t_end = n as f64 * h;
@@ -46,7 +46,7 @@ impl FiniteMemoryKernels {
             }
         }
         // The estimate is for sample `at` of the window (the end for the causal observer).
-        let at = n - config.lag;
+        let at = n - config.lag();
         let t_at = at as f64 * h;
         let e = libm::exp(-b * t_at);
         // g in the scaled parametrisation beta_s = (c0, c1 T, Gamma T^2).
@@ -82,20 +82,20 @@ impl FiniteMemoryKernels {
         // `next` at i + 1, `last` its last sample: a held input carries sample i over the step
         // ending at i (G0); a linear one splits it between the step ending at i (G1) and the
         // step starting at i (G0 - G1).
-        let weight = |i: usize, last: usize, cur: [f64; 2], next: [f64; 2]| match config.input_model
-        {
-            InputModel::ZeroOrderHold => {
-                if i >= 1 {
-                    dot(g0, cur)
-                } else {
-                    0.0
+        let weight =
+            |i: usize, last: usize, cur: [f64; 2], next: [f64; 2]| match config.input_model() {
+                InputModel::ZeroOrderHold => {
+                    if i >= 1 {
+                        dot(g0, cur)
+                    } else {
+                        0.0
+                    }
                 }
-            }
-            InputModel::Smooth => {
-                (if i >= 1 { dot(g1, cur) } else { 0.0 })
-                    + if i < last { dot(gd, next) } else { 0.0 }
-            }
-        };
+                InputModel::Smooth => {
+                    (if i >= 1 { dot(g1, cur) } else { 0.0 })
+                        + if i < last { dot(gd, next) } else { 0.0 }
+                }
+            };
         // Input weights on a linear functional d of the state at sample `at`, from the backward
         // (adjoint) recursion: cur = (Phi')^(at-i) d.
         let end_weights = |d: [f64; 2]| {
@@ -157,20 +157,25 @@ impl FiniteMemoryKernels {
         false
     }
 
-    /// Position kernels (velocity, acceleration, disturbance), oldest sample first.
-    pub fn position_kernels(&self) -> &[Vec<f64>; 3] {
-        &self.position
+    /// Position kernels, oldest sample first.
+    pub fn position_kernels(&self) -> PerOutput<&[f64]> {
+        PerOutput::from_array(self.position.each_ref().map(|v| v.as_slice()))
     }
 
     /// Input kernels, oldest sample first.
-    pub fn input_kernels(&self) -> &[Vec<f64>; 3] {
-        &self.input
+    pub fn input_kernels(&self) -> PerOutput<&[f64]> {
+        PerOutput::from_array(self.input.each_ref().map(|v| v.as_slice()))
     }
 
-    /// Standard deviations of the (velocity, acceleration, disturbance) estimates for white
-    /// position noise of standard deviation `sigma`: `sigma sqrt(g'(X'X)^-1 g)`, the Cramer-Rao
-    /// bound of the window's model for Gaussian noise, which this estimator attains.
-    pub fn bound(&self, sigma: f64) -> [f64; 3] {
-        self.variance_factor.map(|v| sigma * libm::sqrt(v.max(0.0)))
+    /// The raw kernels (velocity, acceleration, disturbance), for the sliding form.
+    pub(crate) fn raw(&self) -> (&[Vec<f64>; 3], &[Vec<f64>; 3]) {
+        (&self.position, &self.input)
+    }
+
+    /// Standard deviations of the estimates for white position noise of standard deviation
+    /// `sigma`: `sigma sqrt(g'(X'X)^-1 g)`, the Cramer-Rao bound of the window's model on the
+    /// uniform grid for Gaussian noise, which this estimator attains.
+    pub fn bound(&self, sigma: f64) -> PerOutput<f64> {
+        PerOutput::from_array(self.variance_factor.map(|v| sigma * libm::sqrt(v.max(0.0))))
     }
 }

@@ -8,7 +8,7 @@ use super::sliding::SlidingKernels;
 use super::window::{direction_of, WindowObserver};
 use super::WindowSlot;
 use super::{FiniteMemoryConfig, FiniteMemoryKernels};
-use crate::estimator::{Estimate, Sample, StateEstimator};
+use crate::estimator::{Estimate, PerOutput, Sample, StateEstimator};
 use crate::params::ParamError;
 
 /// The sliding-window observer; see the module documentation.
@@ -59,11 +59,11 @@ impl FiniteMemoryObserver {
         let batch = SlidingKernels::fit(&kernels);
         let n = kernels.len();
         let c = *kernels.config();
-        let engine = if c.lag == 0 {
+        let engine = if c.lag() == 0 {
             let w = WindowObserver::new(c, vec![WindowSlot::default(); c.capacity()])
                 .expect("a validated configuration and a ring of at least 2 N + 8 samples");
             Engine::Time(match &batch {
-                Some(k) => w.with_uniform(Uniform::new(k.clone(), c.step, n)),
+                Some(k) => w.with_uniform(Uniform::new(k.clone(), c.step(), n)),
                 None => w,
             })
         } else {
@@ -120,7 +120,7 @@ impl FiniteMemoryObserver {
     /// own time stamps, which the causal observer attains (multiply by the noise's standard
     /// deviation). `None` before the first estimate, and for the smoother (see
     /// [`FiniteMemoryKernels::bound`]).
-    pub fn bound_factors(&self) -> Option<[f64; 3]> {
+    pub fn bound_factors(&self) -> Option<PerOutput<f64>> {
         match &self.engine {
             Engine::Time(w) => w.bound_factors(),
             Engine::Lagged(_) => None,
@@ -217,7 +217,7 @@ impl FiniteMemoryObserver {
             if dt <= 0.0 {
                 return Estimate::NOT_READY;
             }
-            if (dt - cfg.step).abs() > 0.1 * cfg.step {
+            if (dt - cfg.step()).abs() > 0.1 * cfg.step() {
                 l.head = 0;
                 l.filled = 0;
                 l.direction = 0.0;
@@ -225,7 +225,7 @@ impl FiniteMemoryObserver {
             }
         }
         l.last_t = s.t;
-        let u = s.input - cfg.coulomb / cfg.params.a() * direction;
+        let u = s.input - cfg.coulomb() / cfg.params().a() * direction;
         let head = l.head;
         let next = if head + 1 == n { 0 } else { head + 1 };
         for (ring, v) in [
@@ -242,11 +242,11 @@ impl FiniteMemoryObserver {
             return Estimate::NOT_READY;
         }
         let mut out = direct_fir(&self.kernels, &l.y[next..next + n], &l.u[next..next + n]);
-        if l.filled == n && cfg.coulomb > 0.0 && given_direction.is_none() {
+        if l.filled == n && cfg.coulomb() > 0.0 && given_direction.is_none() {
             // As for the causal observer: backfill the first window's unknown directions.
-            let d1 = direction_of(out[0], cfg.direction_threshold);
+            let d1 = direction_of(out[0], cfg.direction_threshold());
             if d1 != 0.0 {
-                let shift = -cfg.coulomb / cfg.params.a() * d1;
+                let shift = -cfg.coulomb() / cfg.params().a() * d1;
                 for i in 0..2 * n {
                     if l.dir[i] == 0.0 {
                         l.dir[i] = d1;
@@ -257,13 +257,13 @@ impl FiniteMemoryObserver {
             }
         }
         let [velocity, acceleration, constant] = out;
-        l.direction = direction_of(velocity, cfg.direction_threshold);
+        l.direction = direction_of(velocity, cfg.direction_threshold());
         // The switch model's friction at the estimate's sample plus the constant part.
-        let friction = if cfg.coulomb == 0.0 {
+        let friction = if cfg.coulomb() == 0.0 {
             0.0
         } else {
-            let at = l.head + n - 1 - cfg.lag;
-            cfg.coulomb * l.dir[if at < n { at } else { at - n }]
+            let at = l.head + n - 1 - cfg.lag();
+            cfg.coulomb() * l.dir[if at < n { at } else { at - n }]
         };
         Estimate::ready(velocity, acceleration).with_disturbance(constant + friction)
     }
@@ -275,7 +275,7 @@ impl FiniteMemoryObserver {
 fn direct_fir(kernels: &FiniteMemoryKernels, ys: &[f64], us: &[f64]) -> [f64; 3] {
     let reference = ys[ys.len() - 1];
     core::array::from_fn(|q| {
-        let (kp, ki) = (&kernels.position_kernels()[q], &kernels.input_kernels()[q]);
+        let (kp, ki) = (&kernels.raw().0[q], &kernels.raw().1[q]);
         kp.iter()
             .zip(ys)
             .zip(ki.iter().zip(us))

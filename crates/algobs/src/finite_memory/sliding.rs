@@ -161,12 +161,12 @@ impl SlidingKernels {
     /// `1e-8` relative, with bounded cancellation and rounding growth) in the basis.
     pub fn fit(kernels: &FiniteMemoryKernels) -> Option<Self> {
         let config = kernels.config();
-        if config.lag != 0 {
+        if config.lag() != 0 {
             return None;
         }
-        let (a, b) = (config.params.a(), config.params.b());
-        let s = libm::exp(-b * config.step);
-        let (position, input) = (kernels.position_kernels(), kernels.input_kernels());
+        let (a, b) = (config.params().a(), config.params().b());
+        let s = libm::exp(-b * config.step());
+        let (position, input) = kernels.raw();
         let n = position[0].len() - 1;
         if n < 8 || !(s > 0.0 && s < 1.0 - 1e-6) {
             return None;
@@ -529,7 +529,7 @@ mod tests {
     /// kernels on the basis of the module documentation: position on `1, i, s^i` over the
     /// whole window, input on `1, i, i^2, s^i, s^(n-i)` over all samples but the newest.
     fn basis_residual(k: &FiniteMemoryKernels, s: f64) -> f64 {
-        let (pos, inp) = (k.position_kernels(), k.input_kernels());
+        let (pos, inp) = k.raw();
         let n = pos[0].len() - 1;
         let nf = n as f64;
         let pow: Vec<f64> = (0..=n + 1).map(|i| libm::pow(s, i as f64)).collect();
@@ -568,7 +568,7 @@ mod tests {
                     for model in [InputModel::Smooth, InputModel::ZeroOrderHold] {
                         let params = MotorParams::new(61.14, b, 0.0).unwrap();
                         let mut c = FiniteMemoryConfig::new(params, window, h);
-                        c.input_model = model;
+                        c = c.with_input_model(model);
                         let Ok(k) = FiniteMemoryKernels::new(c) else {
                             continue;
                         };
@@ -597,7 +597,7 @@ mod tests {
             (InputModel::Smooth, 0.3),
         ] {
             let mut c = FiniteMemoryConfig::new(MotorParams::PAPER, window, 1e-3);
-            c.input_model = model;
+            c = c.with_input_model(model);
             let k = FiniteMemoryKernels::new(c).unwrap();
             assert!(SlidingKernels::fit(&k).is_some(), "{model:?} {window}");
         }

@@ -131,9 +131,9 @@ impl Accumulator {
     }
 }
 
-/// One sample in a [`WindowObserver`]'s ring (one cache line, 64 bytes): the storage a caller
+/// One sample in a [`crate::WindowObserver`]'s ring (one cache line, 64 bytes): the storage a caller
 /// provides for a no-heap observer, e.g. `[WindowSlot::default(); 220]` for a 0.1 s window at
-/// 1 kHz (see [`FiniteMemoryConfig::capacity`]).
+/// 1 kHz (see [`crate::FiniteMemoryConfig::capacity`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WindowSlot {
     /// Time and position, relative to the first sample since the (re)start.

@@ -93,7 +93,7 @@ use super::engine::TimeWindow;
 use super::engine::Uniform;
 use super::sums::{WindowSlot, MIN_SAMPLES};
 use super::FiniteMemoryConfig;
-use crate::estimator::{Estimate, Sample, StateEstimator};
+use crate::estimator::{Estimate, PerOutput, Sample, StateEstimator};
 use crate::params::{in_range, ParamError};
 
 /// The causal finite-memory observer on storage the caller provides: no heap, `no_std`
@@ -133,13 +133,13 @@ pub struct WindowObserver<S> {
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
     /// An observer for `config` on the ring `ring`, whose length is the most samples a window
     /// holds (at least [`MIN_SAMPLES`] + 1; [`FiniteMemoryConfig::capacity`] is the size that
-    /// holds any steps down to half the nominal one; `config.max_samples` is not used). The
+    /// holds any steps down to half the nominal one; `config.max_samples()` is not used). The
     /// configuration must be causal (`lag = 0`).
     pub fn new(config: FiniteMemoryConfig, ring: S) -> Result<Self, ParamError> {
         config.validate()?;
         in_range(
             "lag (the window observer is causal; the centred smoother needs FiniteMemoryObserver)",
-            config.lag as f64,
+            config.lag() as f64,
             0.0,
             0.0,
         )?;
@@ -149,18 +149,18 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             (MIN_SAMPLES + 1) as f64,
             f64::MAX,
         )?;
-        let p = config.params;
+        let p = config.params();
         Ok(Self {
             window: TimeWindow::new(
                 p.a(),
                 p.b(),
-                config.window,
-                config.input_model,
-                config.coulomb / p.a(),
+                config.window(),
+                config.input_model(),
+                config.coulomb() / p.a(),
                 ring,
             ),
-            coulomb: config.coulomb,
-            threshold: config.direction_threshold,
+            coulomb: config.coulomb(),
+            threshold: config.direction_threshold(),
             direction: 0.0,
         })
     }
@@ -217,8 +217,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
     /// For the latest estimate, the standard deviations of velocity, acceleration and
     /// disturbance per unit of white position noise: the Cramer-Rao bound of the window on its
     /// own time stamps, which the estimate attains. `None` before the first estimate.
-    pub fn bound_factors(&self) -> Option<[f64; 3]> {
-        self.window.bound_factors()
+    pub fn bound_factors(&self) -> Option<PerOutput<f64>> {
+        self.window.bound_factors().map(PerOutput::from_array)
     }
 
     /// Samples that left the window early because the ring was full.
