@@ -23,21 +23,21 @@ fuzz_target!(|data: &[u8]| {
     };
     let p = MotorParams::new(a, b, 0.0).unwrap();
     let mut fm = FiniteMemoryConfig::new(p, n as f64 * 1e-3, 1e-3);
-    fm.input_model = model;
-    fm.coulomb = (head[3] >> 1) as f64 / 16.0;
-    fm.lag = (head[3] as usize >> 2) % n;
+    fm = fm.with_input_model(model);
+    fm = fm.with_coulomb((head[3] >> 1) as f64 / 16.0);
+    fm = fm.with_lag((head[3] as usize >> 2) % n);
     let mut gw = GrowingWindowConfig::new(p);
-    gw.input_model = model;
-    gw.direction_threshold = (head[2] >> 4) as f64 / 8.0;
+    gw = gw.with_input_model(model);
+    gw = gw.with_direction_threshold((head[2] >> 4) as f64 / 8.0);
     let mut causal = fm;
-    causal.lag = 0;
+    causal = causal.with_lag(0);
     let ring = vec![WindowSlot::default(); 5 + (head[2] as usize >> 3)];
     let mut ests: Vec<Box<dyn StateEstimator>> = vec![
         Box::new(GrowingWindowObserver::new(gw).unwrap()),
         Box::new(WindowObserver::new(causal, ring).unwrap()),
         Box::new(AlgebraicObserver::new(
             AlgebraicConfig::new(p).with_input_model(model),
-        )),
+        ).unwrap()),
         Box::new(BackwardDifference::new()),
         Box::new(FiniteMemoryObserver::new(fm).unwrap()),
     ];

@@ -33,7 +33,7 @@ fn a_controller_log_is_exact_with_the_hold_model() {
     // used), noiseless.
     let params = MotorParams::new(61.14, 15.14, 0.0).unwrap();
     let plant = Plant::new(params);
-    let controller = PdController::new(PdConfig::new(params, 40.0).unwrap()).unwrap();
+    let controller = PdController::new(PdConfig::new(params, 40.0)).unwrap();
     let reference = Signal::Bezier {
         offset: 0.0,
         amplitude: 1.0,

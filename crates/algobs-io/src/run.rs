@@ -78,23 +78,23 @@ impl EstimateOptions {
         Ok(match self.kind {
             EstimatorKind::FiniteMemory { window } if window == f64::INFINITY => {
                 let mut c = algobs::GrowingWindowConfig::new(self.params);
-                c.input_model = self.input_model;
-                c.direction_threshold = self.direction_threshold;
-                c.startup = self.startup;
+                c = c.with_input_model(self.input_model);
+                c = c.with_direction_threshold(self.direction_threshold);
+                c = c.with_startup(self.startup);
                 Box::new(algobs::GrowingWindowObserver::new(c)?)
             }
             EstimatorKind::FiniteMemory { window } => {
                 let mut c = FiniteMemoryConfig::new(self.params, window, self.step);
-                c.input_model = self.input_model;
-                c.coulomb = self.coulomb;
-                c.direction_threshold = self.direction_threshold;
+                c = c.with_input_model(self.input_model);
+                c = c.with_coulomb(self.coulomb);
+                c = c.with_direction_threshold(self.direction_threshold);
                 Box::new(FiniteMemoryObserver::new(c)?)
             }
             EstimatorKind::Algebraic => Box::new(AlgebraicObserver::new(
                 AlgebraicConfig::new(self.params)
-                    .with_startup(self.startup)?
+                    .with_startup(self.startup)
                     .with_input_model(self.input_model),
-            )),
+            )?),
             EstimatorKind::BackwardDifference => Box::new(BackwardDifference::new()),
         })
     }

@@ -86,9 +86,10 @@ pub fn run(n: usize, repeats: usize) -> Vec<BenchRow> {
         (
             "paper's algebraic observer",
             time(&samples, repeats, || {
-                Box::new(AlgebraicObserver::new(AlgebraicConfig::new(
-                    MotorParams::PAPER,
-                )))
+                Box::new(
+                    AlgebraicObserver::new(AlgebraicConfig::new(MotorParams::PAPER))
+                        .expect("valid configuration"),
+                )
             }),
         ),
         (

@@ -101,13 +101,13 @@ fn noisy_error_attains_the_bound() {
         let rms = (sum2 / count as f64).sqrt();
         println!(
             "T = {window}: RMS {rms:.4e}, bound {:.4e}, ratio {:.3}",
-            bound[0],
-            rms / bound[0]
+            bound.velocity,
+            rms / bound.velocity
         );
         assert!(
-            rms <= 1.15 * bound[0],
+            rms <= 1.15 * bound.velocity,
             "T = {window}: {rms} vs {}",
-            bound[0]
+            bound.velocity
         );
     }
 }
@@ -145,11 +145,11 @@ fn direction_reversals_with_the_friction_switch_model() {
     assert!(reversals(&traj) >= 6, "{}", reversals(&traj));
     let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
     let plain = state_errors(&traj, &run(cfg, &traj), 0.1, 4.0).0;
-    cfg.coulomb = p.mu();
-    cfg.direction_threshold = 0.05;
+    cfg = cfg.with_coulomb(p.mu());
+    cfg = cfg.with_direction_threshold(0.05);
     let switched = state_errors(&traj, &run(cfg, &traj), 0.1, 4.0).0;
     let paper = {
-        let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+        let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p)).unwrap();
         let est: Vec<_> = traj.samples().into_iter().map(|s| obs.update(s)).collect();
         state_errors(&traj, &est, 0.1, 4.0).0
     };
@@ -165,8 +165,8 @@ fn direction_reversals_with_the_friction_switch_model() {
 fn ten_minutes_with_reversals_do_not_drift() {
     let (p, traj) = sine_traj(600.0, 1e-3, 5);
     let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
-    cfg.coulomb = p.mu();
-    cfg.direction_threshold = 0.05;
+    cfg = cfg.with_coulomb(p.mu());
+    cfg = cfg.with_direction_threshold(0.05);
     let est = run(cfg, &traj);
     let first = state_errors(&traj, &est, 0.1, 10.1).0.rms;
     let last = state_errors(&traj, &est, 590.0, 600.0).0.rms;
@@ -183,7 +183,7 @@ fn centred_smoother_is_exact_and_less_noisy() {
     for (noise, seed) in [(0.0, 1), (1e-3, 2)] {
         let traj = paper_traj(noise, seed);
         let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
-        cfg.lag = 50;
+        cfg = cfg.with_lag(50);
         let kern = FiniteMemoryKernels::new(cfg).unwrap();
         let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
         let mut est = vec![algobs::Estimate::NOT_READY; traj.t.len()];
@@ -196,12 +196,13 @@ fn centred_smoother_is_exact_and_less_noisy() {
         let (v, a) = state_errors(&traj, &est, 0.05, 1.95);
         let causal = FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, 0.1, 1e-3))
             .unwrap()
-            .bound(1e-3)[0];
-        println!("noise {noise}: centred velocity max {:.3e} rms {:.3e} (bound {:.3e}, causal bound {causal:.3e}), acceleration max {:.3e}", v.max_abs, v.rms, kern.bound(1e-3)[0], a.max_abs);
+            .bound(1e-3)
+            .velocity;
+        println!("noise {noise}: centred velocity max {:.3e} rms {:.3e} (bound {:.3e}, causal bound {causal:.3e}), acceleration max {:.3e}", v.max_abs, v.rms, kern.bound(1e-3).velocity, a.max_abs);
         if noise == 0.0 {
             assert!(v.max_abs < 1e-5 && a.max_abs < 1e-3);
         } else {
-            assert!(v.rms < 1.3 * kern.bound(noise)[0] && kern.bound(1e-3)[0] < causal);
+            assert!(v.rms < 1.3 * kern.bound(noise).velocity && kern.bound(1e-3).velocity < causal);
         }
     }
 }
@@ -217,7 +218,7 @@ fn another_motor_at_2_khz_attains_the_bound() {
         phase: 0.0,
     };
     let kern = FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, 0.1, 5e-4)).unwrap();
-    let bound = kern.bound(1e-3)[0];
+    let bound = kern.bound(1e-3).velocity;
     let (mut sum2, mut count) = (0.0, 0usize);
     for seed in 0..20 {
         let spec = RunSpec {
@@ -246,7 +247,7 @@ fn the_papers_observer_loses_reversals_precision_and_accuracy() {
     let p = PaperConfig::default().params().unwrap();
     // 1. After a reversal its estimates are wrong for good.
     let (_, traj) = sine_traj(4.0, 0.0, 1);
-    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p)).unwrap();
     let est: Vec<_> = traj.samples().into_iter().map(|s| obs.update(s)).collect();
     let late = state_errors(&traj, &est, 3.0, 4.0).0;
     println!(
@@ -264,7 +265,7 @@ fn the_papers_observer_loses_reversals_precision_and_accuracy() {
         seed: 1,
     };
     let long = open_loop(&plant, &Signal::Constant(0.8), &spec);
-    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p));
+    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p)).unwrap();
     let est: Vec<_> = long.samples().into_iter().map(|s| obs.update(s)).collect();
     let early = state_errors(&long, &est, 1.0, 2.0).0.max_abs;
     let end = state_errors(&long, &est, 1790.0, 1800.0).0.max_abs;
@@ -275,13 +276,14 @@ fn the_papers_observer_loses_reversals_precision_and_accuracy() {
     // 3. Its instantaneous terms pass the noise through: far above the bound of its own data.
     let c = PaperConfig::default();
     let noisy = paper_traj(1e-3, 3);
-    let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(c.params().unwrap()));
+    let mut obs =
+        algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(c.params().unwrap())).unwrap();
     let est: Vec<_> = noisy.samples().into_iter().map(|s| obs.update(s)).collect();
     for t in [1.0, 2.0] {
         let err = state_errors(&noisy, &est, t - 0.05, t + 0.0).0.rms;
         let mut cfg = FiniteMemoryConfig::new(p, t, 1e-3);
-        cfg.input_model = algobs::InputModel::Smooth;
-        let bound = FiniteMemoryKernels::new(cfg).unwrap().bound(1e-3)[0];
+        cfg = cfg.with_input_model(algobs::InputModel::Smooth);
+        let bound = FiniteMemoryKernels::new(cfg).unwrap().bound(1e-3).velocity;
         println!("t = {t}: paper's observer RMS {err:.3e}, bound of all data since 0: {bound:.3e} ({:.0}x)", err / bound);
         assert!(err > 30.0 * bound);
     }
@@ -297,10 +299,10 @@ fn sliding_update_equals_the_direct_fir_for_ten_minutes() {
         (0.02, false, 2.0),
     ] {
         let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
-        cfg.coulomb = mu;
-        cfg.direction_threshold = 0.05;
+        cfg = cfg.with_coulomb(mu);
+        cfg = cfg.with_direction_threshold(0.05);
         if hold {
-            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+            cfg = cfg.with_input_model(algobs::InputModel::ZeroOrderHold);
         }
         let kern = FiniteMemoryKernels::new(cfg).unwrap();
         let mut fast = FiniteMemoryObserver::with_kernels(kern.clone());
@@ -358,10 +360,10 @@ fn sliding_update_equals_the_direct_fir_through_gaps_and_given_directions() {
         (0.05, true, 2.0, false),
     ] {
         let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
-        cfg.coulomb = mu;
-        cfg.direction_threshold = 0.05;
+        cfg = cfg.with_coulomb(mu);
+        cfg = cfg.with_direction_threshold(0.05);
         if hold {
-            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+            cfg = cfg.with_input_model(algobs::InputModel::ZeroOrderHold);
         }
         let mut fast = FiniteMemoryObserver::new(cfg).unwrap();
         assert!(fast.is_sliding());
@@ -409,8 +411,8 @@ fn a_start_in_motion_is_estimated_again_with_its_direction() {
     let p = PaperConfig::default().params().unwrap();
     let traj = paper_traj(0.0, 1);
     let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
-    cfg.coulomb = 2.0;
-    cfg.direction_threshold = 0.05;
+    cfg = cfg.with_coulomb(2.0);
+    cfg = cfg.with_direction_threshold(0.05);
     let n = cfg.samples();
     let run_with = |told: &dyn Fn(usize) -> Option<f64>| -> Vec<algobs::Estimate> {
         let mut o = FiniteMemoryObserver::new(cfg).unwrap();
@@ -450,8 +452,8 @@ fn a_start_in_motion_is_estimated_again_with_its_direction() {
 fn force_direct_mid_run_carries_on() {
     let (p, traj) = sine_traj(5.0, 1e-3, 3);
     let mut cfg = FiniteMemoryConfig::new(p, 0.1, 1e-3);
-    cfg.coulomb = 2.0;
-    cfg.direction_threshold = 0.05;
+    cfg = cfg.with_coulomb(2.0);
+    cfg = cfg.with_direction_threshold(0.05);
     let samples = traj.samples();
     let mut switched = FiniteMemoryObserver::new(cfg).unwrap();
     let mut direct = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
@@ -479,8 +481,8 @@ fn switch_model_starting_in_motion_is_not_biased() {
     let mut rms = Vec::new();
     for (mu, direct) in [(0.0, false), (2.0, false), (2.0, true)] {
         let mut cfg = FiniteMemoryConfig::new(p, 0.2, 1e-3);
-        cfg.coulomb = mu;
-        cfg.direction_threshold = 0.05;
+        cfg = cfg.with_coulomb(mu);
+        cfg = cfg.with_direction_threshold(0.05);
         let mut o = FiniteMemoryObserver::new(cfg).unwrap();
         if direct {
             o = o.force_direct();
@@ -510,7 +512,7 @@ fn batch_path_equals_the_streaming_fir() {
     ] {
         let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
         if hold {
-            cfg.input_model = algobs::InputModel::ZeroOrderHold;
+            cfg = cfg.with_input_model(algobs::InputModel::ZeroOrderHold);
         }
         let obs = FiniteMemoryObserver::new(cfg).unwrap();
         let y: Vec<f64> = traj.measured.iter().map(|v| v + 1e3).collect();

@@ -49,7 +49,8 @@ fn noisy_spread_attains_the_bound_of_all_data() {
         .map(|&t| {
             FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, t, 1e-3))
                 .unwrap()
-                .bound(1e-3)[0]
+                .bound(1e-3)
+                .velocity
         })
         .collect();
     let seeds = 100;
@@ -99,11 +100,9 @@ fn reversals_restart_it() {
         phase: 0.0,
     };
     let traj = paper_traj(1e-3, 4, 4.0, input);
-    let mut o = GrowingWindowObserver::new(GrowingWindowConfig {
-        direction_threshold: 0.05,
-        ..GrowingWindowConfig::new(p)
-    })
-    .unwrap();
+    let mut o =
+        GrowingWindowObserver::new(GrowingWindowConfig::new(p).with_direction_threshold(0.05))
+            .unwrap();
     let est: Vec<_> = traj.samples().into_iter().map(|s| o.update(s)).collect();
     let e = state_errors(&traj, &est, 0.1, 4.0).0;
     println!(
@@ -209,10 +208,7 @@ fn fast_motor_b_900_is_exact_whatever_the_startup() {
         // t = 0.4 s like the others.
         let mut floor = 0.0;
         for &startup in &[0.01, 0.05, 0.2, 0.39] {
-            let cfg = GrowingWindowConfig {
-                startup,
-                ..GrowingWindowConfig::new(p)
-            };
+            let cfg = GrowingWindowConfig::new(p).with_startup(startup);
             let (err, vmax) = max_velocity_error(cfg, &samples, &omega, 0.4);
             eprintln!(
                 "B = 900, h = {h:e}: startup {startup} s (B T = {:.0}): max velocity error \
@@ -243,10 +239,7 @@ fn very_fast_motor_a_1e12_b_1e6_is_exact() {
         );
         let mut floor = 0.0;
         for &startup in &[1e-5, 5e-4, 2e-3] {
-            let cfg = GrowingWindowConfig {
-                startup,
-                ..GrowingWindowConfig::new(p)
-            };
+            let cfg = GrowingWindowConfig::new(p).with_startup(startup);
             let (err, vmax) = max_velocity_error(cfg, &samples, &omega, 0.0025);
             eprintln!(
                 "A = 1e12, B = 1e6, h = {h:e}: startup {startup:e} s (B T = {:.0}): max velocity \
@@ -271,12 +264,12 @@ fn very_fast_motor_a_1e12_b_1e6_is_exact() {
         2000,
     );
     let cfg = GrowingWindowConfig::new(p);
-    let (err, vmax) = max_velocity_error(cfg, &samples, &omega, cfg.startup);
+    let (err, vmax) = max_velocity_error(cfg, &samples, &omega, cfg.startup());
     eprintln!(
         "A = 1e12, B = 1e6, h = {h:e} (B h = 100): default startup {} s (B T = {:.0e}): max \
          velocity error {err:.3e} rad/s, relative {:.3e} (max velocity {vmax:.3e})",
-        cfg.startup,
-        1e6 * cfg.startup,
+        cfg.startup(),
+        1e6 * cfg.startup(),
         err / vmax
     );
     assert!(err / vmax <= 1e-6, "{err}");
@@ -300,7 +293,7 @@ fn exact_on_jittered_steps() {
             let times = jittered_times(h, duration, jitter, 7);
             let (samples, omega) = simulate_at(p, &one_way_input(), &times, initial, 20);
             let cfg = GrowingWindowConfig::new(p);
-            let (err, vmax) = max_velocity_error(cfg, &samples, &omega, cfg.startup);
+            let (err, vmax) = max_velocity_error(cfg, &samples, &omega, cfg.startup());
             eprintln!(
                 "{name}, steps {h:e} s +-{:.1} %: max velocity error after start-up {err:.3e} \
                  rad/s (max velocity {vmax:.2})",
@@ -323,7 +316,7 @@ fn exact_on_jittered_steps() {
 /// of `F(t_i - t_0)`), and `omega_k = g' x_0 + (input)` with `g` the second row of `F(t_k - t_0)`:
 /// `sigma sqrt(g' J^-1 g)`.
 fn velocity_bounds(p: algobs::MotorParams, times: &[f64], at: &[usize], sigma: f64) -> Vec<f64> {
-    let f = |t: f64| algobs::phi::StepModel::new(p.a(), p.b(), t).f;
+    let f = |t: f64| algobs::StepModel::new(p.a(), p.b(), t).transition();
     let mut j = [[0.0f64; 3]; 3];
     let mut out = Vec::new();
     for (k, &t) in times.iter().enumerate() {

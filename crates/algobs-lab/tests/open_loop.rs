@@ -137,7 +137,7 @@ fn any_rate_from_200_hz_to_10_khz() {
     );
     for every in [50usize, 20, 5, 2, 1] {
         let rate = 1e4 / every as f64;
-        let mut obs = AlgebraicObserver::new(AlgebraicConfig::new(p));
+        let mut obs = AlgebraicObserver::new(AlgebraicConfig::new(p)).unwrap();
         let (mut worst, mut worst_late) = (0f64, 0f64);
         for k in (0..fine.t.len()).step_by(every) {
             let s = algobs::Sample::new(fine.t[k], fine.measured[k], fine.input[k]);

@@ -162,7 +162,7 @@ fn noisy_jittered_and_thinned_logs_attain_the_bound_on_their_own_times() {
                 continue;
             }
             // The observer's own bound is the same number.
-            let own = obs.bound_factors().unwrap()[0];
+            let own = obs.bound_factors().unwrap().velocity;
             worst_factor = worst_factor.max((own - bk).abs() / bk);
             sum2 += (est.velocity - traj.omega[k]).powi(2);
             bound2 += (sigma * bk).powi(2);
@@ -200,8 +200,8 @@ fn sliding_equals_the_direct_sums_on_a_jittered_grid_for_ten_minutes() {
     let traj = open_loop_at(&Plant::new(p), &input, &times, [0.0, 0.0], 4, 1e-3, 9);
     for (window, mu) in [(0.1, 2.0), (0.05, 0.0)] {
         let mut cfg = FiniteMemoryConfig::new(p, window, 1e-3);
-        cfg.coulomb = mu;
-        cfg.direction_threshold = 0.05;
+        cfg = cfg.with_coulomb(mu);
+        cfg = cfg.with_direction_threshold(0.05);
         let mut fast = FiniteMemoryObserver::new(cfg).unwrap();
         assert!(fast.is_sliding());
         let mut slow = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
@@ -257,8 +257,8 @@ fn the_uniform_fast_path_and_the_general_sums_agree_across_switches() {
     };
     let traj = open_loop_at(&Plant::new(p), &input, &times, [0.0, 0.0], 4, 1e-3, 2);
     let mut cfg = FiniteMemoryConfig::new(p, WINDOW, 1e-3);
-    cfg.coulomb = 2.0;
-    cfg.direction_threshold = 0.05;
+    cfg = cfg.with_coulomb(2.0);
+    cfg = cfg.with_direction_threshold(0.05);
     let mut auto = FiniteMemoryObserver::new(cfg).unwrap();
     let mut reference = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
     let (mut worst, mut fast) = (0f64, 0usize);

@@ -3,7 +3,7 @@
 // Small-matrix algebra reads best with indices.
 #![allow(clippy::needless_range_loop)]
 
-use algobs::phi::StepModel;
+use algobs::StepModel;
 use algobs::{Estimate, InputModel, MotorParams, Sample, StateEstimator};
 
 /// Kalman filter on `(theta, theta', Gamma)`; see [`crate::baselines`].
@@ -73,7 +73,10 @@ impl StateEstimator for KalmanFilter {
             Some(prev) => {
                 let h = s.t - prev.t;
                 let m = StepModel::new(a, b, h);
-                let (f, w) = (m.f, m.input_effect(self.input_model, prev.input, s.input));
+                let (f, w) = (
+                    m.transition(),
+                    m.input_effect(self.input_model, prev.input, s.input),
+                );
                 let nx: [f64; 3] = core::array::from_fn(|i| {
                     (0..3).map(|j| f[i][j] * self.x[j]).sum::<f64>() + w[i]
                 });

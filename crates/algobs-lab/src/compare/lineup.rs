@@ -19,9 +19,9 @@ pub(super) fn estimators(
     let mut v: Vec<(String, Option<f64>, Box<dyn StateEstimator>)> = Vec::new();
     for &w in windows {
         let mut c = FiniteMemoryConfig::new(p, w, 1e-3);
-        c.input_model = model;
-        c.coulomb = p.mu();
-        c.direction_threshold = 0.05;
+        c = c.with_input_model(model);
+        c = c.with_coulomb(p.mu());
+        c = c.with_direction_threshold(0.05);
         v.push((
             "finite-memory".into(),
             Some(w),
@@ -29,8 +29,8 @@ pub(super) fn estimators(
         ));
     }
     let mut g = GrowingWindowConfig::new(p);
-    g.input_model = model;
-    g.direction_threshold = 0.05;
+    g = g.with_input_model(model);
+    g = g.with_direction_threshold(0.05);
     v.push((
         "growing window (inf)".into(),
         None,
@@ -39,9 +39,10 @@ pub(super) fn estimators(
     v.push((
         "paper's algebraic".into(),
         None,
-        Box::new(AlgebraicObserver::new(
-            AlgebraicConfig::new(p).with_input_model(model),
-        )),
+        Box::new(
+            AlgebraicObserver::new(AlgebraicConfig::new(p).with_input_model(model))
+                .expect("valid configuration"),
+        ),
     ));
     v.push((
         "Kalman filter".into(),
@@ -96,7 +97,7 @@ pub(super) fn bound(p: MotorParams, window: Option<f64>, name: &str, noise: f64)
     (name == "finite-memory")
         .then(|| {
             FiniteMemoryKernels::new(FiniteMemoryConfig::new(p, window.unwrap_or(0.1), 1e-3))
-                .map(|k| k.bound(noise)[0])
+                .map(|k| k.bound(noise).velocity)
                 .ok()
         })
         .flatten()

@@ -134,7 +134,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
         }
     }
     progress("closed loop");
-    let pd = PdController::new(PdConfig::new(p, 80.0).expect("valid")).expect("valid");
+    let pd = PdController::new(PdConfig::new(p, 80.0)).expect("valid");
     let reference = Signal::Bezier {
         offset: 0.0,
         amplitude: core::f64::consts::FRAC_PI_2,

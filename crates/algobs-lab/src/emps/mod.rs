@@ -159,23 +159,23 @@ pub fn compare(
     // Ours: the finite-memory observer on the identified model (held input, switch model).
     let params = MotorParams::new(gain / ours.inertia, ours.viscous / ours.inertia, 0.0)?;
     let mut cfg = FiniteMemoryConfig::new(params, window, h);
-    cfg.input_model = InputModel::ZeroOrderHold;
-    cfg.coulomb = ours.coulomb / ours.inertia;
-    cfg.direction_threshold = 1e-3;
+    cfg = cfg.with_input_model(InputModel::ZeroOrderHold);
+    cfg = cfg.with_coulomb(ours.coulomb / ours.inertia);
+    cfg = cfg.with_direction_threshold(1e-3);
     if centred {
-        cfg.lag = (cfg.samples() - 1) / 2;
+        cfg = cfg.with_lag((cfg.samples() - 1) / 2);
     }
     let mut obs = FiniteMemoryObserver::new(cfg)?;
     let samples = crate::log::samples(log, InputModel::ZeroOrderHold);
     // Directions from a first, causal pass (its own switch model and standstill threshold).
     let mut causal_cfg = cfg;
-    causal_cfg.lag = 0;
+    causal_cfg = causal_cfg.with_lag(0);
     let mut causal = FiniteMemoryObserver::new(causal_cfg)?;
     let dir: Vec<f64> = samples
         .iter()
         .map(|s| {
             let e = causal.update(*s);
-            if e.ready && e.velocity.abs() > cfg.direction_threshold {
+            if e.ready && e.velocity.abs() > cfg.direction_threshold() {
                 e.velocity.signum()
             } else {
                 0.0
@@ -186,7 +186,7 @@ pub fn compare(
     for (k, s) in samples.iter().enumerate() {
         let e = obs.update_with_direction(*s, dir[k]);
         if e.ready {
-            algobs[k - cfg.lag] = ours.force(e.velocity, e.acceleration);
+            algobs[k - cfg.lag()] = ours.force(e.velocity, e.acceleration);
         }
     }
     let (t0, t1) = (log.t[0] + skip, log.t[log.len() - 1] - skip);

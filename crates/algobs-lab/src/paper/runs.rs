@@ -119,7 +119,7 @@ fn finite_memory(
     input_model: InputModel,
 ) -> Result<FiniteMemoryObserver, algobs::ParamError> {
     let mut c = FiniteMemoryConfig::new(params, FINITE_MEMORY_WINDOW, step);
-    c.input_model = input_model;
+    c = c.with_input_model(input_model);
     FiniteMemoryObserver::new(c)
 }
 
@@ -136,15 +136,13 @@ pub fn open_loop_run(
         &Signal::paper_input(cfg.input_amplitude),
         &cfg.spec(initial, noise),
     );
-    let mut alg = AlgebraicObserver::new(AlgebraicConfig::new(params).with_startup(cfg.startup)?);
+    let mut alg = AlgebraicObserver::new(AlgebraicConfig::new(params).with_startup(cfg.startup))?;
     let mut bd = BackwardDifference::new();
     let mut ca = CoulombEstimator::new(params);
     let mut cb = CoulombEstimator::new(params);
     let mut fm = finite_memory(params, cfg.step, InputModel::Smooth)?;
-    let mut gw = GrowingWindowObserver::new(GrowingWindowConfig {
-        startup: cfg.startup,
-        ..GrowingWindowConfig::new(params)
-    })?;
+    let mut gw =
+        GrowingWindowObserver::new(GrowingWindowConfig::new(params).with_startup(cfg.startup))?;
     let mut run = OpenLoopRun {
         growing_window: Vec::with_capacity(traj.t.len()),
         finite_memory: Vec::with_capacity(traj.t.len()),
@@ -196,15 +194,14 @@ pub fn control_run(
     coulomb: f64,
 ) -> Result<ControlRun, algobs::ParamError> {
     let plant = Plant::new(params);
-    let mut pd = PdConfig::new(params, cfg.pole)?;
-    pd.coulomb = algobs::params::non_negative("Coulomb compensation", coulomb)?;
-    let controller = PdController::new(pd)?;
+    // The compensation uses `coulomb` (the estimate) as the controller's model of mu.
+    let controller = PdController::new(PdConfig::new(params.with_mu(coulomb)?, cfg.pole))?;
     let mut est: Box<dyn StateEstimator> = match estimator {
         LoopEstimator::Algebraic => Box::new(AlgebraicObserver::new(
             AlgebraicConfig::new(params)
-                .with_startup(cfg.startup)?
+                .with_startup(cfg.startup)
                 .with_input_model(InputModel::ZeroOrderHold),
-        )),
+        )?),
         LoopEstimator::BackwardDifference => Box::new(BackwardDifference::new()),
         LoopEstimator::FiniteMemory => {
             Box::new(finite_memory(params, cfg.step, InputModel::ZeroOrderHold)?)

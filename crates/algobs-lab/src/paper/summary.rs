@@ -229,7 +229,7 @@ impl Summary {
             };
             by(f(&run.coulomb_algebraic), f(&run.coulomb_backward))
         };
-        let pd = PdConfig::new(c.params().expect("validated"), c.pole).expect("validated");
+        let pd = PdConfig::new(c.params().expect("validated"), c.pole);
         Summary {
             config: *c,
             open_loop: OpenSummary {
@@ -299,7 +299,7 @@ impl Summary {
                     w,
                     c.step,
                 ))
-                .map_or(f64::NAN, |k| k.bound(c.noise)[0]);
+                .map_or(f64::NAN, |k| k.bound(c.noise).velocity);
                 let (gv, ga) = state_errors(&y.trajectory, &y.growing_window, 0.1, end);
                 FiniteMemorySummary {
                     growing_window_noisy_velocity_rms_error: gv.rms,
