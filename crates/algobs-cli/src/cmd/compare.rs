@@ -11,7 +11,7 @@ pub fn run(out: &Path) -> Result<()> {
     let c = algobs_lab::compare::run(|s| bar.set_message(format!("comparing: {s}")));
     bar.finish_and_clear();
     let md = format!(
-        "# algobs compare\n\nThe paper's motor at 1 kHz; errors from 0.25 s on. See `crates/algobs-lab/src/compare.rs` for the scenarios and the tuning.\n{}",
+        "# algobs compare\n\nThe paper's motor at 1 kHz; errors from 0.25 s on. See `crates/algobs-lab/src/compare/` for the scenarios (`mod.rs`) and the tuning (`lineup.rs`).\n{}",
         algobs_lab::compare::markdown(&c.rows)
     );
     algobs_lab::output::write_bytes(&out.join("compare.md"), md.as_bytes())?;
