@@ -182,7 +182,8 @@ pub struct EstimateArgs {
     /// direction) and uses the identified Coulomb coefficient for the switch model.
     #[arg(long)]
     pub identify: bool,
-    /// Output CSV file (written only if everything succeeds); stdout when absent.
+    /// Output CSV file (written only if everything succeeds, through a temporary file that
+    /// replaces it; a FIFO or a device is written in place); stdout when absent or `-`.
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// Also draw position, velocity, acceleration and disturbance (and friction) into this

@@ -5,6 +5,7 @@
 
 mod args;
 mod cmd;
+mod manners;
 
 use args::{EstimateArgs, IdentifyArgs, StreamArgs};
 use clap::{Parser, Subcommand};
@@ -62,6 +63,7 @@ enum Command {
 }
 
 fn main() {
+    manners::install();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper { out, seed } => cmd::paper::run(&out, seed),
@@ -72,6 +74,10 @@ fn main() {
         Command::Compare { out } => cmd::compare::run(&out),
     };
     if let Err(e) = result {
+        if manners::is_broken_pipe(&e) {
+            // The reader of stdout went away (`| head`): a quiet success, as ripgrep does.
+            std::process::exit(0);
+        }
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }

@@ -3,6 +3,7 @@
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 /// A file-writing failure, naming the file.
 #[derive(Debug, thiserror::Error)]
@@ -15,9 +16,38 @@ pub struct WriteError {
     pub source: io::Error,
 }
 
+/// The temporary files of the writes under way ([`write_atomically`]), for
+/// [`remove_temporary_files`].
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Remove the temporary files of the writes under way, for a signal handler (Ctrl-C, SIGTERM)
+/// just before the process exits: no write under way can finish after this call (they wait
+/// forever to replace their file), so call it only to exit.
+pub fn remove_temporary_files() {
+    let guard = pending();
+    for p in guard.iter() {
+        let _ = fs::remove_file(p);
+    }
+    // Held until the exit: a write that finishes now must not rename a removed file.
+    std::mem::forget(guard);
+}
+
+/// Whether `path` exists and is neither a regular file nor a directory (a FIFO, a character
+/// device such as `/dev/stdout` or `/dev/null`, a socket): such an output is written in place.
+pub fn is_special(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
 /// Write `path` atomically: `fill` writes into a temporary file in the same directory, which
 /// replaces `path` only when everything succeeded. On any error `path` is left as it was (absent
-/// or with its old content) and the temporary file is removed. The directory is created if needed.
+/// or with its old content) and the temporary file is removed (by [`remove_temporary_files`] on
+/// a signal). The directory is created if needed. A `path` that is not a regular file
+/// ([`is_special`]: a FIFO, a device) is written in place: it stays what it is, and its reader
+/// gets the bytes as they come (on an error, those written so far).
 pub fn write_atomically<E>(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> Result<(), E>,
@@ -29,6 +59,12 @@ where
         path: path.to_path_buf(),
         source,
     };
+    if is_special(path) {
+        let f = fs::OpenOptions::new().write(true).open(path).map_err(err)?;
+        let mut w = BufWriter::with_capacity(1 << 16, f);
+        fill(&mut w)?;
+        return w.flush().map_err(|e| err(e).into());
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -39,8 +75,29 @@ where
         .suffix(".tmp")
         .tempfile_in(&dir)
         .map_err(err)?;
+    let tmp_path = tmp.path().to_path_buf();
+    pending().push(tmp_path.clone());
+    let result = fill_and_persist(path, tmp, fill);
+    let mut guard = pending();
+    guard.retain(|p| p != &tmp_path);
+    drop(guard);
+    result
+}
+
+fn fill_and_persist<E>(
+    path: &Path,
+    tmp: tempfile::NamedTempFile,
+    fill: impl FnOnce(&mut dyn Write) -> Result<(), E>,
+) -> Result<(), E>
+where
+    E: From<WriteError>,
+{
+    let err = |source: io::Error| WriteError {
+        path: path.to_path_buf(),
+        source,
+    };
     {
-        let mut w = BufWriter::new(tmp.as_file());
+        let mut w = BufWriter::with_capacity(1 << 16, tmp.as_file());
         fill(&mut w)?;
         w.flush().map_err(err)?;
     }
@@ -52,6 +109,8 @@ where
         Err(_) => default_permissions(tmp.as_file()).map_err(err)?,
     };
     fs::set_permissions(tmp.path(), perms).map_err(err)?;
+    // Under the lock: a signal's cleanup waits for the rename (or the rename for the exit).
+    let _guard = pending();
     tmp.persist(path).map_err(|e| err(e.error))?;
     Ok(())
 }

@@ -22,11 +22,9 @@ pub fn run(out: &Path) -> Result<()> {
     for f in &c.figures {
         f.write(out, true)?;
     }
-    println!("{md}");
-    println!(
-        "Outputs in {} ({:.1} s).",
+    super::print(&format!(
+        "{md}\nOutputs in {} ({:.1} s).\n",
         out.display(),
         start.elapsed().as_secs_f64()
-    );
-    Ok(())
+    ))
 }

@@ -12,7 +12,9 @@ use std::io::Write;
 
 /// Run the command.
 pub fn run(args: &EstimateArgs) -> Result<()> {
-    for out in args.output.iter().chain(&args.plot) {
+    // `--output -` is stdout.
+    let output = args.output.as_ref().filter(|p| p.as_os_str() != "-");
+    for out in output.iter().copied().chain(&args.plot) {
         refuse_overwriting(&args.input, out)?;
     }
     let prep = args.columns.prep()?;
@@ -59,7 +61,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
             path,
         )?;
     }
-    match &args.output {
+    match output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
             write(w).map_err(|source| WriteError {
                 path: path.clone(),

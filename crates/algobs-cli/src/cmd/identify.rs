@@ -7,6 +7,7 @@ use algobs_io::identify::{check_gain, identify, left_out_warning, IdentifyError,
 use algobs_io::pipeline;
 use algobs_io::read::BadSamples;
 use anyhow::{bail, Result};
+use std::fmt::Write as _;
 
 /// Run the command.
 pub fn run(args: &IdentifyArgs) -> Result<()> {
@@ -32,45 +33,49 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     if prep.policy == BadSamples::Restart {
         warn(left_out_warning(&data, max_gap, &name));
     }
+    let mut text = String::new();
     if args.json {
         let out = IdentifyJson::new(&id, args.gain);
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        writeln!(text, "{}", serde_json::to_string_pretty(&out)?)?;
+        return super::print(&text);
     }
-    println!(
+    writeln!(
+        text,
         "Identified from {} ({} windows of {} s, modulating functions):",
         args.input.display(),
         id.windows,
         opts.window
-    );
-    let row = |name: &str, v: Option<f64>, s: f64| match v {
-        Some(v) => println!("  {name:<10} = {v:>14.6} +- {s:.6}"),
-        None => println!("  {name:<10} = {:>14}", "not separable"),
-    };
-    row("A", Some(id.a), id.std[0]);
-    row("B", Some(id.b), id.std[1]);
-    row("coulomb", id.coulomb, id.std[2]);
-    row("offset", id.offset, id.std[3]);
+    )?;
+    let t = &mut text;
+    row(t, "A", Some(id.a), id.std[0]);
+    row(t, "B", Some(id.b), id.std[1]);
+    row(t, "coulomb", id.coulomb, id.std[2]);
+    row(t, "offset", id.offset, id.std[3]);
     if let Some(k) = id.coulomb_plus_offset {
-        row("coulomb+offset", Some(k), id.std[3]);
+        row(t, "coulomb+offset", Some(k), id.std[3]);
     }
     if let Some(g) = args.gain {
         let (p, s) = id.physical(g);
-        println!("Physical (gain {g}):");
-        row("inertia", Some(p.inertia), s.inertia);
-        row("viscous", Some(p.viscous), s.viscous);
-        row("coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN));
-        row("offset", p.offset, s.offset.unwrap_or(f64::NAN));
+        writeln!(t, "Physical (gain {g}):")?;
+        row(t, "inertia", Some(p.inertia), s.inertia);
+        row(t, "viscous", Some(p.viscous), s.viscous);
+        row(t, "coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN));
+        row(t, "offset", p.offset, s.offset.unwrap_or(f64::NAN));
         if let Some(k) = p.coulomb_plus_offset {
-            row(
-                "coulomb+offset",
-                Some(k),
-                s.coulomb_plus_offset.unwrap_or(f64::NAN),
-            );
+            let sk = s.coulomb_plus_offset.unwrap_or(f64::NAN);
+            row(t, "coulomb+offset", Some(k), sk);
         }
     }
     if let Some(note) = &id.note {
-        println!("Note: {note}");
+        writeln!(t, "Note: {note}")?;
     }
-    Ok(())
+    super::print(&text)
+}
+
+/// One parameter's line: its value and standard deviation, or "not separable".
+fn row(text: &mut String, name: &str, v: Option<f64>, s: f64) {
+    let _ = match v {
+        Some(v) => writeln!(text, "  {name:<10} = {v:>14.6} +- {s:.6}"),
+        None => writeln!(text, "  {name:<10} = {:>14}", "not separable"),
+    };
 }

@@ -10,6 +10,7 @@ pub mod stream;
 use crate::args::ColumnArgs;
 use algobs_io::read::{self, Log};
 use anyhow::Result;
+use std::io::Write;
 use std::path::Path;
 
 /// Read the log named by `--input` with the column options.
@@ -19,6 +20,15 @@ fn read_log(input: &Path, columns: &ColumnArgs) -> Result<Log> {
         &columns.columns(),
         columns.policy(),
     )?)
+}
+
+/// Write `text` to stdout, returning the error (a closed stdout is [`crate::manners`]'s quiet
+/// success) where `print!` would panic.
+fn print(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
 }
 
 /// Print warnings to stderr.
