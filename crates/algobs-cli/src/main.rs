@@ -26,14 +26,7 @@ struct Cli {
 enum Command {
     /// Reproduce the paper: open-loop estimation, Coulomb friction, PD control; data, figures,
     /// summary.json and a report with every claim checked.
-    Paper {
-        /// Output directory.
-        #[arg(long, default_value = "out/paper")]
-        out: PathBuf,
-        /// Noise seed of the noisy runs.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-    },
+    Paper(cmd::paper::PaperArgs),
     /// Estimate velocity, acceleration and disturbance from a log (CSV with a header, or a
     /// MATLAB level-5 MAT-file).
     #[command(allow_negative_numbers = true)]
@@ -66,7 +59,7 @@ fn main() {
     manners::install();
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Paper { out, seed } => cmd::paper::run(&out, seed),
+        Command::Paper(args) => cmd::paper::run(&args),
         Command::Estimate(args) => cmd::estimate::run(&args),
         Command::Identify(args) => cmd::identify::run(&args),
         Command::Stream(args) => cmd::stream::run(&args),

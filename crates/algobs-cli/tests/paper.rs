@@ -62,3 +62,51 @@ fn paper_writes_every_output_with_the_agreed_keys() {
         "self-contained"
     );
 }
+
+#[test]
+fn paper_runs_on_another_motor_and_records_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args(["paper", "--out", out.to_str().unwrap()])
+        .args([
+            "--a", "30", "--b", "5", "--mu", "1", "--noise", "1e-2", "--seed", "3",
+        ])
+        .args(["--rate", "2000", "--pole", "60"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let c = &s["config"];
+    for (k, v) in [
+        ("a", 30.0),
+        ("b", 5.0),
+        ("mu", 1.0),
+        ("noise", 1e-2),
+        ("pole", 60.0),
+    ] {
+        assert_eq!(c[k].as_f64(), Some(v), "{k}");
+    }
+    assert_eq!(c["seed"], 3);
+    assert_eq!(s["rate"], 2000.0);
+    assert_eq!(c["step"], 5e-4);
+    assert_eq!(s["paper_configuration"], false);
+    let note = "not evaluated (thresholds set for the paper's motor)";
+    assert_eq!(s["claims_status"], note);
+    for claim in s["claims"].as_array().unwrap() {
+        assert_eq!(claim["status"], "not_evaluated", "{claim}");
+        assert!(claim["checks"][0]["value"].is_number(), "{claim}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains(note) && !html.contains("FAIL"),
+        "report marks the claims"
+    );
+    let bad = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args(["paper", "--out", out.to_str().unwrap(), "--rate", "10"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--rate"));
+}

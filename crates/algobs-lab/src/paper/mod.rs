@@ -17,7 +17,7 @@ mod figures;
 mod runs;
 mod summary;
 
-pub use claims::{claims, Check, Claim};
+pub use claims::{claims, half_step_explanation, Check, Claim, Status, NOT_EVALUATED};
 pub use figures::{figures, PNG_FIGURES};
 pub use runs::{
     control_run, mu_errors, mu_values, open_loop_run, reversal_flagged_fraction, run, state_errors,

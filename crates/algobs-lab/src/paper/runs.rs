@@ -64,6 +64,45 @@ impl Default for PaperConfig {
 }
 
 impl PaperConfig {
+    /// The settings a user can change (motor, noise, sampling rate, closed-loop pole) that
+    /// differ from the paper's, by name (`a`, `b`, `mu`, `noise`, `rate`, `pole`); the seed is
+    /// not among them: the claims' thresholds hold for any noise realisation.
+    pub fn differs_from_paper(&self) -> Vec<&'static str> {
+        let p = Self::default();
+        let same = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * y.abs();
+        [
+            ("a", self.a, p.a),
+            ("b", self.b, p.b),
+            ("mu", self.mu, p.mu),
+            ("noise", self.noise, p.noise),
+            ("rate", 1.0 / self.step, 1.0 / p.step),
+            ("pole", self.pole, p.pole),
+            ("input_amplitude", self.input_amplitude, p.input_amplitude),
+            ("theta0", self.theta0, p.theta0),
+            ("omega0", self.omega0, p.omega0),
+            ("duration", self.duration, p.duration),
+            (
+                "reference_amplitude",
+                self.reference_amplitude,
+                p.reference_amplitude,
+            ),
+        ]
+        .into_iter()
+        .filter(|(_, x, y)| !same(*x, *y))
+        .map(|(n, _, _)| n)
+        .collect()
+    }
+
+    /// True when the claims' thresholds apply: every setting but the seed is the paper's.
+    pub fn is_paper(&self) -> bool {
+        self.differs_from_paper().is_empty()
+    }
+
+    /// Sampling rate (Hz).
+    pub fn rate(&self) -> f64 {
+        1.0 / self.step
+    }
+
     /// The motor.
     pub fn params(&self) -> Result<MotorParams, algobs::ParamError> {
         MotorParams::new(self.a, self.b, self.mu)

@@ -40,6 +40,22 @@ pub struct OpenNoiseless {
     pub velocity_rms_difference: f64,
     /// RMS of the acceleration difference on `[0.05, 2] s`.
     pub acceleration_rms_difference: f64,
+    /// Why the velocity difference is what it is: the backward difference's half-step lag.
+    pub backward_difference_half_step: HalfStepLag,
+}
+
+/// The backward difference lags by half a step: its velocity error is `h/2 theta''` (to first
+/// order), largest where the acceleration is.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct HalfStepLag {
+    /// Time of the largest |velocity difference| on `[0.05, 2] s` (s).
+    pub t: f64,
+    /// The true acceleration there (rad/s^2).
+    pub acceleration: f64,
+    /// `h/2` times it (rad/s): the backward difference's predicted velocity error there.
+    pub predicted_difference: f64,
+    /// The measured |velocity difference| there (rad/s).
+    pub difference: f64,
 }
 
 /// `open_loop.noisy` of `summary.json`, on `[0.1, 2] s`.
@@ -211,6 +227,29 @@ impl Summary {
             (max_abs(&d), rms(&d))
         };
         let (dv, da) = (diff(|e| e.velocity), diff(|e| e.acceleration));
+        let lag = {
+            let tr = &n.trajectory;
+            let k = (0..tr.t.len())
+                .filter(|&k| tr.t[k] >= 0.05 && n.algebraic[k].ready && n.backward[k].ready)
+                .max_by(|&i, &j| {
+                    let d = |k: usize| (n.algebraic[k].velocity - n.backward[k].velocity).abs();
+                    d(i).total_cmp(&d(j))
+                });
+            k.map_or(
+                HalfStepLag {
+                    t: f64::NAN,
+                    acceleration: f64::NAN,
+                    predicted_difference: f64::NAN,
+                    difference: f64::NAN,
+                },
+                |k| HalfStepLag {
+                    t: tr.t[k],
+                    acceleration: tr.alpha[k],
+                    predicted_difference: 0.5 * c.step * tr.alpha[k].abs(),
+                    difference: (n.algebraic[k].velocity - n.backward[k].velocity).abs(),
+                },
+            )
+        };
         let y = &r.open_noisy;
         let (nva, naa) = state_errors(&y.trajectory, &y.algebraic, 0.1, end);
         let (nvb, nab) = state_errors(&y.trajectory, &y.backward, 0.1, end);
@@ -244,6 +283,7 @@ impl Summary {
                     acceleration_max_abs_difference: da.0,
                     velocity_rms_difference: dv.1,
                     acceleration_rms_difference: da.1,
+                    backward_difference_half_step: lag,
                 },
                 noisy: OpenNoisy {
                     velocity_rms_error: by(nva.rms, nvb.rms),

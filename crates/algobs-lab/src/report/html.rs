@@ -47,10 +47,11 @@ pub(super) fn report_html(s: &Summary, claims: &[Claim], svgs: &[(String, String
             } else {
                 (String::new(), String::new())
             };
-            let (cls, res) = if k.pass {
-                ("pass", "pass")
-            } else {
-                ("fail", "FAIL")
+            let st = c.check_status(k);
+            let (cls, res) = match st {
+                crate::paper::Status::Pass => ("pass", st.text()),
+                crate::paper::Status::Fail => ("fail", st.text()),
+                crate::paper::Status::NotEvaluated => ("na", st.text()),
             };
             h += &format!("<tr>{id}<td>{}</td><td>{}</td><td>{}</td><td class=\"{cls}\">{res}</td>{figs}</tr>", html_escape(&k.what), fmt(k.value), html_escape(&k.threshold));
         }

@@ -1,7 +1,7 @@
 //! `report.md`: the claims table, the thresholds and why, and the finite-memory observer beside
 //! the paper's estimators.
 
-use crate::paper::{Claim, Summary};
+use crate::paper::{Claim, Status, Summary};
 
 pub(super) fn fmt(x: f64) -> String {
     if x == 0.0 {
@@ -37,7 +37,10 @@ pub fn claims_markdown(claims: &[Claim], figure_link: impl Fn(&str) -> String) -
                 k.what,
                 fmt(k.value),
                 k.threshold,
-                if k.pass { "pass" } else { "**FAIL**" }
+                match c.check_status(k) {
+                    Status::Fail => "**FAIL**",
+                    other => other.text(),
+                }
             );
         }
     }

@@ -8,12 +8,79 @@ mod markdown;
 pub use markdown::{beyond_markdown, claims_markdown};
 
 use crate::output::{write_bytes, WriteError};
-use crate::paper::{claims, figures, Claim, PaperResults, Summary, PNG_FIGURES};
+use crate::paper::{
+    claims, figures, Claim, PaperResults, Status, Summary, NOT_EVALUATED, PNG_FIGURES,
+};
 use crate::plot::PlotError;
 use data::{closed_loop_csv, open_loop_csv};
 use html::report_html;
 use markdown::report_markdown;
+use serde::Serialize;
 use std::path::Path;
+
+/// `summary.json`: the summary's keys, then what was run and what the claims came to.
+#[derive(Serialize)]
+struct SummaryFile<'a> {
+    #[serde(flatten)]
+    summary: &'a Summary,
+    /// Sampling rate (Hz), `1 / config.step`.
+    rate: f64,
+    /// Whether the run is the paper's configuration (the seed aside).
+    paper_configuration: bool,
+    /// The settings that differ from the paper's.
+    differs_from_paper: Vec<&'static str>,
+    /// `evaluated`, or `not evaluated (thresholds set for the paper's motor)`.
+    claims_status: &'static str,
+    /// Every claim: its status and its checks.
+    claims: Vec<ClaimFile<'a>>,
+}
+
+#[derive(Serialize)]
+struct ClaimFile<'a> {
+    id: u8,
+    status: Status,
+    explanation: Option<&'a str>,
+    checks: Vec<CheckFile<'a>>,
+}
+
+#[derive(Serialize)]
+struct CheckFile<'a> {
+    what: &'a str,
+    value: f64,
+    threshold: &'a str,
+    status: Status,
+}
+
+impl<'a> SummaryFile<'a> {
+    fn new(summary: &'a Summary, claims: &'a [Claim]) -> Self {
+        let paper = summary.config.is_paper();
+        SummaryFile {
+            summary,
+            rate: summary.config.rate(),
+            paper_configuration: paper,
+            differs_from_paper: summary.config.differs_from_paper(),
+            claims_status: if paper { "evaluated" } else { NOT_EVALUATED },
+            claims: claims
+                .iter()
+                .map(|c| ClaimFile {
+                    id: c.id,
+                    status: c.status(),
+                    explanation: c.explanation.as_deref(),
+                    checks: c
+                        .checks
+                        .iter()
+                        .map(|k| CheckFile {
+                            what: &k.what,
+                            value: k.value,
+                            threshold: &k.threshold,
+                            status: c.check_status(k),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}
 
 /// Why the outputs could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -58,7 +125,8 @@ pub fn write_paper(
         svgs.push((fig.name.clone(), svg));
     }
     progress("report");
-    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    let json = serde_json::to_string_pretty(&SummaryFile::new(&summary, &claims))
+        .expect("summary serialises");
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
     write_bytes(
         &dir.join("report.md"),
