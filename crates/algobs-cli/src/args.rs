@@ -47,6 +47,10 @@ pub struct ColumnArgs {
     /// Name of the input column.
     #[arg(long, default_value = "input")]
     pub input_col: String,
+    /// The CSV delimiter: `,`, `;`, `tab` or any one character. Default: told from the header
+    /// line (`,`, `;` or tab, whichever it holds).
+    #[arg(long, value_parser = parse_delimiter, value_name = "CHAR")]
+    pub delimiter: Option<u8>,
     /// How the input acts between rows.
     #[arg(long, value_enum, default_value = "smooth")]
     pub input_model: InputModelArg,
@@ -118,6 +122,7 @@ impl ColumnArgs {
             time: self.time_col.clone(),
             position: self.position_col.clone(),
             input: self.input_col.clone(),
+            delimiter: self.delimiter,
         }
     }
 }
@@ -225,4 +230,15 @@ pub struct StreamArgs {
     /// Stop at the first bad line instead of reporting and skipping it.
     #[arg(long)]
     pub strict: bool,
+}
+
+/// A `--delimiter` value: one ASCII character (not a quote, `#` or a line end), or `tab`.
+fn parse_delimiter(s: &str) -> Result<u8, String> {
+    match s {
+        "tab" | "\\t" | "\t" => Ok(b'\t'),
+        _ if s.len() == 1 && !matches!(s.as_bytes()[0], b'"' | b'#' | b'\n' | b'\r') => {
+            Ok(s.as_bytes()[0])
+        }
+        _ => Err("one character such as , or ; or tab (not a quote, # or a line end)".into()),
+    }
 }

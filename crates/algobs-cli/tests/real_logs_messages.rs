@@ -164,10 +164,19 @@ fn hints_name_options_the_command_accepts() {
             .iter()
             .map(|r| format!("{},{},{}", r[0] * 1e3, r[1], r[2]))),
     );
+    // Dialects: a delimiter that the header leaves open, a time column named otherwise.
+    let ambiguous = write(d, "ambiguous.csv", "t;position,input\n0;1,2\n0.001;1,2\n");
+    let misnamed = write(
+        d,
+        "misnamed.csv",
+        &exact_csv(&truth).replacen("t,", "time_s,", 1),
+    );
     let s = |p: &PathBuf| p.to_str().unwrap().to_string();
     let model = ["--a", "61.14", "--b", "15.14"].map(String::from).to_vec();
     let mut cases: Vec<(&str, Vec<String>, Option<PathBuf>)> = Vec::new();
-    let logs = [&good, &short, &gap, &nan, &wrapped, &integers, &ms];
+    let logs = [
+        &good, &short, &gap, &nan, &wrapped, &integers, &ms, &ambiguous, &misnamed,
+    ];
     let variants: Vec<Vec<&str>> = vec![
         vec![],
         vec!["--on-bad-sample", "restart"],
@@ -254,6 +263,12 @@ fn hints_name_options_the_command_accepts() {
         "stream --wrap",
         "stream --max-gap",
         "stream --time-scale",
+        "estimate --delimiter",
+        "estimate --time-col",
+        "identify --delimiter",
+        "identify --time-col",
+        "stream --delimiter",
+        "stream --time-col",
     ] {
         assert!(seen.contains(must), "no message hinted {must}");
     }

@@ -15,7 +15,7 @@ use crate::run::EstimateOptions;
 pub enum StreamError {
     /// The header lacks a column.
     #[error(
-        "stdin: no column named '{column}' ({role}) in the header; the columns found are: {found}"
+        "stdin: no column named '{column}' ({role}) in the header; the columns found are: {found}{hint}"
     )]
     MissingColumn {
         /// The column.
@@ -24,6 +24,16 @@ pub enum StreamError {
         role: &'static str,
         /// The header's columns.
         found: String,
+        /// What may be meant ([`row::MissingColumn::hint`]).
+        hint: String,
+    },
+    /// The header line cannot be used (an ambiguous delimiter, text that is not UTF-8).
+    #[error("stdin: line {line}: {reason}")]
+    Header {
+        /// 1-based line number.
+        line: u64,
+        /// What is wrong.
+        reason: String,
     },
     /// A data line is bad; the stream goes on without it unless asked to stop.
     #[error("stdin: line {line}: {reason}")]
@@ -41,6 +51,8 @@ pub enum StreamError {
 /// The streaming state: column positions, the pipeline, the previous time stamp.
 pub struct Stream {
     idx: Option<[Option<usize>; 3]>,
+    /// The header's number of columns.
+    width: usize,
     /// The fields of the current line (kept to reuse its buffers).
     record: csv::StringRecord,
     splitter: row::Splitter,
@@ -64,6 +76,7 @@ impl Stream {
     pub fn new(columns: Columns, options: EstimateOptions, prep: Prep) -> Self {
         Self {
             idx: None,
+            width: 0,
             record: csv::StringRecord::new(),
             splitter: row::Splitter::new(),
             columns,
@@ -88,18 +101,38 @@ impl Stream {
         &mut self.pipeline
     }
 
-    /// Feed one line; `Ok(Some(row))` is the line to print, `Ok(None)` for the header or a blank
-    /// line, `Err(BadLine)` for a line that was not used (the state is unchanged, the stream can
-    /// go on), any other `Err` stops the run.
+    /// Feed one line (with or without its line end); `Ok(Some(row))` is the line to print,
+    /// `Ok(None)` for the header, a blank line or a comment (`#`), `Err(BadLine)` for a line
+    /// that was not used (the state is unchanged, the stream can go on), any other `Err` stops
+    /// the run.
     pub fn push(&mut self, text: &str) -> Result<Option<String>, StreamError> {
+        self.push_line(text.as_bytes(), false)
+    }
+
+    /// [`Stream::push`] for a line's bytes as read, line end included: a field that is not
+    /// UTF-8 and a data line without a line end (the input ended inside it) are bad lines, in
+    /// the words of the file reader's errors.
+    pub fn push_bytes(&mut self, line: &[u8]) -> Result<Option<String>, StreamError> {
+        self.push_line(line, true)
+    }
+
+    fn push_line(&mut self, text: &[u8], needs_end: bool) -> Result<Option<String>, StreamError> {
         self.line += 1;
         let line = self.line;
         let bad = |reason: String| StreamError::BadLine { line, reason };
-        let text = text.trim_end_matches(['\r', '\n']);
-        let record = &mut self.record;
-        self.splitter.split(text, record);
         let Some(idx) = self.idx else {
+            if row::is_skipped_line(text) {
+                return Ok(None);
+            }
+            let header_err = |reason| StreamError::Header { line, reason };
+            let d = row::detect_delimiter(text, self.columns.delimiter).map_err(header_err)?;
+            self.splitter = row::Splitter::with_delimiter(d);
+            let record = &mut self.record;
+            self.splitter
+                .split_bytes(text, record)
+                .map_err(header_err)?;
             let header = Header::new(record);
+            self.width = header.len();
             let find = |c: &str, role| {
                 header
                     .find(c, role)
@@ -107,6 +140,7 @@ impl Stream {
                         column: m.column,
                         role: m.role,
                         found: m.found,
+                        hint: m.hint,
                     })
             };
             let time = match (find(&self.columns.time, "time"), self.step) {
@@ -122,8 +156,13 @@ impl Stream {
             ]);
             return Ok(None);
         };
+        let record = &mut self.record;
+        self.splitter.split_bytes(text, record).map_err(bad)?;
         if row::is_blank(record) {
             return Ok(None);
+        }
+        if record.len() > self.width {
+            return Err(bad(row::long_row(record.len(), self.width)));
         }
         let names = [
             &self.columns.time,
@@ -157,6 +196,9 @@ impl Stream {
                     self.columns.time, v[0], self.last_t
                 )));
             }
+        }
+        if needs_end && !text.ends_with(b"\n") && !text.ends_with(b"\r") {
+            return Err(bad(row::NO_LINE_END.into()));
         }
         let out = self.pipeline.push(line, stamp, v[1], v[2])?;
         self.rows += 1;

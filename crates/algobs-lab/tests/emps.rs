@@ -24,6 +24,7 @@ fn emps() -> Option<Log> {
         time: "t".into(),
         position: "qm".into(),
         input: "vir".into(),
+        ..Columns::default()
     };
     Some(read_log(&path, &cols).expect("EMPS data set beside the checkout (../shared/data/emps)"))
 }

@@ -17,6 +17,23 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     for out in output.iter().copied().chain(&args.plot) {
         refuse_overwriting(&args.input, out)?;
     }
+    if let Some(plot) = &args.plot {
+        let ext = plot.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !ext.eq_ignore_ascii_case("svg") && !ext.eq_ignore_ascii_case("png") {
+            bail!(
+                "--plot {}: the figure's format comes from its extension: name it .svg or .png",
+                plot.display()
+            );
+        }
+        if let Some(out) = output {
+            if refuse_overwriting(out, plot).is_err() {
+                bail!(
+                    "--output and --plot both name {}: give them different files",
+                    plot.display()
+                );
+            }
+        }
+    }
     let prep = args.columns.prep()?;
     let data = read_log(&args.input, &args.columns)?;
     let name = args.input.display().to_string();

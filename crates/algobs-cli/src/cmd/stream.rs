@@ -23,9 +23,19 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     let mut out = stdout.lock();
     let mut header_written = false;
     let mut skipped = 0u64;
-    for line in stdin.lock().lines() {
-        let line = line.context("reading stdin")?;
-        let pushed = stream.push(&line);
+    let mut input = stdin.lock();
+    let mut line = Vec::new();
+    loop {
+        line.clear();
+        if input
+            .read_until(b'\n', &mut line)
+            .context("reading stdin")?
+            == 0
+        {
+            break;
+        }
+        // Bytes, not text: a line that is not UTF-8 is that line's error.
+        let pushed = stream.push_bytes(&line);
         warn(stream.pipeline().take_warnings());
         match pushed {
             Ok(Some(row)) => writeln!(out, "{row}")?,

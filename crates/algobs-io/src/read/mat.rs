@@ -63,6 +63,7 @@ pub fn parse_mat_with(
                 column: col.clone(),
                 role,
                 found: found(),
+                hint: String::new(),
             })?;
         let size = arr.size().clone();
         let is_vector = size.len() == 2 && (size[0] == 1 || size[1] == 1) || size.len() == 1;

@@ -28,6 +28,8 @@ pub struct Columns {
     pub position: String,
     /// Input column.
     pub input: String,
+    /// The CSV delimiter; `None`: told from the header ([`row::detect_delimiter`]).
+    pub delimiter: Option<u8>,
 }
 
 impl Default for Columns {
@@ -36,6 +38,7 @@ impl Default for Columns {
             time: "t".into(),
             position: "position".into(),
             input: "input".into(),
+            delimiter: None,
         }
     }
 }
@@ -280,7 +283,9 @@ pub enum LogError {
         source_name: String,
     },
     /// A requested column is not in the header.
-    #[error("{source_name}: no column named '{column}' ({role}); the columns found are: {found}")]
+    #[error(
+        "{source_name}: no column named '{column}' ({role}); the columns found are: {found}{hint}"
+    )]
     MissingColumn {
         /// The file.
         source_name: String,
@@ -290,6 +295,27 @@ pub enum LogError {
         role: &'static str,
         /// The header's columns, comma-separated.
         found: String,
+        /// What may be meant ([`row::MissingColumn::hint`]).
+        hint: String,
+    },
+    /// A row refused as a whole (more fields than the header, text that is not UTF-8, the
+    /// data ending inside it): the same words as `stream`'s.
+    #[error("{source_name}: line {line}: {reason}")]
+    BadRow {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: u64,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The delimiter cannot be told from the header.
+    #[error("{source_name}: {reason}")]
+    Delimiter {
+        /// The file.
+        source_name: String,
+        /// Why.
+        reason: String,
     },
     /// A row has fewer fields than the header.
     #[error("{source_name}: line {line}: the row has {found} fields, the header has {expected} (column '{column}' is missing)")]

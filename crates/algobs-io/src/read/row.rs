@@ -13,12 +13,98 @@
 use super::{BadSamples, Stamp};
 use csv::StringRecord;
 
-/// The `csv` configuration of every log reader: any row length, fields trimmed.
-pub fn builder() -> csv::ReaderBuilder {
+/// The `csv` configuration of every log reader: fields separated by `delimiter`, any row
+/// length (checked against the header by the readers), fields trimmed, lines that start with
+/// `#` skipped as comments.
+pub fn builder(delimiter: u8) -> csv::ReaderBuilder {
     let mut b = csv::ReaderBuilder::new();
-    b.flexible(true).trim(csv::Trim::All);
+    b.flexible(true)
+        .trim(csv::Trim::All)
+        .delimiter(delimiter)
+        .comment(Some(COMMENT));
     b
 }
+
+/// The first byte of a comment line.
+pub const COMMENT: u8 = b'#';
+
+/// The delimiters that [`detect_delimiter`] recognises.
+const CANDIDATES: [(u8, &str); 3] = [(b',', "','"), (b';', "';'"), (b'\t', "tab")];
+
+/// A delimiter's name in messages (`','`, `';'`, `tab`).
+pub fn delimiter_name(d: u8) -> String {
+    match CANDIDATES.iter().find(|c| c.0 == d) {
+        Some(c) => c.1.to_string(),
+        None => format!("'{}'", d as char),
+    }
+}
+
+/// The delimiter of a file whose header is `header`: `given` when set, else the one of `,`,
+/// `;` and tab that the header holds outside quotes (`,` for a one-column header); a header
+/// that holds several is ambiguous (the message names `--delimiter`).
+pub fn detect_delimiter(header: &[u8], given: Option<u8>) -> Result<u8, String> {
+    if let Some(d) = given {
+        return Ok(d);
+    }
+    let mut quoted = false;
+    let mut seen = [false; 3];
+    for &b in header {
+        if b == b'"' {
+            quoted = !quoted;
+        } else if !quoted {
+            for (k, c) in CANDIDATES.iter().enumerate() {
+                seen[k] |= b == c.0;
+            }
+        }
+    }
+    let found: Vec<_> = (0..3).filter(|&k| seen[k]).map(|k| CANDIDATES[k]).collect();
+    match found.as_slice() {
+        [] => Ok(b','),
+        [one] => Ok(one.0),
+        several => {
+            let names: Vec<_> = several.iter().map(|c| c.1).collect();
+            Err(format!(
+                "the header line holds {}: which one separates the columns is ambiguous; give it with --delimiter (e.g. --delimiter '{}')",
+                names.join(" and "),
+                if several[1].0 == b'\t' { "tab".to_string() } else { (several[1].0 as char).to_string() }
+            ))
+        }
+    }
+}
+
+/// Whether a line (its bytes) is blank or a comment, which come before the header or between
+/// rows and are skipped.
+pub fn is_skipped_line(line: &[u8]) -> bool {
+    let t = line.trim_ascii();
+    t.is_empty() || t[0] == COMMENT
+}
+
+/// A text cut to a length fit for a message (60 characters, then `...`).
+pub fn preview(text: &str) -> String {
+    const MAX: usize = 60;
+    match text.char_indices().nth(MAX) {
+        Some((i, _)) => format!("{}...", &text[..i]),
+        None => text.to_string(),
+    }
+}
+
+/// Why a row is refused, the same words through `estimate` and `stream`: a field that is not
+/// valid UTF-8 (1-based `field`, its bytes).
+pub fn invalid_utf8(field: usize, bytes: &[u8]) -> String {
+    format!(
+        "field {field} is not valid UTF-8 text: '{}' (save the file as UTF-8)",
+        preview(&String::from_utf8_lossy(bytes.trim_ascii()))
+    )
+}
+
+/// Why a row is refused: more fields than the header.
+pub fn long_row(found: usize, expected: usize) -> String {
+    format!("the row has {found} fields, the header has {expected} (a delimiter too many, or a column without a name in the header)")
+}
+
+/// Why a row is refused: the data ends inside it (no line end after the last row).
+pub const NO_LINE_END: &str =
+    "the last row has no line end: the data ends inside it (cut short?); end every row with a newline";
 
 /// Splits lines one at a time as the file reader splits a file: the same `csv-core` parser
 /// with the same configuration (quoting, a UTF-8 BOM at the start of the first line, fields
@@ -38,10 +124,18 @@ impl Default for Splitter {
 }
 
 impl Splitter {
-    /// A splitter for a new stream.
+    /// A splitter for a new stream (fields separated by `,`).
     pub fn new() -> Self {
+        Self::with_delimiter(b',')
+    }
+
+    /// A splitter for fields separated by `delimiter`.
+    pub fn with_delimiter(delimiter: u8) -> Self {
         Self {
-            rdr: csv_core::Reader::new(),
+            rdr: csv_core::ReaderBuilder::new()
+                .delimiter(delimiter)
+                .comment(Some(COMMENT))
+                .build(),
             input: Vec::new(),
             out: vec![0; 256],
             ends: vec![0; 16],
@@ -51,10 +145,20 @@ impl Splitter {
     /// Split one line (with or without its line end) into `record`; a blank line gives a
     /// record with one empty field ([`is_blank`]).
     pub fn split(&mut self, line: &str, record: &mut StringRecord) {
+        // Text is UTF-8: the fields are too.
+        let _ = self.split_bytes(line.as_bytes(), record);
+    }
+
+    /// [`Splitter::split`] for a line's bytes; a field that is not UTF-8 is refused with
+    /// [`invalid_utf8`]'s words (the record is then incomplete).
+    pub fn split_bytes(&mut self, line: &[u8], record: &mut StringRecord) -> Result<(), String> {
         use csv_core::ReadRecordResult as R;
+        let mut line = line;
+        while let [rest @ .., b'\r' | b'\n'] = line {
+            line = rest;
+        }
         self.input.clear();
-        self.input
-            .extend_from_slice(line.trim_end_matches(['\r', '\n']).as_bytes());
+        self.input.extend_from_slice(line);
         self.input.push(b'\n');
         let (mut at, mut nout, mut nend) = (0, 0, 0);
         loop {
@@ -87,14 +191,16 @@ impl Splitter {
         }
         record.clear();
         let mut start = 0;
-        for &end in &self.ends[..nend] {
-            let field = String::from_utf8_lossy(&self.out[start..end]);
+        for (k, &end) in self.ends[..nend].iter().enumerate() {
+            let bytes = &self.out[start..end];
+            let field = std::str::from_utf8(bytes).map_err(|_| invalid_utf8(k + 1, bytes))?;
             record.push_field(field.trim_matches(|c: char| c.is_ascii_whitespace()));
             start = end;
         }
         if nend == 0 {
             record.push_field("");
         }
+        Ok(())
     }
 }
 
@@ -118,6 +224,10 @@ pub struct MissingColumn {
     pub role: &'static str,
     /// The header's columns, comma-separated.
     pub found: String,
+    /// What may be meant, to append to the message (empty, or starting with a space or `;`):
+    /// a close name ("did you mean", with the option that picks it), or a header of numbers
+    /// (a file without a header line).
+    pub hint: String,
 }
 
 impl Header {
@@ -143,17 +253,68 @@ impl Header {
         self.names.join(", ")
     }
 
-    /// The index of column `name` (for `role`: time, position or input).
+    /// The index of column `name` (for `role`: time, position or input): the column of that
+    /// name, else the one column whose name differs only in case.
     pub fn find(&self, name: &str, role: &'static str) -> Result<usize, MissingColumn> {
-        self.names
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| MissingColumn {
-                column: name.to_string(),
-                role,
-                found: self.found(),
-            })
+        if let Some(i) = self.names.iter().position(|h| h == name) {
+            return Ok(i);
+        }
+        let folded: Vec<usize> = (0..self.names.len())
+            .filter(|&i| self.names[i].eq_ignore_ascii_case(name))
+            .collect();
+        if let [i] = folded.as_slice() {
+            return Ok(*i);
+        }
+        Err(MissingColumn {
+            column: name.to_string(),
+            role,
+            found: self.found(),
+            hint: self.hint(name, role),
+        })
     }
+
+    fn hint(&self, name: &str, role: &str) -> String {
+        let numeric = self.names.iter().all(|h| parse_number(h, true).is_ok());
+        if numeric {
+            return "; the first line holds numbers, not column names: the file seems to have no header line (add one naming the columns)".into();
+        }
+        let lower = name.to_ascii_lowercase();
+        let close = |h: &String| {
+            let l = h.to_ascii_lowercase();
+            l.starts_with(&lower) || lower.starts_with(&l) || edit_distance(&l, &lower) <= 2
+        };
+        match self
+            .names
+            .iter()
+            .filter(|h| !h.is_empty())
+            .find(|h| close(h))
+        {
+            Some(h) => {
+                let shown = if h.contains(|c: char| c.is_whitespace() || c == '\'') {
+                    format!("\"{h}\"")
+                } else {
+                    h.clone()
+                };
+                format!(" (did you mean '{h}'? --{role}-col {shown})")
+            }
+            None => String::new(),
+        }
+    }
+}
+
+/// The edit distance of two short names (Levenshtein, by characters).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
 }
 
 /// Why a row's fields could not be read; `column` is 0, 1, 2 for time, position, input.
@@ -209,7 +370,7 @@ pub fn parse_row(
         })?;
         values[column] = parse_number(text, column > 0 && policy == BadSamples::Restart).map_err(
             |not_a_number| {
-                let text = text.to_string();
+                let text = preview(text);
                 if not_a_number {
                     FieldError::NotANumber { column, text }
                 } else {
