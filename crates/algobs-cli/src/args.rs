@@ -38,7 +38,8 @@ impl InputModelArg {
 
 #[derive(Args, Clone)]
 pub struct ColumnArgs {
-    /// Name of the time column (seconds, or see --time-scale), or of the MAT variable.
+    /// Name of the time column (seconds, or see --time-scale), or of the MAT variable (a
+    /// struct's field as s.t, a matrix's column as data:1, 1-based).
     #[arg(long, default_value = "t")]
     pub time_col: String,
     /// Name of the position column.

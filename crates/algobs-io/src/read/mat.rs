@@ -1,9 +1,11 @@
 //! Reading MATLAB level-5 MAT-files.
 
+use super::mat5::{Value, Var};
 use super::{BadSamples, Columns, Log, LogError, Stamp};
 
-/// Read a MATLAB level-5 MAT-file: the three columns name variables, each a real numeric vector
-/// of the same length.
+/// Read a MATLAB level-5 MAT-file ([`super::mat5`]): the three columns name variables, each a
+/// real numeric vector of the same length (any numeric class), a struct's field (`s.t`), or a
+/// matrix's column (`data:2`, 1-based); a v7.3 (HDF5) file gets the hint to save it with `-v7`.
 pub fn parse_mat(source_name: &str, bytes: &[u8], columns: &Columns) -> Result<Log, LogError> {
     parse_mat_with(source_name, bytes, columns, BadSamples::Error)
 }
@@ -16,6 +18,14 @@ pub fn parse_mat_with(
     policy: BadSamples,
 ) -> Result<Log, LogError> {
     let name = || source_name.to_string();
+    if bytes.starts_with(b"MATLAB 7.3 MAT-file")
+        || bytes.get(512..520) == Some(b"\x89HDF\r\n\x1a\n")
+    {
+        return Err(LogError::NotMat {
+            source_name: name(),
+            reason: "it is a v7.3 MAT-file (HDF5), which algobs does not read: save it again from MATLAB with save(FILE, VARIABLES, '-v7')".into(),
+        });
+    }
     if !bytes.starts_with(b"MATLAB 5.0 MAT-file") || bytes.len() < 128 {
         return Err(LogError::NotMat {
             source_name: name(),
@@ -26,64 +36,17 @@ pub fn parse_mat_with(
         source_name: name(),
         reason,
     })?;
-    // The parser is a dependency: a panic inside it on hostile bytes must not take the tool down.
-    let parsed = std::panic::catch_unwind(|| matfile::MatFile::parse(bytes));
-    let mat = match parsed {
-        Ok(Ok(m)) => m,
-        Ok(Err(e)) => {
-            return Err(LogError::NotMat {
-                source_name: name(),
-                reason: format!("it is truncated or corrupt ({e})"),
-            })
-        }
-        Err(_) => {
-            return Err(LogError::NotMat {
-                source_name: name(),
-                reason: "it is corrupt (the MAT parser failed)".into(),
-            })
-        }
-    };
-    let found = || {
-        mat.arrays()
-            .iter()
-            .map(|a| a.name().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let vars = super::mat5::parse(bytes).map_err(|e| LogError::NotMat {
+        source_name: name(),
+        reason: format!("it is truncated or corrupt ({e})"),
+    })?;
     let mut vectors = Vec::new();
     for (col, role) in [
         (&columns.time, "time"),
         (&columns.position, "position"),
         (&columns.input, "input"),
     ] {
-        let arr = mat
-            .find_by_name(col)
-            .ok_or_else(|| LogError::MissingColumn {
-                source_name: name(),
-                column: col.clone(),
-                role,
-                found: found(),
-                hint: String::new(),
-            })?;
-        let size = arr.size().clone();
-        let is_vector = size.len() == 2 && (size[0] == 1 || size[1] == 1) || size.len() == 1;
-        let shape = size
-            .iter()
-            .map(|d| d.to_string())
-            .collect::<Vec<_>>()
-            .join("x");
-        if !is_vector {
-            return Err(LogError::WrongShape {
-                source_name: name(),
-                variable: col.clone(),
-                shape,
-            });
-        }
-        let data = real_f64(arr.data()).ok_or_else(|| LogError::WrongType {
-            source_name: name(),
-            variable: col.clone(),
-        })?;
-        vectors.push(data);
+        vectors.push(column(&vars, col, role).map_err(|e| e.into_log_error(name(), col))?);
     }
     let len = vectors[0].len();
     for (v, col) in vectors
@@ -170,7 +133,15 @@ fn check_mat_elements(bytes: &[u8]) -> Result<(), String> {
         let end = at.checked_add(8).and_then(|x| x.checked_add(size));
         match end {
             // Compressed elements (miCOMPRESSED, 15) are not padded to 8 bytes; others are.
-            Some(e) if e <= bytes.len() => at = if kind == 15 { e } else { e.div_ceil(8) * 8 },
+            // (The padding counts from the element's start: one after a compressed element
+            // need not be aligned.)
+            Some(e) if e <= bytes.len() => {
+                at = if kind == 15 {
+                    e
+                } else {
+                    at + (e - at).div_ceil(8) * 8
+                }
+            }
             _ => {
                 return Err(format!(
                     "it is truncated: the element at offset {at} declares {size} bytes, {} remain",
@@ -182,27 +153,127 @@ fn check_mat_elements(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-/// A real numeric array as f64; None for complex data.
-fn real_f64(d: &matfile::NumericData) -> Option<Vec<f64>> {
-    use matfile::NumericData as N;
-    fn conv<T: Copy + Into<f64>>(real: &[T], imag: &Option<Vec<T>>) -> Option<Vec<f64>> {
-        imag.is_none()
-            .then(|| real.iter().map(|&x| x.into()).collect())
+/// Why a MAT column cannot be had.
+enum ColumnError {
+    Missing { role: &'static str, found: String },
+    Shape(String),
+    Type,
+}
+
+impl ColumnError {
+    fn into_log_error(self, source_name: String, col: &str) -> LogError {
+        let variable = col.to_string();
+        match self {
+            ColumnError::Missing { role, found } => LogError::MissingColumn {
+                source_name,
+                column: variable,
+                role,
+                found,
+                hint: String::new(),
+            },
+            ColumnError::Shape(shape) => LogError::WrongShape {
+                source_name,
+                variable,
+                shape,
+            },
+            ColumnError::Type => LogError::WrongType {
+                source_name,
+                variable,
+            },
+        }
     }
-    match d {
-        N::Double { real, imag } => conv(real, imag),
-        N::Single { real, imag } => conv(real, imag),
-        N::Int8 { real, imag } => conv(real, imag),
-        N::UInt8 { real, imag } => conv(real, imag),
-        N::Int16 { real, imag } => conv(real, imag),
-        N::UInt16 { real, imag } => conv(real, imag),
-        N::Int32 { real, imag } => conv(real, imag),
-        N::UInt32 { real, imag } => conv(real, imag),
-        N::Int64 { real, imag } => imag
-            .is_none()
-            .then(|| real.iter().map(|&x| x as f64).collect()),
-        N::UInt64 { real, imag } => imag
-            .is_none()
-            .then(|| real.iter().map(|&x| x as f64).collect()),
+}
+
+/// The names a value offers in messages: a struct's fields as `s.field`.
+fn names(prefix: &str, v: &Value) -> Vec<String> {
+    match v {
+        Value::Struct { fields, .. } => fields
+            .iter()
+            .flat_map(|(f, vs)| match vs.as_slice() {
+                [one] => names(&format!("{prefix}.{f}"), one),
+                _ => vec![format!("{prefix}.{f}")],
+            })
+            .collect(),
+        _ => vec![prefix.to_string()],
+    }
+}
+
+/// The column a name picks: a variable, a struct's field (`s.field`, nested), and a matrix's
+/// column (`data:2`, 1-based as in MATLAB).
+fn column(vars: &[Var], col: &str, role: &'static str) -> Result<Vec<f64>, ColumnError> {
+    let (path, index) = match col.rsplit_once(':') {
+        Some((p, i)) => match i.parse::<usize>() {
+            Ok(i) if i >= 1 => (p, Some(i)),
+            _ => (col, None),
+        },
+        None => (col, None),
+    };
+    let mut parts = path.split('.');
+    let first = parts.next().unwrap_or("");
+    let all = || {
+        vars.iter()
+            .flat_map(|v| names(&v.name, &v.value))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut value = &vars
+        .iter()
+        .find(|v| v.name == first)
+        .ok_or_else(|| ColumnError::Missing { role, found: all() })?
+        .value;
+    for field in parts {
+        let found = match value {
+            Value::Struct { fields, .. } => fields.iter().find(|f| f.0 == field),
+            _ => None,
+        };
+        value = match found.map(|f| f.1.as_slice()) {
+            Some([one]) => one,
+            Some(_) => {
+                return Err(ColumnError::Shape(
+                    "a struct array; index one element: save it as a 1x1 struct".into(),
+                ))
+            }
+            None => return Err(ColumnError::Missing { role, found: all() }),
+        };
+    }
+    let Value::Numeric {
+        dims,
+        real,
+        complex: false,
+    } = value
+    else {
+        return Err(ColumnError::Type);
+    };
+    let shape = dims
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join("x");
+    match index {
+        Some(j) => {
+            let rows = dims.first().copied().unwrap_or(0);
+            let cols = real.len().checked_div(rows).unwrap_or(0);
+            if dims.len() != 2 || j > cols {
+                return Err(ColumnError::Shape(format!(
+                    "{shape}; it has no column {j} (columns are 1 to {cols})"
+                )));
+            }
+            Ok(real[(j - 1) * rows..j * rows].to_vec())
+        }
+        None => {
+            let is_vector = dims.len() == 2 && (dims[0] == 1 || dims[1] == 1) || dims.len() == 1;
+            if !is_vector {
+                let hint = if dims.len() == 2 {
+                    format!(
+                        "{shape}; pick a column with '{path}:1' to '{path}:{}'",
+                        dims[1]
+                    )
+                } else {
+                    shape
+                };
+                return Err(ColumnError::Shape(hint));
+            }
+            Ok(real.clone())
+        }
     }
 }

@@ -14,6 +14,7 @@ use std::path::Path;
 
 pub mod csv;
 pub mod mat;
+pub mod mat5;
 pub mod row;
 
 pub use self::csv::{parse_csv, parse_csv_with, read_csv};
