@@ -2,7 +2,7 @@
 //! disturbance (with the identified friction when there is one).
 
 use crate::output::{write_bytes, WriteError};
-use crate::plot::{svg_to_png, Figure, Panel, PlotError, Series};
+use crate::plot::{svg_to_png, Figure, Panel, PlotError, Role, Series};
 use algobs::Estimate;
 use algobs_io::read::Log;
 use std::path::Path;
@@ -21,8 +21,21 @@ pub enum FigureError {
     Write(#[from] WriteError),
 }
 
-/// The figure of a log's estimates (NaN where an estimate is not ready).
+/// The figure of a log's estimates (NaN where an estimate is not ready), drawn in the colour of
+/// the default estimator (the finite-memory observer); see [`estimate_figure_for`].
 pub fn estimate_figure(log: &Log, est: &[Estimate], friction: Option<&[Option<f64>]>) -> Figure {
+    estimate_figure_for(Role::FiniteMemory, log, est, friction)
+}
+
+/// The figure of a log's estimates made by the estimator `role`: position, velocity,
+/// acceleration, and the disturbance (with the identified friction when there is one), in the
+/// model's units (those of A and B: rad and V for the paper's motor).
+pub fn estimate_figure_for(
+    role: Role,
+    log: &Log,
+    est: &[Estimate],
+    friction: Option<&[Option<f64>]>,
+) -> Figure {
     let t = log.t.clone();
     let ys = |f: &dyn Fn(&Estimate) -> f64| {
         est.iter()
@@ -31,46 +44,50 @@ pub fn estimate_figure(log: &Log, est: &[Estimate], friction: Option<&[Option<f6
     };
     let mut panels = vec![
         Panel::new(
-            "Position (measured)",
-            "position",
-            vec![Series::new("position", t.clone(), log.position.clone())],
-        ),
-        Panel::new(
-            "Estimated velocity",
-            "velocity",
-            vec![Series::new("velocity", t.clone(), ys(&|e| e.velocity))],
-        ),
-        Panel::new(
-            "Estimated acceleration",
-            "acceleration",
+            "(a) Position, measured",
+            "position θ (unit)",
             vec![Series::new(
-                "acceleration",
+                Role::Measured,
+                "",
                 t.clone(),
-                ys(&|e| e.acceleration),
+                log.position.clone(),
             )],
+        ),
+        Panel::new(
+            "(b) Velocity, estimated",
+            "velocity θ̇ (unit/s)",
+            vec![Series::new(role, "", t.clone(), ys(&|e| e.velocity))],
+        ),
+        Panel::new(
+            "(c) Acceleration, estimated",
+            "acceleration θ̈ (unit/s²)",
+            vec![Series::new(role, "", t.clone(), ys(&|e| e.acceleration))],
         ),
     ];
     let mut dist = vec![Series::new(
-        "estimated disturbance",
+        role,
+        "estimated disturbance Γ",
         t.clone(),
         ys(&|e| e.disturbance.unwrap_or(f64::NAN)),
     )];
     if let Some(f) = friction {
         dist.push(Series::new(
+            Role::Identified,
             "identified friction",
             t.clone(),
             f.iter().map(|x| x.unwrap_or(f64::NAN)).collect(),
         ));
     }
     panels.push(Panel::new(
-        "Friction and disturbance (per unit of inertia)",
-        "acceleration units",
+        "(d) Friction and disturbance, per unit of inertia",
+        "disturbance Γ (unit/s²)",
         dist,
     ));
-    Figure {
-        name: "estimate".into(),
+    Figure::new(
+        "estimate",
+        "Estimates from the log · unit: the position unit of the model's A and B (rad for the paper's motor)",
         panels,
-    }
+    )
 }
 
 /// Write a figure to `path`: PNG when the name ends in `.png`, SVG otherwise.

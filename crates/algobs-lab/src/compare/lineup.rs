@@ -79,8 +79,8 @@ pub(super) fn row(
         .iter()
         .map(|e| e.ready.then_some(e.acceleration))
         .collect();
-    let sv = error_stats(&traj.t, &v, &traj.omega, 0.25, end);
-    let sa = error_stats(&traj.t, &a, &traj.alpha, 0.25, end);
+    let sv = error_stats(&traj.t, &v, &traj.omega, super::FROM, end);
+    let sa = error_stats(&traj.t, &a, &traj.alpha, super::FROM, end);
     Row {
         scenario: scenario.into(),
         noise,

@@ -15,7 +15,7 @@ mod table;
 pub use table::markdown;
 
 use crate::plant::Plant;
-use crate::plot::{Figure, Panel, Series};
+use crate::plot::{Figure, Panel, Role, Series};
 use crate::signal::Signal;
 use crate::simulate::{closed_loop, open_loop, RunSpec};
 use algobs::{Estimate, InputModel, MotorParams, PdConfig, PdController};
@@ -42,6 +42,9 @@ pub struct Row {
     /// Cramer-Rao bound of the finite-memory model for this window (velocity, rad/s).
     pub bound: Option<f64>,
 }
+
+/// Errors are taken (and drawn) from this time on (s), past every start-up.
+pub const FROM: f64 = 0.25;
 
 /// The windows compared.
 pub const WINDOWS: [f64; 4] = [0.02, 0.05, 0.1, 0.2];
@@ -108,28 +111,47 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
                     && (w.is_none() || w == Some(0.1))
                     && est_name != "backward difference"
                 {
+                    let letter = (b'a' + fig.len() as u8) as char;
                     fig.push(Panel::new(
                         format!(
-                            "{est_name}{}",
+                            "({letter}) {est_name}{}",
                             w.map_or(String::new(), |w| format!(" ({w} s)"))
                         ),
-                        "velocity error [rad/s]",
+                        "velocity error θ̇ₑ − θ̇ (rad/s)",
                         vec![Series::new(
-                            "error",
+                            Role::of_estimator(&est_name),
+                            "",
                             traj.t.clone(),
                             est.iter()
                                 .zip(&traj.omega)
-                                .map(|(e, o)| if e.ready { e.velocity - o } else { f64::NAN })
+                                .zip(&traj.t)
+                                .map(|((e, o), &t)| {
+                                    if e.ready && t >= FROM {
+                                        e.velocity - o
+                                    } else {
+                                        f64::NAN
+                                    }
+                                })
                                 .collect(),
                         )],
                     ));
                 }
             }
             if noise == 1e-3 {
-                figures.push(Figure {
-                    name: format!("compare_{}", name.replace(' ', "_")),
-                    panels: fig,
-                });
+                figures.push(
+                    Figure::new(
+                        format!("compare_{}", name.replace(' ', "_")),
+                        format!(
+                            "{name} · position noise σ = 10⁻³ rad · the paper's motor (A = {}, B = {}, μ = {}) · 1 kHz · from t = {FROM} s, one scale for all",
+                            p.a(),
+                            p.b(),
+                            p.mu()
+                        ),
+                        fig,
+                    )
+                    .columns(2)
+                    .shared_y(),
+                );
             }
         }
     }

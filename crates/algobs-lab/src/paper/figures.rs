@@ -1,9 +1,28 @@
-//! The paper's figures (Figs. 2-4, 6-7, 9-14) and two beyond it, from the runs.
+//! The paper's data figures (Figs. 2-4, 6-7, 9-14, with the paper's numbers and panel
+//! letters) and two beyond it, from the runs; their captions are in [`super::captions`].
 
+use super::captions::{caption, scenario};
 use super::runs::{mu_values, PaperResults, FINITE_MEMORY_WINDOW};
-use crate::plot::{Figure, Panel, Series};
+use super::summary::Summary;
+use crate::plant::Plant;
+use crate::plot::{Figure, Panel, Role, Series};
 use crate::simulate::ClosedLoopRun;
 use algobs::{CoulombEstimate, Estimate};
+
+/// A figure of the report: the drawing, its number and caption, the claims it supports.
+#[derive(Clone, Debug)]
+pub struct PaperFigure {
+    /// The drawing (its `name` is the file stem).
+    pub figure: Figure,
+    /// "Fig. 3" (the paper's number), or "Fig. B1" beyond the paper.
+    pub label: String,
+    /// What it shows and what it supports, with the numbers.
+    pub caption: String,
+    /// The claims it supports.
+    pub claims: Vec<u8>,
+    /// Beyond the paper (the finite-memory observer).
+    pub beyond: bool,
+}
 
 fn ys(est: &[Estimate], f: fn(&Estimate) -> f64) -> Vec<f64> {
     est.iter()
@@ -15,236 +34,478 @@ fn mus(c: &[Option<CoulombEstimate>]) -> Vec<f64> {
     mu_values(c).iter().map(|m| m.unwrap_or(f64::NAN)).collect()
 }
 
-/// The paper's figures (Figs. 2-4, 6-7, 9-14; Figs. 1, 5 and 8 are diagrams).
-pub fn figures(r: &PaperResults) -> Vec<Figure> {
-    let n = &r.open_noiseless;
-    let y = &r.open_noisy;
+fn minus(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(a, b)| a - b).collect()
+}
+
+const VEL: &str = "velocity θ̇ (rad/s)";
+const ACC: &str = "acceleration θ̈ (rad/s²)";
+const MU: &str = "Coulomb coefficient μ (rad/s²)";
+const BD: &str = "backward difference";
+const ALG: &str = "algebraic observer";
+
+/// The paper's figures in its order (Figs. 2-4, 6-7, 9-14; Figs. 1, 5 and 8 are diagrams),
+/// then the two beyond it.
+pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
+    let (n, y) = (&r.open_noiseless, &r.open_noisy);
     let t = n.trajectory.t.clone();
-    let s = |label: &str, v: Vec<f64>| Series::new(label, t.clone(), v);
-    let diff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a - b).collect::<Vec<_>>();
+    let ser = |role: Role, label: &str, v: Vec<f64>| Series::new(role, label, t.clone(), v);
+    let truth = |label: &str, v: &[f64]| ser(Role::Truth, label, v.to_vec());
     let vel = |e: &[Estimate]| ys(e, |e| e.velocity);
     let acc = |e: &[Estimate]| ys(e, |e| e.acceleration);
+    let span = (t[0], t[t.len() - 1]);
     let mu = r.config.mu;
-    let err_mu = |c: &[Option<CoulombEstimate>]| mus(c).iter().map(|m| m - mu).collect::<Vec<_>>();
-    let mut figs = vec![
-        Figure {
-            name: "fig02_open_loop".into(),
-            panels: vec![
-                Panel::new(
-                    "Fig. 2(a) Input to the DC motor",
-                    "V [V]",
-                    vec![s("V", n.trajectory.input.clone())],
-                ),
-                Panel::new(
-                    "Fig. 2(b) Response of the DC motor",
-                    "theta [rad]",
-                    vec![s("theta", n.trajectory.theta.clone())],
-                ),
-            ],
-        },
-        Figure {
-            name: "fig03_noiseless_estimates".into(),
-            panels: vec![
-                Panel::new(
-                    "Fig. 3(a) Velocity: algebraic and numerical (no noise)",
-                    "rad/s",
-                    vec![
-                        s("algebraic", vel(&n.algebraic)),
-                        s("backward difference", vel(&n.backward)),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 3(b) Velocity difference, numerical - algebraic",
-                    "rad/s",
-                    vec![s("difference", diff(&vel(&n.backward), &vel(&n.algebraic)))],
-                ),
-                Panel::new(
-                    "Fig. 3(c) Acceleration: algebraic and numerical (no noise)",
-                    "rad/s^2",
-                    vec![
-                        s("algebraic", acc(&n.algebraic)),
-                        s("backward difference", acc(&n.backward)),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 3(d) Acceleration difference, numerical - algebraic",
-                    "rad/s^2",
-                    vec![s("difference", diff(&acc(&n.backward), &acc(&n.algebraic)))],
-                ),
-            ],
-        },
-        Figure {
-            name: "fig04_noisy_estimates".into(),
-            panels: vec![
-                Panel::new(
-                    "Fig. 4(a) Numerical velocity (noise 1e-3)",
-                    "rad/s",
-                    vec![
-                        s("backward difference", vel(&y.backward)),
-                        s("true", y.trajectory.omega.clone()),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 4(b) Algebraic velocity (noise 1e-3)",
-                    "rad/s",
-                    vec![
-                        s("algebraic", vel(&y.algebraic)),
-                        s("true", y.trajectory.omega.clone()),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 4(c) Numerical acceleration (noise 1e-3)",
-                    "rad/s^2",
-                    vec![
-                        s("backward difference", acc(&y.backward)),
-                        s("true", y.trajectory.alpha.clone()),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 4(d) Algebraic acceleration (noise 1e-3)",
-                    "rad/s^2",
-                    vec![
-                        s("algebraic", acc(&y.algebraic)),
-                        s("true", y.trajectory.alpha.clone()),
-                    ],
-                ),
-            ],
-        },
-        Figure {
-            name: "fig06_coulomb_noiseless".into(),
-            panels: vec![
-                Panel::new(
-                    "Fig. 6(a) Coulomb coefficient estimate (no noise)",
-                    "mu [rad/s^2]",
-                    vec![
-                        s("algebraic states", mus(&n.coulomb_algebraic)),
-                        s("numerical states", mus(&n.coulomb_backward)),
-                    ],
-                ),
-                Panel::new(
-                    "Fig. 6(b) Estimation error",
-                    "rad/s^2",
-                    vec![
-                        s("algebraic states", err_mu(&n.coulomb_algebraic)),
-                        s("numerical states", err_mu(&n.coulomb_backward)),
-                    ],
-                ),
-            ],
-        },
-        Figure {
-            name: "fig07_coulomb_noisy".into(),
-            panels: vec![
-                Panel::new(
-                    "Fig. 7(a) Coulomb estimate from numerical states (noise 1e-3)",
-                    "mu [rad/s^2]",
-                    vec![s("numerical states", mus(&y.coulomb_backward))],
-                ),
-                Panel::new(
-                    "Fig. 7(b) Coulomb estimate from algebraic states (noise 1e-3)",
-                    "mu [rad/s^2]",
-                    vec![s("algebraic states", mus(&y.coulomb_algebraic))],
-                ),
-                Panel::new(
-                    "Fig. 7(c) Algebraic estimation error",
-                    "rad/s^2",
-                    vec![s("error", err_mu(&y.coulomb_algebraic))],
-                ),
-            ],
-        },
-    ];
-    figs.push(Figure {
-        name: "fig04b_finite_memory_noisy".into(),
-        panels: vec![
-            Panel::new(
-                format!("Beyond the paper: finite-memory velocity, window {FINITE_MEMORY_WINDOW} s (noise 1e-3)"),
-                "rad/s",
-                vec![s("finite memory", vel(&y.finite_memory)), s("true", y.trajectory.omega.clone())],
-            ),
-            Panel::new(
-                "Beyond the paper: finite-memory acceleration (noise 1e-3)",
-                "rad/s^2",
-                vec![s("finite memory", acc(&y.finite_memory)), s("true", y.trajectory.alpha.clone())],
-            ),
-        ],
-    });
-    {
-        let fr = &r.control_finite_memory[1].run;
-        figs.push(Figure {
-            name: "fig14b_voltage_finite_memory_noisy".into(),
-            panels: vec![Panel::new(
-                "Beyond the paper: control voltage, PD on the finite-memory observer (noise 1e-3)",
-                "V [V]",
-                vec![Series::new(
-                    "finite-memory PD",
-                    fr.trajectory.t.clone(),
-                    fr.command.clone(),
-                )],
-            )],
+    let true_mu = || Series::level(Role::Truth, "true μ", span, mu);
+    let mu_err = |c: &[Option<CoulombEstimate>]| mus(c).iter().map(|m| m - mu).collect::<Vec<_>>();
+    let (nt, yt) = (&n.trajectory, &y.trajectory);
+    let mut figs = Vec::new();
+    let mut push = |key: &str, name: &str, fig: Figure| {
+        let (label, caption, claims) = caption(key, r, s);
+        figs.push(PaperFigure {
+            figure: Figure {
+                name: name.into(),
+                ..fig
+            },
+            beyond: label.starts_with("Fig. B"),
+            label,
+            caption,
+            claims,
         });
-    }
-    for (i, (label, runs)) in [("no noise", &r.control[0]), ("noise 1e-3", &r.control[1])]
-        .into_iter()
-        .enumerate()
-    {
+    };
+    push(
+        "2",
+        "fig02_open_loop",
+        Figure::new(
+            "",
+            scenario(r, "Open loop, no noise"),
+            vec![
+                Panel::new(
+                    "(a) Input to the DC motor",
+                    "input voltage V (V)",
+                    vec![ser(Role::Measured, "", nt.input.clone())],
+                ),
+                Panel::new(
+                    "(b) Response of the DC motor",
+                    "position θ (rad)",
+                    vec![ser(Role::Measured, "", nt.theta.clone())],
+                ),
+            ],
+        ),
+    );
+    push(
+        "3",
+        "fig03_noiseless_estimates",
+        Figure::new(
+            "",
+            scenario(r, "Open loop, no noise"),
+            vec![
+                Panel::new(
+                    "(a) Velocity",
+                    VEL,
+                    vec![
+                        truth("true θ̇", &nt.omega),
+                        ser(Role::BackwardDifference, BD, vel(&n.backward)),
+                        ser(Role::Algebraic, ALG, vel(&n.algebraic)),
+                    ],
+                ),
+                Panel::new(
+                    "(b) Velocity difference, numerical − algebraic",
+                    "θ̇ₙ − θ̇ₐ (rad/s)",
+                    vec![ser(
+                        Role::BackwardDifference,
+                        "",
+                        minus(&vel(&n.backward), &vel(&n.algebraic)),
+                    )],
+                ),
+                Panel::new(
+                    "(c) Acceleration",
+                    ACC,
+                    vec![
+                        truth("true θ̈", &nt.alpha),
+                        ser(Role::BackwardDifference, BD, acc(&n.backward)),
+                        ser(Role::Algebraic, ALG, acc(&n.algebraic)),
+                    ],
+                ),
+                Panel::new(
+                    "(d) Acceleration difference, numerical − algebraic",
+                    "θ̈ₙ − θ̈ₐ (rad/s²)",
+                    vec![ser(
+                        Role::BackwardDifference,
+                        "",
+                        minus(&acc(&n.backward), &acc(&n.algebraic)),
+                    )],
+                ),
+                Panel::error(
+                    "(e) Velocity error against the truth",
+                    "θ̇ₑ − θ̇",
+                    "rad/s",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            BD,
+                            minus(&vel(&n.backward), &nt.omega),
+                        ),
+                        ser(Role::Algebraic, ALG, minus(&vel(&n.algebraic), &nt.omega)),
+                    ],
+                ),
+                Panel::error(
+                    "(f) Acceleration error against the truth",
+                    "θ̈ₑ − θ̈",
+                    "rad/s²",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            BD,
+                            minus(&acc(&n.backward), &nt.alpha),
+                        ),
+                        ser(Role::Algebraic, ALG, minus(&acc(&n.algebraic), &nt.alpha)),
+                    ],
+                ),
+            ],
+        )
+        .columns(2),
+    );
+    let noisy = scenario(r, "Open loop, position noise");
+    push(
+        "4",
+        "fig04_noisy_estimates",
+        Figure::new(
+            "",
+            noisy.clone(),
+            vec![
+                Panel::new(
+                    "(a) Numerical velocity",
+                    VEL,
+                    vec![
+                        truth("true", &yt.omega),
+                        ser(Role::BackwardDifference, BD, vel(&y.backward)),
+                    ],
+                ),
+                Panel::new(
+                    "(b) Algebraic velocity",
+                    VEL,
+                    vec![
+                        truth("true", &yt.omega),
+                        ser(Role::Algebraic, ALG, vel(&y.algebraic)),
+                    ],
+                ),
+                Panel::new(
+                    "(c) Numerical acceleration",
+                    ACC,
+                    vec![
+                        truth("true", &yt.alpha),
+                        ser(Role::BackwardDifference, BD, acc(&y.backward)),
+                    ],
+                ),
+                Panel::new(
+                    "(d) Algebraic acceleration",
+                    ACC,
+                    vec![
+                        truth("true", &yt.alpha),
+                        ser(Role::Algebraic, ALG, acc(&y.algebraic)),
+                    ],
+                ),
+                Panel::error(
+                    "(e) Velocity errors",
+                    "θ̇ₑ − θ̇",
+                    "rad/s",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            BD,
+                            minus(&vel(&y.backward), &yt.omega),
+                        ),
+                        ser(Role::Algebraic, ALG, minus(&vel(&y.algebraic), &yt.omega)),
+                    ],
+                ),
+                Panel::error(
+                    "(f) Acceleration errors",
+                    "θ̈ₑ − θ̈",
+                    "rad/s²",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            BD,
+                            minus(&acc(&y.backward), &yt.alpha),
+                        ),
+                        ser(Role::Algebraic, ALG, minus(&acc(&y.algebraic), &yt.alpha)),
+                    ],
+                ),
+            ],
+        )
+        .columns(2),
+    );
+    push(
+        "6",
+        "fig06_coulomb_noiseless",
+        Figure::new(
+            "",
+            scenario(r, "Open loop, no noise"),
+            vec![
+                Panel::new(
+                    "(a) Estimation of the Coulomb coefficient",
+                    MU,
+                    vec![
+                        true_mu(),
+                        ser(
+                            Role::BackwardDifference,
+                            "from numerical states",
+                            mus(&n.coulomb_backward),
+                        ),
+                        ser(
+                            Role::Algebraic,
+                            "from algebraic states",
+                            mus(&n.coulomb_algebraic),
+                        ),
+                    ],
+                ),
+                Panel::error(
+                    "(b) Estimation error",
+                    "μₑ − μ",
+                    "rad/s²",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            "from numerical states",
+                            mu_err(&n.coulomb_backward),
+                        ),
+                        ser(
+                            Role::Algebraic,
+                            "from algebraic states",
+                            mu_err(&n.coulomb_algebraic),
+                        ),
+                    ],
+                ),
+            ],
+        ),
+    );
+    push(
+        "7",
+        "fig07_coulomb_noisy",
+        Figure::new(
+            "",
+            noisy.clone(),
+            vec![
+                Panel::new(
+                    "(a) Numerical estimation",
+                    MU,
+                    vec![
+                        true_mu(),
+                        ser(
+                            Role::BackwardDifference,
+                            "from numerical states",
+                            mus(&y.coulomb_backward),
+                        ),
+                    ],
+                ),
+                Panel::new(
+                    "(b) Algebraic estimation",
+                    MU,
+                    vec![
+                        true_mu(),
+                        ser(
+                            Role::Algebraic,
+                            "from algebraic states",
+                            mus(&y.coulomb_algebraic),
+                        ),
+                    ],
+                ),
+                Panel::new(
+                    "(c) Algebraic estimation error",
+                    "μₑ − μ (rad/s²)",
+                    vec![ser(Role::Algebraic, "", mu_err(&y.coulomb_algebraic))],
+                ),
+                Panel::error(
+                    "(d) Both errors",
+                    "μₑ − μ",
+                    "rad/s²",
+                    vec![
+                        ser(
+                            Role::BackwardDifference,
+                            "numerical",
+                            mu_err(&y.coulomb_backward),
+                        ),
+                        ser(Role::Algebraic, "algebraic", mu_err(&y.coulomb_algebraic)),
+                    ],
+                ),
+            ],
+        )
+        .columns(2),
+    );
+    let limit = Plant::new(r.config.params().expect("validated")).limit;
+    for (i, runs) in r.control.iter().enumerate() {
         let (ta, tb) = (&runs[0].run, &runs[1].run);
         let ct = ta.trajectory.t.clone();
-        let cs = |l: &str, v: Vec<f64>| Series::new(l, ct.clone(), v);
-        let err = |r: &ClosedLoopRun| {
-            r.reference
-                .iter()
-                .zip(&r.trajectory.theta)
-                .map(|(a, b)| a - b)
-                .collect::<Vec<_>>()
-        };
+        let cs = |role: Role, l: &str, v: Vec<f64>| Series::new(role, l, ct.clone(), v);
+        let err = |r: &ClosedLoopRun| minus(&r.reference, &r.trajectory.theta);
         let (ft, fe, fv) = if i == 0 { (9, 10, 11) } else { (12, 13, 14) };
         let tag = if i == 0 { "noiseless" } else { "noisy" };
-        figs.push(Figure {
-            name: format!("fig{ft:02}_tracking_{tag}"),
-            panels: vec![Panel::new(
-                format!("Fig. {ft} Trajectory tracking ({label})"),
-                "theta [rad]",
+        let title = scenario(
+            r,
+            if i == 0 {
+                "Closed loop, no noise"
+            } else {
+                "Closed loop, position noise"
+            },
+        );
+        push(
+            &ft.to_string(),
+            &format!("fig{ft:02}_tracking_{tag}"),
+            Figure::new(
+                "",
+                title.clone(),
+                vec![Panel::new(
+                    "Trajectory tracking",
+                    "position θ (rad)",
+                    vec![
+                        cs(Role::Reference, "reference θ*", ta.reference.clone()),
+                        cs(
+                            Role::BackwardDifference,
+                            "numerical PD",
+                            tb.trajectory.theta.clone(),
+                        ),
+                        cs(Role::Algebraic, "algebraic PD", ta.trajectory.theta.clone()),
+                    ],
+                )],
+            ),
+        );
+        push(
+            &fe.to_string(),
+            &format!("fig{fe:02}_tracking_error_{tag}"),
+            Figure::new(
+                "",
+                title.clone(),
                 vec![
-                    cs("reference", ta.reference.clone()),
-                    cs("numerical PD", tb.trajectory.theta.clone()),
-                    cs("algebraic PD", ta.trajectory.theta.clone()),
+                    Panel::new(
+                        "(a) Tracking error with the numerical PD",
+                        "tracking error θ* − θ (rad)",
+                        vec![cs(Role::BackwardDifference, "", err(tb))],
+                    ),
+                    Panel::new(
+                        "(b) Tracking error with the algebraic PD",
+                        "tracking error θ* − θ (rad)",
+                        vec![cs(Role::Algebraic, "", err(ta))],
+                    ),
+                ],
+            )
+            .shared_y(),
+        );
+        let lim = |v: f64, l: &str| Series::level(Role::Limit, l, (ct[0], ct[ct.len() - 1]), v);
+        let volt = |role: Role, run: &ClosedLoopRun| {
+            let mut v = vec![cs(role, "", run.command.clone())];
+            if i == 1 {
+                v.push(lim(limit, &format!("amplifier limit ±{limit} V")));
+                v.push(lim(-limit, ""));
+            }
+            v
+        };
+        push(
+            &fv.to_string(),
+            &format!("fig{fv:02}_voltage_{tag}"),
+            Figure::new(
+                "",
+                title,
+                vec![
+                    Panel::new(
+                        "(a) Input voltage with the numerical PD",
+                        "input voltage V (V)",
+                        volt(Role::BackwardDifference, tb),
+                    ),
+                    Panel::new(
+                        "(b) Input voltage with the algebraic PD",
+                        "input voltage V (V)",
+                        volt(Role::Algebraic, ta),
+                    ),
+                ],
+            )
+            .shared_y(),
+        );
+    }
+    let fm = format!("finite memory ({FINITE_MEMORY_WINDOW} s)");
+    push(
+        "B1",
+        "fig04b_finite_memory_noisy",
+        Figure::new(
+            "",
+            noisy,
+            vec![
+                Panel::new(
+                    "(a) Finite-memory velocity",
+                    VEL,
+                    vec![
+                        truth("true", &yt.omega),
+                        ser(Role::FiniteMemory, &fm, vel(&y.finite_memory)),
+                    ],
+                ),
+                Panel::new(
+                    "(b) Finite-memory acceleration",
+                    ACC,
+                    vec![
+                        truth("true", &yt.alpha),
+                        ser(Role::FiniteMemory, &fm, acc(&y.finite_memory)),
+                    ],
+                ),
+                Panel::error(
+                    "(c) Velocity errors",
+                    "θ̇ₑ − θ̇",
+                    "rad/s",
+                    vec![
+                        ser(Role::Algebraic, ALG, minus(&vel(&y.algebraic), &yt.omega)),
+                        ser(
+                            Role::FiniteMemory,
+                            &fm,
+                            minus(&vel(&y.finite_memory), &yt.omega),
+                        ),
+                    ],
+                )
+                .scale(crate::plot::Scale::Linear),
+                Panel::error(
+                    "(d) Acceleration errors",
+                    "θ̈ₑ − θ̈",
+                    "rad/s²",
+                    vec![
+                        ser(Role::Algebraic, ALG, minus(&acc(&y.algebraic), &yt.alpha)),
+                        ser(
+                            Role::FiniteMemory,
+                            &fm,
+                            minus(&acc(&y.finite_memory), &yt.alpha),
+                        ),
+                    ],
+                )
+                .scale(crate::plot::Scale::Linear),
+            ],
+        )
+        .columns(2),
+    );
+    let fr = &r.control_finite_memory[1].run;
+    let ft = fr.trajectory.t.clone();
+    let lim = |v: f64, l: &str| Series::level(Role::Limit, l, (ft[0], ft[ft.len() - 1]), v);
+    push(
+        "B2",
+        "fig14b_voltage_finite_memory_noisy",
+        Figure::new(
+            "",
+            scenario(r, "Closed loop, position noise"),
+            vec![Panel::new(
+                "Input voltage with the PD on the finite-memory observer",
+                "input voltage V (V)",
+                vec![
+                    Series::new(
+                        Role::FiniteMemory,
+                        "finite-memory PD",
+                        ft.clone(),
+                        fr.command.clone(),
+                    ),
+                    lim(limit, &format!("amplifier limit ±{limit} V")),
+                    lim(-limit, ""),
                 ],
             )],
-        });
-        figs.push(Figure {
-            name: format!("fig{fe:02}_tracking_error_{tag}"),
-            panels: vec![
-                Panel::new(
-                    format!("Fig. {fe}(a) Tracking error, numerical PD ({label})"),
-                    "rad",
-                    vec![cs("numerical PD", err(tb))],
-                ),
-                Panel::new(
-                    format!("Fig. {fe}(b) Tracking error, algebraic PD ({label})"),
-                    "rad",
-                    vec![cs("algebraic PD", err(ta))],
-                ),
-            ],
-        });
-        figs.push(Figure {
-            name: format!("fig{fv:02}_voltage_{tag}"),
-            panels: vec![
-                Panel::new(
-                    format!("Fig. {fv}(a) Control voltage, numerical PD ({label})"),
-                    "V [V]",
-                    vec![cs("numerical PD", tb.command.clone())],
-                ),
-                Panel::new(
-                    format!("Fig. {fv}(b) Control voltage, algebraic PD ({label})"),
-                    "V [V]",
-                    vec![cs("algebraic PD", ta.command.clone())],
-                ),
-            ],
-        });
-    }
+        ),
+    );
     figs
 }
 
-/// Figures also written as PNG (for the README).
+/// Figures also written as PNG for the README (every figure is, when the `png` feature is on).
 pub const PNG_FIGURES: [&str; 4] = [
     "fig03_noiseless_estimates",
     "fig04_noisy_estimates",

@@ -12,13 +12,15 @@
 //! [`claims()`] turns them into the rows of the report, each with a threshold fixed here, in
 //! code, before any result is seen.
 
+mod captions;
 mod claims;
 mod figures;
 mod runs;
 mod summary;
 
+pub use captions::num;
 pub use claims::{claims, half_step_explanation, Check, Claim, Status, NOT_EVALUATED};
-pub use figures::{figures, PNG_FIGURES};
+pub use figures::{figures, PaperFigure, PNG_FIGURES};
 pub use runs::{
     control_run, mu_errors, mu_values, open_loop_run, reversal_flagged_fraction, run, state_errors,
     ControlMetrics, ControlRun, InitialConditionCase, LoopEstimator, OpenLoopRun, PaperConfig,

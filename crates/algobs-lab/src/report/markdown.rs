@@ -1,7 +1,7 @@
 //! `report.md`: the claims table, the thresholds and why, and the finite-memory observer beside
 //! the paper's estimators.
 
-use crate::paper::{Claim, Status, Summary};
+use crate::paper::{Claim, PaperFigure, Status, Summary, NOT_EVALUATED};
 
 pub(super) fn fmt(x: f64) -> String {
     if x == 0.0 {
@@ -47,31 +47,107 @@ pub fn claims_markdown(claims: &[Claim], figure_link: impl Fn(&str) -> String) -
     md
 }
 
-pub(super) fn report_markdown(s: &Summary, claims: &[Claim], seconds: Option<f64>) -> String {
+/// The settings where the paper is silent, as this run made them (one line each).
+pub fn open_choices(s: &Summary) -> Vec<String> {
     let c = &s.config;
+    let k = &s.control;
+    vec![
+        format!("open-loop input amplitude Vbar = {} V in V = 0.8 + Vbar φ(t) (the paper gives no value);", c.input_amplitude),
+        format!(
+            "closed loop: a rest-to-rest Bézier move of {:.4} rad (a quarter turn) over [0, 1] s from rest, {} s in all, both poles at −a with a = {} rad/s (kp = a²/A = {:.4}, kv = (2a − B)/A = {:.4}): with a = 80 on the paper's motor the backward-difference PD's voltage reaches the ±10 V limits under noise (Fig. 14a), as the paper shows; with a = 40 it does not;",
+            c.reference_amplitude, c.duration, c.pole, k.kp, k.kv
+        ),
+        format!("Coulomb compensation V_c = +(μ/A) sign(θ̇ₑ) (ERRATA's sign; sign(V_pd) below 0.05 rad/s), with μ = {:.6} the algebraic open-loop estimate ('the previous estimation');", k.compensation_mu),
+        format!("the algebraic observer reports nothing for its first {} s (the division by t³); until then the loop uses θ̇ₑ = 0;", c.startup),
+        "the voltage computed at t_k is held over [t_k, t_k+1), and the observer in the loop is told so (a zero-order-hold input model);".into(),
+        format!("the motor is simulated by Dormand-Prince (ode5) at the sampling step {} s; noise is Gaussian on the position, seed {}.", c.step, c.seed),
+    ]
+}
+
+/// The claims' verdict in one sentence.
+pub fn verdict(s: &Summary, claims: &[Claim]) -> String {
+    if s.config.is_paper() {
+        let passed = claims.iter().filter(|c| c.pass()).count();
+        format!(
+            "{passed} of {} claims hold in this reproduction.",
+            claims.len()
+        )
+    } else {
+        format!(
+            "This run is not the paper's configuration ({} differ): every number is shown, but the claims are {NOT_EVALUATED}.",
+            s.config.differs_from_paper().join(", ")
+        )
+    }
+}
+
+/// One line of the configuration.
+pub fn configuration(s: &Summary) -> String {
+    let c = &s.config;
+    format!(
+        "Motor A = {}, B = {}, μ = {}; open loop V = 0.8 + {} φ(t), θ(0) = {}, θ̇(0) = {}; {} s at {} Hz (step {} s, ode5); position noise σ = {} rad (seed {}). \
+         Closed loop: Bézier move of {:.4} rad over [0, 1] s, both poles at −{} (kp = {:.4}, kv = {:.4}), Coulomb compensation with μ = {:.6}.",
+        c.a, c.b, c.mu, c.input_amplitude, c.theta0, c.omega0, c.duration, c.rate(), c.step, c.noise, c.seed, c.reference_amplitude, c.pole, s.control.kp, s.control.kv, s.control.compensation_mu
+    )
+}
+
+pub(super) fn report_markdown(
+    s: &Summary,
+    claims: &[Claim],
+    figs: &[PaperFigure],
+    seconds: Option<f64>,
+) -> String {
     let mut md = String::new();
-    md += "# algobs: reproduction of Mamani, Becedas, Feliu-Batlle, Sira-Ramirez, *Algebraic observers to estimate unmeasured state variables of DC motors*\n\n";
-    md += &format!(
-        "Motor A = {}, B = {}, mu = {} (ERRATA); open loop V = 0.8 + {} phi(t), theta(0) = {}, theta'(0) = {}; {} s at step {} s (ode5); noise {} (seed {}). \
-         Closed loop: Bezier move of {:.4} rad over [0, 1] s, both poles at -{} (kp = {:.4}, kv = {:.4}), Coulomb compensation with mu = {:.6} (the algebraic open-loop estimate).\n\n",
-        c.a, c.b, c.mu, c.input_amplitude, c.theta0, c.omega0, c.duration, c.step, c.noise, c.seed, c.reference_amplitude, c.pole, s.control.kp, s.control.kv, s.control.compensation_mu
-    );
-    let passed = claims.iter().filter(|c| c.pass()).count();
-    md += &format!(
-        "**{passed} of {} claims hold** in this reproduction.\n\n",
-        claims.len()
-    );
+    md += "# Algebraic observers for DC motors: the paper's experiments, reproduced\n\n";
+    md += "Mamani, Becedas, Feliu-Batlle, Sira-Ramirez, *Algebraic observers to estimate unmeasured state variables of DC motors*, simulated and checked by algobs.\n\n";
+    md += &format!("{}\n\n**{}**\n\n", configuration(s), verdict(s, claims));
     md += "## Claims\n\n";
-    md += &claims_markdown(claims, |f| format!("[{f}]({f}.svg)"));
-    md += "\n### Thresholds and why\n\n";
+    let label = |stem: &str| {
+        figs.iter()
+            .find(|f| f.figure.name == stem)
+            .map_or(stem.to_string(), |f| {
+                format!(
+                    "[{}](#{})",
+                    f.label,
+                    f.label.to_lowercase().replace('.', "").replace(' ', "-")
+                )
+            })
+    };
+    md += &claims_markdown(claims, label);
+    for c in claims.iter().filter(|c| c.explanation.is_some()) {
+        md += &format!(
+            "\n> **Why claim {} fails:** {}\n",
+            c.id,
+            c.explanation.as_deref().unwrap_or_default()
+        );
+    }
+    md += "\n### The claims, their thresholds and why\n\n";
     for cl in claims {
         md += &format!("{}. *{}* {}\n", cl.id, cl.statement, cl.justification);
     }
-    md += &beyond_markdown(s);
-    if let Some(sec) = seconds {
-        md += &format!("\nSimulation and analysis took {sec:.3} s.\n");
+    md += "\n## Choices the paper left open\n\n";
+    for line in open_choices(s) {
+        md += &format!("- {line}\n");
     }
-    md += "\nAll numbers: `summary.json`; data: `open_loop_*.csv`, `closed_loop_*.csv`.\n";
+    md += "\n## The paper's figures\n\n";
+    let ext = if crate::plot::PNG { "png" } else { "svg" };
+    let figure = |f: &PaperFigure| {
+        format!(
+            "### {}\n\n![{}]({}.{ext})\n\n**{}.** {}\n\n",
+            f.label, f.label, f.figure.name, f.label, f.caption
+        )
+    };
+    for f in figs.iter().filter(|f| !f.beyond) {
+        md += &figure(f);
+    }
+    md += &beyond_markdown(s);
+    md += "\n";
+    for f in figs.iter().filter(|f| f.beyond) {
+        md += &figure(f);
+    }
+    if let Some(sec) = seconds {
+        md += &format!("Simulation and analysis took {sec:.3} s. ");
+    }
+    md += "All numbers: `summary.json`; data: `open_loop_*.csv`, `closed_loop_*.csv`; every figure as SVG and PNG beside this file.\n";
     md
 }
 
@@ -82,7 +158,7 @@ pub fn beyond_markdown(s: &Summary) -> String {
     let c = &s.control.noisy;
     let mut md = format!(
         "\n## Beyond the paper: the finite-memory observer (window {} s)\n\n\
-         Same samples, same experiments (`finite_memory` in `summary.json`; figures fig04b and fig14b).\n\n\
+         Same samples, same experiments (`finite_memory` in `summary.json`; Figs. B1 and B2).\n\n\
          | noise 1e-3 | finite memory | paper's algebraic | backward difference |\n|---|---|---|---|\n",
         f.window
     );

@@ -9,7 +9,7 @@ pub use markdown::{beyond_markdown, claims_markdown};
 
 use crate::output::{write_bytes, WriteError};
 use crate::paper::{
-    claims, figures, Claim, PaperResults, Status, Summary, NOT_EVALUATED, PNG_FIGURES,
+    claims, figures, Claim, PaperFigure, PaperResults, Status, Summary, NOT_EVALUATED,
 };
 use crate::plot::PlotError;
 use data::{closed_loop_csv, open_loop_csv};
@@ -118,23 +118,38 @@ pub fn write_paper(
         )?;
     }
     progress("figures");
-    let mut svgs = Vec::new();
-    for fig in figures(results) {
-        let png = crate::plot::PNG && PNG_FIGURES.contains(&fig.name.as_str());
-        let svg = fig.write(dir, png)?;
-        svgs.push((fig.name.clone(), svg));
-    }
+    let figs = figures(results, &summary);
+    let svgs = write_figures(&figs, dir)?;
     progress("report");
     let json = serde_json::to_string_pretty(&SummaryFile::new(&summary, &claims))
         .expect("summary serialises");
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
     write_bytes(
         &dir.join("report.md"),
-        report_markdown(&summary, &claims, seconds).as_bytes(),
+        report_markdown(&summary, &claims, &figs, seconds).as_bytes(),
     )?;
     write_bytes(
         &dir.join("report.html"),
-        report_html(&summary, &claims, &svgs).as_bytes(),
+        report_html(&summary, &claims, &figs, &svgs, seconds).as_bytes(),
     )?;
     Ok((summary, claims))
+}
+
+/// Write every figure as SVG, and as PNG when the build renders PNG, on two threads; returns
+/// the SVG texts in order.
+fn write_figures(figs: &[PaperFigure], dir: &Path) -> Result<Vec<String>, PlotError> {
+    let half = figs.len().div_ceil(2);
+    let (a, b) = figs.split_at(half);
+    let run = |part: &[PaperFigure]| -> Result<Vec<String>, PlotError> {
+        part.iter()
+            .map(|f| f.figure.write(dir, crate::plot::PNG))
+            .collect()
+    };
+    let (ra, rb) = std::thread::scope(|sc| {
+        let h = sc.spawn(|| run(b));
+        (run(a), h.join().expect("figure thread"))
+    });
+    let mut svgs = ra?;
+    svgs.extend(rb?);
+    Ok(svgs)
 }
