@@ -157,7 +157,7 @@ fn checked(s: &Summary) -> Vec<Claim> {
         Claim {
             id: 1,
             statement: "Without noise the algebraic velocity matches the numerical derivative to about 1e-3; the acceleration differs more, because the numerical method differentiates twice.",
-            justification: "'Of the order of 1e-3' is read as within a factor 10 either side: [1e-4, 1e-2]. 'Differs more': the acceleration difference must exceed the velocity difference. Also the algebraic estimate must be the accurate one: its own errors within the limits set for a noiseless observer (2e-3 rad/s, 0.1 rad/s^2 on [0.05, 2] s).",
+            justification: "'Of the order of 1e-3' is read as within a factor 10 either side: [1e-4, 1e-2]. 'Differs more': the acceleration difference must exceed the velocity difference. Also the algebraic estimate must be the accurate one: its own errors within the limits set for a noiseless observer (2e-3 rad/s, 0.1 rad/s² on [0.05, 2] s).",
             checks: vec![
                 between("max abs velocity difference on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_difference, 1e-4, 1e-2),
                 at_least(
@@ -166,7 +166,7 @@ fn checked(s: &Summary) -> Vec<Claim> {
                     1.0,
                 ),
                 at_most("algebraic max velocity error on [0.05, 2] s (rad/s)", o.noiseless.velocity_max_abs_error, 2e-3),
-                at_most("algebraic max acceleration error on [0.05, 2] s (rad/s^2)", o.noiseless.acceleration_max_abs_error, 0.1),
+                at_most("algebraic max acceleration error on [0.05, 2] s (rad/s²)", o.noiseless.acceleration_max_abs_error, 0.1),
             ],
             evaluated: true,
             explanation: None,
@@ -175,11 +175,11 @@ fn checked(s: &Summary) -> Vec<Claim> {
         Claim {
             id: 2,
             statement: "With position noise of standard deviation 1e-3, numerical derivatives are useless (the acceleration especially) while the algebraic estimates stay accurate without any filter.",
-            justification: "Set before the runs: algebraic velocity RMS <= 0.03 rad/s and 30x better than the backward difference; acceleration RMS <= 0.3 rad/s^2 and 1000x better (RMS over [0.1, 2] s).",
+            justification: "Set before the runs: algebraic velocity RMS <= 0.03 rad/s and 30x better than the backward difference; acceleration RMS <= 0.3 rad/s² and 1000x better (RMS over [0.1, 2] s).",
             checks: vec![
                 at_most("algebraic velocity RMS error (rad/s)", o.noisy.velocity_rms_error.algebraic, 0.03),
                 at_least("backward / algebraic velocity RMS", ratio(&o.noisy.velocity_rms_error), 30.0),
-                at_most("algebraic acceleration RMS error (rad/s^2)", o.noisy.acceleration_rms_error.algebraic, 0.3),
+                at_most("algebraic acceleration RMS error (rad/s²)", o.noisy.acceleration_rms_error.algebraic, 0.3),
                 at_least("backward / algebraic acceleration RMS", ratio(&o.noisy.acceleration_rms_error), 1000.0),
             ],
             evaluated: true,
@@ -189,13 +189,13 @@ fn checked(s: &Summary) -> Vec<Claim> {
         Claim {
             id: 3,
             statement: "The Coulomb coefficient estimated with algebraic states is right from (almost) the start and stays right; with numerical states it is wrong until the trajectory ends, and with noise it is unreadable.",
-            justification: "'Right': error <= 1e-3 after 0.5 s and <= 5 % of mu from 0.05 s on ('almost the start'). 'Wrong until the trajectory ends': the backward-difference error during the move [0.05, 1] s exceeds 5 % of mu. 'Unreadable': with noise, the backward-difference RMS error is 1000x the algebraic one, which is <= 0.3.",
+            justification: "'Right': error <= 1e-3 after 0.5 s and <= 5 % of μ from 0.05 s on ('almost the start'). 'Wrong until the trajectory ends': the backward-difference error during the move [0.05, 1] s exceeds 5 % of μ. 'Unreadable': with noise, the backward-difference RMS error is 1000x the algebraic one, which is <= 0.3.",
             checks: vec![
-                at_most("algebraic mu max error on [0.5, 2] s", f.noiseless.mu_max_abs_error_after_0_5s.algebraic, 1e-3),
-                at_most("algebraic mu max error on [0.05, 2] s", f.noiseless.mu_max_abs_error.algebraic, 0.05 * f.mu),
-                at_least("backward-difference mu max error on [0.05, 1] s", f.noiseless.mu_max_abs_error_during_move.backward_difference, 0.05 * f.mu),
-                at_most("algebraic mu RMS error with noise", f.noisy.mu_rms_error.algebraic, 0.3),
-                at_least("backward / algebraic mu RMS with noise", ratio(&f.noisy.mu_rms_error), 1000.0),
+                at_most("algebraic μ max error on [0.5, 2] s", f.noiseless.mu_max_abs_error_after_0_5s.algebraic, 1e-3),
+                at_most("algebraic μ max error on [0.05, 2] s", f.noiseless.mu_max_abs_error.algebraic, 0.05 * f.mu),
+                at_least("backward-difference μ max error on [0.05, 1] s", f.noiseless.mu_max_abs_error_during_move.backward_difference, 0.05 * f.mu),
+                at_most("algebraic μ RMS error with noise", f.noisy.mu_rms_error.algebraic, 0.3),
+                at_least("backward / algebraic μ RMS with noise", ratio(&f.noisy.mu_rms_error), 1000.0),
             ],
             evaluated: true,
             explanation: None,
@@ -232,7 +232,7 @@ fn checked(s: &Summary) -> Vec<Claim> {
         Claim {
             id: 5,
             statement: "The method is independent of initial conditions, robust to the constant (Coulomb) disturbance and to zero-mean noise, and needs no filter and no special input.",
-            justification: "The noiseless limits of claim 1 (2e-3 rad/s, 0.1 rad/s^2 on [0.05, 2] s) must hold for every initial state and Coulomb value tried (theta0 from -1000 to 100, omega0 from 0 to 20, mu from 0 to 10), with the same unfiltered observer; noise: claim 2.",
+            justification: "The noiseless limits of claim 1 (2e-3 rad/s, 0.1 rad/s² on [0.05, 2] s) must hold for every initial state and Coulomb value tried (θ(0) from -1000 to 100, θ̇(0) from 0 to 20, μ from 0 to 10), with the same unfiltered observer; noise: claim 2.",
             checks: vec![
                 at_most(
                     "worst max velocity error over the cases (rad/s)",
@@ -240,7 +240,7 @@ fn checked(s: &Summary) -> Vec<Claim> {
                     2e-3,
                 ),
                 at_most(
-                    "worst max acceleration error over the cases (rad/s^2)",
+                    "worst max acceleration error over the cases (rad/s²)",
                     s.initial_conditions.iter().map(|c| c.acceleration_max_abs_error).fold(0.0, f64::max),
                     0.1,
                 ),

@@ -53,7 +53,7 @@ const SAMPLE: i32 = 54;
 
 /// plotters writes `font-size` as the size over 1.24: this is the size that draws `px`.
 fn font(px: f64) -> (&'static str, f64) {
-    ("sans-serif", px * 1.24)
+    ("DejaVu Sans, sans-serif", px * 1.24)
 }
 
 /// Estimated width of `s` drawn at `px` (DejaVu Sans averages about 0.56 em).
