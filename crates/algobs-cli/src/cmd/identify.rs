@@ -2,7 +2,7 @@
 
 use super::{read_log, warn};
 use crate::args::IdentifyArgs;
-use algobs_io::identify::json::IdentifyJson;
+use algobs_io::identify::json::{IdentifyJson, UNITS};
 use algobs_io::identify::{check_gain, identify, left_out_warning, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline;
 use algobs_io::read::BadSamples;
@@ -46,24 +46,55 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
         id.windows,
         opts.window
     )?;
+    writeln!(
+        text,
+        "  model: theta'' + B theta' + coulomb sign(theta') + offset = A V"
+    )?;
+    let u = UNITS;
     let t = &mut text;
-    row(t, "A", Some(id.a), id.std[0]);
-    row(t, "B", Some(id.b), id.std[1]);
-    row(t, "coulomb", id.coulomb, id.std[2]);
-    row(t, "offset", id.offset, id.std[3]);
+    row(t, "A", Some(id.a), id.std[0], u.a);
+    row(t, "B", Some(id.b), id.std[1], u.b);
+    row(t, "coulomb", id.coulomb, id.std[2], u.coulomb);
+    row(t, "offset", id.offset, id.std[3], u.coulomb);
     if let Some(k) = id.coulomb_plus_offset {
-        row(t, "coulomb+offset", Some(k), id.std[3]);
+        row(t, "coulomb+offset", Some(k), id.std[3], u.coulomb);
     }
+    if let Some(pd) = &id.per_direction {
+        writeln!(
+            t,
+            "Per direction (theta'' + B+- theta' + coulomb+- sign(theta') = A V, forward +, backward -):"
+        )?;
+        row(t, "A", Some(pd.a), pd.std[0], u.a);
+        row(t, "B+", Some(pd.b[0]), pd.std[1], u.b);
+        row(t, "B-", Some(pd.b[1]), pd.std[2], u.b);
+        row(t, "coulomb+", Some(pd.coulomb[0]), pd.std[3], u.coulomb);
+        row(t, "coulomb-", Some(pd.coulomb[1]), pd.std[4], u.coulomb);
+    }
+    writeln!(
+        t,
+        "Fit: relative residual {:.3e} (residual RMS over the equations' RMS; 0 is exact), residual RMS {:.3e}; moving forward {:.1} %, backward {:.1} % of the samples",
+        id.relative_residual,
+        id.residual_rms,
+        100.0 * id.direction_fractions[0],
+        100.0 * id.direction_fractions[1]
+    )?;
+    writeln!(
+        t,
+        "Units: for the position in rad, the input in V and the time in s (after --position-scale, --input-scale, --time-scale); read rad and V as your units otherwise."
+    )?;
     if let Some(g) = args.gain {
         let (p, s) = id.physical(g);
-        writeln!(t, "Physical (gain {g}):")?;
-        row(t, "inertia", Some(p.inertia), s.inertia);
-        row(t, "viscous", Some(p.viscous), s.viscous);
-        row(t, "coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN));
-        row(t, "offset", p.offset, s.offset.unwrap_or(f64::NAN));
+        writeln!(
+            t,
+            "Physical (gain {g}, force or torque per unit of input; in the gain's units):"
+        )?;
+        row(t, "inertia", Some(p.inertia), s.inertia, "");
+        row(t, "viscous", Some(p.viscous), s.viscous, "");
+        row(t, "coulomb", p.coulomb, s.coulomb.unwrap_or(f64::NAN), "");
+        row(t, "offset", p.offset, s.offset.unwrap_or(f64::NAN), "");
         if let Some(k) = p.coulomb_plus_offset {
             let sk = s.coulomb_plus_offset.unwrap_or(f64::NAN);
-            row(t, "coulomb+offset", Some(k), sk);
+            row(t, "coulomb+offset", Some(k), sk, "");
         }
     }
     if let Some(note) = &id.note {
@@ -72,10 +103,12 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     super::print(&text)
 }
 
-/// One parameter's line: its value and standard deviation, or "not separable".
-fn row(text: &mut String, name: &str, v: Option<f64>, s: f64) {
-    let _ = match v {
-        Some(v) => writeln!(text, "  {name:<10} = {v:>14.6} +- {s:.6}"),
-        None => writeln!(text, "  {name:<10} = {:>14}", "not separable"),
+/// One parameter's line: its value, standard deviation and unit, or "not separable".
+fn row(text: &mut String, name: &str, v: Option<f64>, s: f64, unit: &str) {
+    let line = match v {
+        Some(v) => format!("  {name:<14} = {v:>14.6} +- {s:<12.6} {unit}"),
+        None => format!("  {name:<14} = {:>14}", "not separable"),
     };
+    text.push_str(line.trim_end());
+    text.push('\n');
 }

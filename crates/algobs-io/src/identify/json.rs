@@ -38,13 +38,39 @@ pub struct IdentifyJson {
     /// Their standard deviations.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub physical_std: Option<PhysicalJson>,
+    /// Fit quality ([`Identification::relative_residual`]).
+    pub relative_residual: f64,
     /// RMS of the residuals.
     pub residual_rms: f64,
     /// Standard deviations of the model's parameters.
     pub std: StdJson,
+    /// The units of the model's parameters ([`UNITS`]).
+    pub units: Units,
     /// Windows used.
     pub windows: usize,
 }
+
+/// The units of the model's parameters, for the position in rad, the input in V and the time in
+/// s (after `--time-scale`, `--position-scale`, `--input-scale`; for other units, read rad and
+/// V as those).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Units {
+    /// Of A.
+    #[serde(rename = "A")]
+    pub a: &'static str,
+    /// Of B (and B per direction).
+    #[serde(rename = "B")]
+    pub b: &'static str,
+    /// Of the Coulomb coefficient, the offset and their sum (acceleration).
+    pub coulomb: &'static str,
+}
+
+/// The units of the model's parameters.
+pub const UNITS: Units = Units {
+    a: "rad/(V s^2)",
+    b: "1/s",
+    coulomb: "rad/s^2",
+};
 
 /// Forward and backward fractions.
 #[derive(Clone, Debug, Serialize)]
@@ -191,6 +217,7 @@ impl IdentifyJson {
             }),
             physical,
             physical_std,
+            relative_residual: id.relative_residual,
             residual_rms: id.residual_rms,
             std: StdJson {
                 a: sd(id.std[0]),
@@ -199,6 +226,7 @@ impl IdentifyJson {
                 coulomb_plus_offset: id.coulomb_plus_offset.map(|_| sd(id.std[3])),
                 offset: if separable { sd(id.std[3]) } else { None },
             },
+            units: UNITS,
             windows: id.windows,
         }
     }

@@ -87,6 +87,10 @@ pub struct Identification {
     pub windows: usize,
     /// RMS of the equation residuals.
     pub residual_rms: f64,
+    /// Fit quality: the RMS of the (whitened) equation residuals over the RMS of the
+    /// equations' left-hand sides (0 for an exact fit; about 1 when the model explains
+    /// nothing).
+    pub relative_residual: f64,
     /// Fraction of the samples moving forward, backward.
     pub direction_fractions: [f64; 2],
     /// Why some parameters are missing.
@@ -306,6 +310,10 @@ fn equation(
     e
 }
 
+/// A least-squares fit: the parameters, their covariance, the residual RMS and the relative
+/// residual ([`Identification::relative_residual`]).
+type Fit = (Vec<f64>, Vec<Vec<f64>>, f64, f64);
+
 /// Generalised least squares over windows of `k` correlated equations each: every window's
 /// rows are whitened with the Cholesky factor of their noise covariance
 /// `S_pq = sum_k (w_p'' - B w_p')(w_q'' - B w_q') dt^2` (white position noise), then ordinary
@@ -315,7 +323,7 @@ fn gls(
     k: usize,
     rows: impl Fn(&Equation) -> Vec<f64>,
     b: f64,
-) -> Option<(Vec<f64>, Vec<Vec<f64>>, f64)> {
+) -> Option<Fit> {
     let mut x = Vec::with_capacity(eqs.len());
     let mut y = Vec::with_capacity(eqs.len());
     for block in eqs.chunks(k) {
@@ -356,7 +364,8 @@ fn gls(
             x.push((0..cols).map(|c| xw[c][i]).collect());
         }
     }
-    least_squares(&x, &y)
+    let y_rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+    least_squares(&x, &y).map(|(p, cov, rms)| (p, cov, rms, rms / y_rms))
 }
 
 /// Identify the model from a log; see the module documentation.
@@ -417,11 +426,11 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         gls(&eqs, k, rows, first.0[1])
     };
     if separable {
-        let (p, cov, rms) = fit(&|e: &Equation| vec![e.f_v, e.f_w1, -e.f_sign, -e.f_one])
+        let (p, cov, rms, rel) = fit(&|e: &Equation| vec![e.f_v, e.f_w1, -e.f_sign, -e.f_one])
             .ok_or(IdentifyError::Singular)?;
         // y = A f_v - B+ f_vel+ - B- f_vel- - mu+ f_dir+ + mu- f_dir-.
         let pd_rows = |e: &Equation| vec![e.f_v, -e.f_vel[0], -e.f_vel[1], -e.f_dir[0], e.f_dir[1]];
-        let per_direction = gls(&eqs, k, pd_rows, p[1]).map(|(q, c, _)| PerDirection {
+        let per_direction = gls(&eqs, k, pd_rows, p[1]).map(|(q, c, _, _)| PerDirection {
             a: q[0],
             b: [q[1], q[2]],
             coulomb: [q[3], q[4]],
@@ -438,13 +447,14 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             covariance: cov,
             windows,
             residual_rms: rms,
+            relative_residual: rel,
             direction_fractions: [fwd, bwd],
             note: None,
         })
     } else {
         // One direction only: the friction is one constant, mu s + c.
         let s = if fwd >= bwd { 1.0 } else { -1.0 };
-        let (p, cov, rms) =
+        let (p, cov, rms, rel) =
             fit(&|e: &Equation| vec![e.f_v, e.f_w1, -e.f_one]).ok_or(IdentifyError::Singular)?;
         let sd = |i: usize| cov[i][i].max(0.0).sqrt();
         Ok(Identification {
@@ -457,6 +467,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             covariance: cov,
             windows,
             residual_rms: rms,
+            relative_residual: rel,
             direction_fractions: [fwd, bwd],
             note: Some(format!(
                 "the motor turns forward in {:.1} % of the samples and backward in {:.1} %: Coulomb friction and offset act as one constant and cannot be separated; coulomb_plus_offset is mu sign(theta') + offset for the main direction ({})",
