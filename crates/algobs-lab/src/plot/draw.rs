@@ -267,7 +267,7 @@ fn draw_panel(p: &Panel, area: &Area, header: u32, two_lines: bool) -> DrawResul
         x0 = x0.min(*v);
         x1 = x1.max(*v);
     }
-    if !(x1 > x0) {
+    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
         (x0, x1) = (0.0, 1.0);
     }
     let (xt, xstep) = nice_ticks(x0, x1, 8);

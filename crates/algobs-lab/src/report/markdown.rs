@@ -42,6 +42,11 @@ pub fn claims_markdown(claims: &[Claim], figure_link: impl Fn(&str) -> String) -
                     other => other.text(),
                 }
             );
+            if c.check_status(k) == Status::Fail {
+                if let Some(why) = &c.explanation {
+                    md += &format!("|  | **Why it fails:** {why} |  |  |  |  |\n");
+                }
+            }
         }
     }
     md
@@ -113,13 +118,6 @@ pub(super) fn report_markdown(
             })
     };
     md += &claims_markdown(claims, label);
-    for c in claims.iter().filter(|c| c.explanation.is_some()) {
-        md += &format!(
-            "\n> **Why claim {} fails:** {}\n",
-            c.id,
-            c.explanation.as_deref().unwrap_or_default()
-        );
-    }
     md += "\n### The claims, their thresholds and why\n\n";
     for cl in claims {
         md += &format!("{}. *{}* {}\n", cl.id, cl.statement, cl.justification);
