@@ -49,6 +49,14 @@ pub enum Status {
 }
 
 impl Status {
+    /// The words of a table's cell (`not evaluated`: the reason is said once, above).
+    pub fn cell(self) -> &'static str {
+        match self {
+            Status::NotEvaluated => "not evaluated",
+            other => other.text(),
+        }
+    }
+
     /// The words of the report.
     pub fn text(self) -> &'static str {
         match self {

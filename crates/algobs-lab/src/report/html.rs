@@ -63,7 +63,7 @@ fn claims_table(claims: &[Claim], figs: &[PaperFigure]) -> String {
                 esc(&k.what),
                 fmt(k.value),
                 esc(&k.threshold),
-                st.text()
+                st.cell()
             );
             if i == 0 {
                 let links: Vec<String> = c

@@ -39,7 +39,7 @@ pub fn claims_markdown(claims: &[Claim], figure_link: impl Fn(&str) -> String) -
                 k.threshold,
                 match c.check_status(k) {
                     Status::Fail => "**FAIL**",
-                    other => other.text(),
+                    other => other.cell(),
                 }
             );
             if c.check_status(k) == Status::Fail {
@@ -62,7 +62,7 @@ pub fn open_choices(s: &Summary) -> Vec<String> {
             "closed loop: a rest-to-rest Bézier move of {:.4} rad (a quarter turn) over [0, 1] s from rest, {} s in all, both poles at −a with a = {} rad/s (kp = a²/A = {:.4}, kv = (2a − B)/A = {:.4}): with a = 80 on the paper's motor the backward-difference PD's voltage reaches the ±10 V limits under noise (Fig. 14a), as the paper shows; with a = 40 it does not;",
             c.reference_amplitude, c.duration, c.pole, k.kp, k.kv
         ),
-        format!("Coulomb compensation V_c = +(μ/A) sign(θ̇ₑ) (ERRATA's sign; sign(V_pd) below 0.05 rad/s), with μ = {:.6} the algebraic open-loop estimate ('the previous estimation');", k.compensation_mu),
+        format!("Coulomb compensation V_c = +(μ/A) sign(θ̇ₑ) (ERRATA's sign; sign(V_pd) below 0.05 rad/s), with μ = {:.4} the algebraic open-loop estimate ('the previous estimation');", k.compensation_mu),
         format!("the algebraic observer reports nothing for its first {} s (the division by t³); until then the loop uses θ̇ₑ = 0;", c.startup),
         "the voltage computed at t_k is held over [t_k, t_k+1), and the observer in the loop is told so (a zero-order-hold input model);".into(),
         format!("the motor is simulated by Dormand-Prince (ode5) at the sampling step {} s; noise is Gaussian on the position, seed {}.", c.step, c.seed),
@@ -90,7 +90,7 @@ pub fn configuration(s: &Summary) -> String {
     let c = &s.config;
     format!(
         "Motor A = {}, B = {}, μ = {}; open loop V = 0.8 + {} φ(t), θ(0) = {}, θ̇(0) = {}; {} s at {} Hz (step {} s, ode5); position noise σ = {} rad (seed {}). \
-         Closed loop: Bézier move of {:.4} rad over [0, 1] s, both poles at −{} (kp = {:.4}, kv = {:.4}), Coulomb compensation with μ = {:.6}.",
+         Closed loop: Bézier move of {:.4} rad over [0, 1] s, both poles at −{} (kp = {:.4}, kv = {:.4}), Coulomb compensation with μ = {:.4} (the algebraic open-loop estimate).",
         c.a, c.b, c.mu, c.input_amplitude, c.theta0, c.omega0, c.duration, c.rate(), c.step, c.noise, c.seed, c.reference_amplitude, c.pole, s.control.kp, s.control.kv, s.control.compensation_mu
     )
 }
