@@ -85,7 +85,7 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
              vec![1])
         }
         "4" => (
-            format!("Velocity and acceleration with {noise}, without any filter. (a) Backward-difference velocity, (b) algebraic velocity, (c) backward-difference acceleration, (d) algebraic acceleration, each over the truth (dashed). (e), (f) The errors of both against the truth. Supports claim 2: velocity RMS error {} rad/s against {} ({}× smaller), acceleration {} rad/s² against {} ({}× smaller), on [0.1, 2] s.",
+            format!("Velocity and acceleration with {noise}, without any filter. (a) Backward-difference velocity, (b) algebraic velocity, (c) backward-difference acceleration, (d) algebraic acceleration, each over the truth (dashed). (e), (f) The errors of both against the truth. Supports claim 2: velocity RMS error {} rad/s against {} ({} times smaller), acceleration {} rad/s² against {} ({} times smaller), on [0.1, 2] s.",
                 num(o.noisy.velocity_rms_error.algebraic), num(o.noisy.velocity_rms_error.backward_difference), num(ratio(&o.noisy.velocity_rms_error)),
                 num(o.noisy.acceleration_rms_error.algebraic), num(o.noisy.acceleration_rms_error.backward_difference), num(ratio(&o.noisy.acceleration_rms_error))),
             vec![2],
@@ -96,7 +96,7 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
             vec![3],
         ),
         "7" => (
-            format!("The Coulomb coefficient with {noise}. (a) From the numerical states: unreadable. (b) From the algebraic states, over the true μ (dashed). (c) The algebraic estimate's error. (d) Both errors. Supports claim 3: RMS error {} from the algebraic states, {}× smaller than from the numerical ones.",
+            format!("The Coulomb coefficient with {noise}. (a) From the numerical states: unreadable. (b) From the algebraic states, over the true μ (dashed). (c) The algebraic estimate's error. (d) Both errors. Supports claim 3: RMS error {} from the algebraic states, {} times smaller than from the numerical ones.",
                 num(f.noisy.mu_rms_error.algebraic), num(ratio(&f.noisy.mu_rms_error))),
             vec![3],
         ),
@@ -116,7 +116,7 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
             vec![4],
         ),
         "14" => (
-            format!("Control voltages with {noise}, one scale for both, with the amplifier's limits (dashed): (a) numerical PD, rough, at the limit {} % of the time; (b) algebraic PD, smooth, never at the limit ({} % of the time). Supports claim 4: total variation {} V against {} V ({}× smaller).",
+            format!("Control voltages with {noise}, one scale for both, with the amplifier's limits (dashed): (a) numerical PD, rough, at the limit {} % of the time; (b) algebraic PD, smooth, never at the limit ({} % of the time). Supports claim 4: total variation {} V against {} V ({} times smaller).",
                 num(100.0 * k.noisy.saturated_fraction.backward_difference), num(100.0 * k.noisy.saturated_fraction.algebraic),
                 num(k.noisy.voltage_total_variation.backward_difference), num(k.noisy.voltage_total_variation.algebraic), num(ratio(&k.noisy.voltage_total_variation))),
             vec![4],

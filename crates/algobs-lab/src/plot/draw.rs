@@ -171,6 +171,22 @@ impl Figure {
             .iter()
             .any(|p| text_width(&p.title, PANEL_TITLE_PX) + legend_width(&p.series) + 60 > panel_w);
         let header = if two_lines { 92 } else { 52 };
+        // One width for every panel's tick labels: the plot areas line up.
+        let y_area = self
+            .panels
+            .iter()
+            .map(|p| {
+                let ax = y_axis(p);
+                ax.ticks
+                    .iter()
+                    .map(|t| text_width(&ax.label(*t), TICK_PX))
+                    .max()
+                    .unwrap_or(0)
+            })
+            .max()
+            .unwrap_or(0)
+            + 30
+            + (AXIS_PX * 1.6) as i32;
         let lines = title_lines(&self.title);
         let title_h =
             TITLE_H * lines.len() as u32 * 3 / 4 + TITLE_H / 4 * u32::from(!lines.is_empty());
@@ -190,7 +206,7 @@ impl Figure {
             }
             let areas = body.split_evenly((rows, cols));
             for (panel, area) in self.panels.iter().zip(areas.iter()) {
-                draw_panel(panel, area, header, two_lines).map_err(|e| err(&e))?;
+                draw_panel(panel, area, header, two_lines, y_area).map_err(|e| err(&e))?;
             }
             root.present().map_err(|e| err(&e))?;
         }
@@ -253,7 +269,7 @@ fn draw_header(p: &Panel, head: &Area, two_lines: bool) -> DrawResult {
     Ok(())
 }
 
-fn draw_panel(p: &Panel, area: &Area, header: u32, two_lines: bool) -> DrawResult {
+fn draw_panel(p: &Panel, area: &Area, header: u32, two_lines: bool, y_area: i32) -> DrawResult {
     let (head, plot) = area.split_vertically(header);
     draw_header(p, &head, two_lines)?;
     let ax = y_axis(p);
@@ -272,13 +288,6 @@ fn draw_panel(p: &Panel, area: &Area, header: u32, two_lines: bool) -> DrawResul
     }
     let (xt, xstep) = nice_ticks(x0, x1, 8);
     let y_label = if ax.log { &p.y_label_log } else { &p.y_label };
-    let widest = ax
-        .ticks
-        .iter()
-        .map(|t| text_width(&ax.label(*t), TICK_PX))
-        .max()
-        .unwrap_or(0);
-    let y_area = widest + 30 + (AXIS_PX * 1.6) as i32;
     let mut chart = ChartBuilder::on(&plot)
         .margin_left(16)
         .margin_right(56)
