@@ -15,22 +15,22 @@ pub struct PaperArgs {
     #[arg(long, default_value = "out/paper")]
     pub out: PathBuf,
     /// Motor gain A in theta'' + B theta' + Gamma = A V (rad/s^2 per V).
-    #[arg(long, default_value_t = PaperConfig::default().a)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().a)]
     pub a: f64,
     /// Motor viscous coefficient B (1/s).
-    #[arg(long, default_value_t = PaperConfig::default().b)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().b)]
     pub b: f64,
     /// Coulomb friction coefficient mu (rad/s^2).
-    #[arg(long, default_value_t = PaperConfig::default().mu)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().mu)]
     pub mu: f64,
     /// Standard deviation of the position noise of the noisy runs (rad).
-    #[arg(long, default_value_t = PaperConfig::default().noise)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().noise)]
     pub noise: f64,
     /// Sampling (and integration) rate (Hz), 100 to 100000.
-    #[arg(long, default_value_t = PaperConfig::default().rate())]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().rate())]
     pub rate: f64,
     /// Closed loop: both poles at -P (1/s).
-    #[arg(long, default_value_t = PaperConfig::default().pole)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = PaperConfig::default().pole)]
     pub pole: f64,
     /// Noise seed of the noisy runs.
     #[arg(long, default_value_t = 1)]

@@ -349,7 +349,8 @@ pub fn run(
     let compensation_mu = if mus.is_empty() {
         params.mu()
     } else {
-        mus.iter().sum::<f64>() / mus.len() as f64
+        // A motor without Coulomb friction gives an estimate of zero to rounding, either sign.
+        (mus.iter().sum::<f64>() / mus.len() as f64).max(0.0)
     };
     progress("closed loop");
     let mut runs = Vec::new();

@@ -125,7 +125,7 @@ fn y_axis(p: &Panel) -> YAxis {
         0.5 * lo.abs().max(1e-12)
     };
     let (lo, hi) = (lo - pad, hi + pad);
-    let (ticks, step) = nice_ticks(lo, hi, 5);
+    let (ticks, step) = nice_ticks(lo, hi, 6);
     YAxis {
         log: false,
         lo,
