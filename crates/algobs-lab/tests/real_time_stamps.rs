@@ -1,6 +1,7 @@
 //! The finite-memory observer on real time stamps: jittered steps, dropped samples, long runs.
 //! Logs from the lab's `ode5` with 20 sub-steps per interval (independent of the observer's
 //! exact step models); the Cramer-Rao bound is computed here from the time stamps alone.
+//! (The derivation is in crates/algobs/src/finite_memory/window.rs.)
 
 use algobs::{FiniteMemoryConfig, FiniteMemoryObserver, MotorParams, Sample, StateEstimator};
 use algobs_lab::paper::PaperConfig;
@@ -278,4 +279,65 @@ fn the_uniform_fast_path_and_the_general_sums_agree_across_switches() {
     );
     assert!(fast > 8000 && fast < 12000, "{fast}");
     assert!(worst < 1e-9, "{worst}");
+}
+
+/// Each accumulator keeps its own zero-state response, started with it: one absurd input (or a
+/// B = 0 motor coasting for hours) leaves with the accumulator, two spans later.
+#[test]
+fn an_input_outlier_is_forgotten_two_windows_later() {
+    let times = jittered_times(1e-3, 20.0, 0.2, 0.0, 4);
+    let traj = one_way(&times, 0.0, 1);
+    let mut clean = observer(WINDOW);
+    let mut hit = observer(WINDOW);
+    let mut worst_late = 0f64;
+    for (k, s) in traj.samples().into_iter().enumerate() {
+        let bad = if k == 1000 {
+            Sample::new(s.t, s.position, 1e300)
+        } else {
+            s
+        };
+        let (a, b) = (clean.update(s), hit.update(bad));
+        assert!(b.velocity.is_finite() && b.acceleration.is_finite());
+        if s.t > traj.t[1000] + 3.0 * WINDOW {
+            assert_eq!(a.ready, b.ready, "row {k}");
+            worst_late = worst_late.max((a.velocity - b.velocity).abs());
+        }
+    }
+    println!("input outlier 1e300 at row 1000: largest difference 0.3 s later {worst_late:.1e}");
+    assert!(worst_late < 1e-9, "{worst_late}");
+}
+
+/// The friction-switch model's start-up backfill also on a jittered grid (where the first
+/// estimate comes after the first sample has left the window): the same estimates as an
+/// observer told the direction from the start; and a reset observer equals a fresh one.
+#[test]
+fn the_switch_model_backfill_works_on_a_jittered_grid_and_reset_forgets_everything() {
+    let p = paper();
+    let times = jittered_times(1e-3, 2.0, 0.2, 0.0, 8);
+    let traj = one_way(&times, 0.0, 1);
+    let cfg = FiniteMemoryConfig::new(p, WINDOW, 1e-3)
+        .with_friction_switch(true)
+        .with_direction_threshold(0.05);
+    let mut own = FiniteMemoryObserver::new(cfg).unwrap();
+    let mut told = FiniteMemoryObserver::new(cfg).unwrap();
+    let mut worst = 0f64;
+    for s in traj.samples() {
+        let (a, b) = (own.update(s), told.update_with_direction(s, 1.0));
+        assert_eq!(a.ready, b.ready);
+        if a.ready {
+            worst = worst
+                .max((a.velocity - b.velocity).abs())
+                .max((a.disturbance.unwrap() - b.disturbance.unwrap()).abs() / 10.0);
+        }
+    }
+    println!("backfill on a +-20 % grid vs told the direction: {worst:.1e}");
+    assert!(worst < 1e-9, "{worst}");
+    // Reset mid-run, then the second half: equal to a fresh observer on the second half.
+    let half = traj.t.len() / 2;
+    let samples = traj.samples();
+    let mut fresh = FiniteMemoryObserver::new(cfg).unwrap();
+    own.reset();
+    for s in &samples[half..] {
+        assert_eq!(own.update(*s), fresh.update(*s));
+    }
 }

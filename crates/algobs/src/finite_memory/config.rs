@@ -170,6 +170,14 @@ impl FiniteMemoryConfig {
             3.0,
             1e7,
         )?;
+        if self.max_samples != 0 {
+            in_range(
+                "max_samples (most samples a window holds; 0 for the default)",
+                self.max_samples as f64,
+                (super::MIN_SAMPLES + 1) as f64,
+                1e12,
+            )?;
+        }
         in_range(
             "lag (samples between the window's end and the estimate)",
             self.lag as f64,

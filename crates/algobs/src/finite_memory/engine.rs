@@ -6,7 +6,7 @@
 
 use super::sums::{
     Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, SERIES_BT, SERIES_TERMS,
-    SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE,
+    SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
 };
 pub(crate) use super::uniform::Uniform;
 use crate::estimator::InputModel;
@@ -51,8 +51,6 @@ pub(crate) struct TimeWindow<S> {
     /// a step longer than the window).
     t_fill: f64,
     u_prev: f64,
-    zp: f64,
-    zv: f64,
     acc: [Accumulator; 2],
     serving: usize,
     shortened: u64,
@@ -112,8 +110,6 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             last_t: 0.0,
             t_fill: 0.0,
             u_prev: 0.0,
-            zp: 0.0,
-            zv: 0.0,
             acc: [Accumulator::default(); 2],
             serving: 0,
             shortened: 0,
@@ -135,6 +131,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.estimates = 0;
         self.last_irregular = 0;
         self.live = true;
+        // (A fresh step model too: what comes after a reset depends on nothing before it.)
+        self.h = f64::NAN;
         if let Some(fast) = &mut self.uniform {
             fast.reset();
         }
@@ -190,32 +188,37 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         }
     }
 
-    /// Set every stored direction that is 0 to `d` (the friction-switch model's start-up
-    /// backfill) and replay the window, which must be everything since the (re)start; returns
-    /// the outputs at the newest sample, or `None` when the window is not that.
+    /// Set every stored direction of the window that is 0 to `d` (the friction-switch model's
+    /// start-up backfill) and estimate the window again from scratch (the response `z` afresh
+    /// from its oldest sample: what left the window before only changes the free motion, which
+    /// the regression absorbs); the fast path starts afresh. `None` when there is no estimate.
     #[cold]
     #[inline(never)]
     pub(crate) fn backfill_direction(&mut self, d: f64) -> Option<Outputs> {
-        if self.tail != 0 || self.count == 0 {
+        if self.len() < MIN_SAMPLES {
             return None;
         }
-        let m = self.count as usize;
-        for slot in &mut self.ring.as_mut()[..m] {
+        let mut i = self.tail_slot;
+        for _ in 0..self.len() {
+            let slot = &mut self.ring.as_mut()[i];
             if slot.dir == 0.0 {
                 slot.dir = d;
             }
+            i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
-        let (t_base, y_base) = (self.t_base, self.y_base);
-        self.reset();
-        let mut out = None;
-        for i in 0..m {
-            // Sample i sits in slot i (the ring started at slot 0 and has not wrapped).
-            let WindowSlot { t, y, u, dir, .. } = self.ring.as_ref()[i];
-            out = self.push_relative(t, y, u, dir);
+        if let Some(fast) = &mut self.uniform {
+            fast.reset();
         }
-        self.t_base = t_base;
-        self.y_base = y_base;
-        out
+        self.last_irregular = self.count - 1;
+        self.rebuild();
+        let newest = self.ring.as_ref()[if self.head_slot == 0 {
+            self.cap - 1
+        } else {
+            self.head_slot - 1
+        }];
+        let u_eff = newest.u - self.coulomb_over_a * newest.dir;
+        self.estimates -= 1; // (the estimate being replaced)
+        self.general_output(newest.t, u_eff)
     }
 
     /// Set the step model for a step `h` (every sample on an uneven grid: kept lean).
@@ -283,37 +286,34 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         }
         let index = self.count;
         let f = if index == 0 {
-            self.zp = 0.0;
-            self.zv = 0.0;
             1.0
         } else {
             let h = t - self.last_t;
             if let Some(fast) = &mut self.uniform {
-                if !((h - fast.step()).abs() <= STEP_TOLERANCE * fast.step()) {
+                if !((h - fast.step()).abs() <= UNIFORM_TOLERANCE * fast.step()) {
                     self.last_irregular = index;
                     fast.reset();
                 }
             }
             if self.live {
-                self.advance_response(h, u_eff)
+                self.advance_responses(h, u_eff)
             } else {
-                // (While the fast path serves, the response and `w` wait for a rebuild.)
+                // (While the fast path serves, the responses and `w` wait for a rebuild.)
                 0.0
             }
         };
         self.last_t = t;
         self.u_prev = u_eff;
-        let w = y - self.zp;
         // Samples leaving the window: older than the span, or pushed out when it is full.
         let keep_from = t - self.span_keep;
         while self.tail < index {
             let ts = self.tail_slot;
             let old = self.ring.as_ref()[ts];
-            let full = (index - self.tail) as usize >= self.cap;
-            if !(old.t < keep_from || full) {
+            let late = old.t < keep_from;
+            if !late && ((index - self.tail) as usize) < self.cap {
                 break;
             }
-            if full {
+            if !late {
                 self.shortened += 1;
             }
             if self.sliding && self.live {
@@ -322,21 +322,31 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                     if acc.active && self.tail >= acc.first {
                         let tau = old.t - acc.anchor;
                         let psi = self.psi(tau, old.e[j]);
-                        self.acc[j].sums.sub(tau, psi, old.w - acc.w_ref);
+                        self.acc[j].sums.sub(tau, psi, old.w[j] - acc.w_ref);
                     }
                 }
             }
             self.tail += 1;
             self.tail_slot = if ts + 1 == self.cap { 0 } else { ts + 1 };
         }
-        if self.tail == index && index > 0 {
-            // A step longer than the window emptied it: it fills afresh (the response `z`
-            // goes on), like a restart, with fresh accumulators.
+        if index == 0 || (self.tail == index && self.live) {
+            // The start, or a step longer than the window emptied it: it fills afresh, like
+            // a restart, with fresh accumulators.
             self.t_fill = t;
-            self.acc[0].start(index, t, w);
+            self.acc[0].start(index, t, y);
             self.acc[1].active = false;
             self.serving = 0;
+            self.last_irregular = index;
+            if let Some(fast) = &mut self.uniform {
+                fast.reset();
+            }
+        } else if self.tail == index {
+            // (The same while the fast path served: the accumulators wake up empty.)
+            self.t_fill = t;
             self.live = true;
+            self.acc[0].start(index, t, y);
+            self.acc[1].active = false;
+            self.serving = 0;
             self.last_irregular = index;
             if let Some(fast) = &mut self.uniform {
                 fast.reset();
@@ -345,20 +355,16 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let ready = t - self.t_fill >= self.span_ready;
         // Roles: the first accumulator starts with the run and serves from the first estimate;
         // the other starts then and takes over once the window holds nothing older than its
-        // first sample, when the first starts afresh; and so on.
-        if index == 0 {
-            self.t_fill = 0.0;
-            self.acc[0].start(0, t, w);
-            self.acc[1].active = false;
-            self.serving = 0;
-        } else if self.sliding && self.live && ready {
+        // first sample, when the first starts afresh; and so on. (Also without sliding sums:
+        // each accumulator's response `z` is what makes `w`.)
+        if index > 0 && self.live && ready {
             let filler = 1 - self.serving;
             if !self.acc[filler].active {
-                self.acc[filler].start(index, t, w);
+                self.acc[filler].start(index, t, y);
             } else if self.tail >= self.acc[filler].first {
                 let old = self.serving;
                 self.serving = filler;
-                self.acc[old].start(index, t, w);
+                self.acc[old].start(index, t, y);
             }
         }
         let hs = self.head_slot;
@@ -381,20 +387,24 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             y,
             u,
             dir,
-            w,
+            w: [0.0; 2],
             f,
             e: [0.0; 2],
         };
-        if self.sliding && self.live {
+        if self.live {
             for j in 0..2 {
                 let acc = self.acc[j];
                 if acc.active {
-                    let e = if acc.first == index { 1.0 } else { acc.e * f };
-                    self.acc[j].e = e;
-                    slot.e[j] = e;
-                    let tau = t - acc.anchor;
-                    let psi = self.psi(tau, e);
-                    self.acc[j].sums.add(tau, psi, w - acc.w_ref);
+                    let w = y - acc.zp;
+                    slot.w[j] = w;
+                    if self.sliding {
+                        let e = if acc.first == index { 1.0 } else { acc.e * f };
+                        self.acc[j].e = e;
+                        slot.e[j] = e;
+                        let tau = t - acc.anchor;
+                        let psi = self.psi(tau, e);
+                        self.acc[j].sums.add(tau, psi, w - acc.w_ref);
+                    }
                 }
             }
         }
@@ -431,7 +441,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         };
         let (b1, b2) = sums.solve()?;
         let p1 = self.psi_prime(tau_k, e_k);
-        let velocity = self.zv + b1 + b2 * p1;
+        let velocity = self.acc[self.serving].zv + b1 + b2 * p1;
         let constant = -(b2 + self.b * b1);
         let acceleration = self.a * u_eff - self.b * velocity - constant;
         self.estimates += 1;
@@ -453,7 +463,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     ) -> Option<Option<Outputs>> {
         let fast = self.uniform.as_mut()?;
         let h = t - self.last_t;
-        if !((h - fast.step()).abs() <= STEP_TOLERANCE * fast.step()) {
+        if !((h - fast.step()).abs() <= UNIFORM_TOLERANCE * fast.step()) {
             return None;
         }
         let index = self.count;
@@ -493,28 +503,42 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 return Some(Some(out));
             }
         }
+        // No longer a window the fast path can serve: the accumulators take over (and, like
+        // the general path, answer only for a window that spans the span and holds enough).
         self.rebuild();
+        if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES {
+            return Some(None);
+        }
         Some(self.general_output(t, u_eff))
     }
 
-    /// The zero-state response over a step `h` to the input `u_eff` (the exact sampled model of
-    /// phi.rs, `StepModel::input_effect`); returns the step's `e^(-B h)`.
+    /// The input's effect over a step `h` (the exact sampled model of phi.rs,
+    /// `StepModel::input_effect`), with the step model set for `h` when it changed.
     #[inline(always)]
-    fn advance_response(&mut self, h: f64, u_eff: f64) -> f64 {
+    fn step_input(&mut self, h: f64, u_eff: f64) -> (f64, f64) {
         // (NaN in `self.h` fails the comparison: the first step sets the model.)
         if !((h - self.h).abs() <= STEP_TOLERANCE * self.h) {
             self.set_step(h);
         }
-        let (wp, wv) = match self.model {
+        match self.model {
             InputModel::ZeroOrderHold => (self.g0[0] * u_eff, self.g0[1] * u_eff),
             InputModel::Smooth => (
                 (self.g0[0] - self.g1[0]) * self.u_prev + self.g1[0] * u_eff,
                 (self.g0[1] - self.g1[1]) * self.u_prev + self.g1[1] * u_eff,
             ),
-        };
-        let zv = self.zv;
-        self.zp += self.f01 * zv + wp;
-        self.zv = self.f11 * zv + wv;
+        }
+    }
+
+    /// Every active accumulator's zero-state response over a step `h` to the input `u_eff`;
+    /// returns the step's `e^(-B h)`.
+    #[inline(always)]
+    fn advance_responses(&mut self, h: f64, u_eff: f64) -> f64 {
+        let (wp, wv) = self.step_input(h, u_eff);
+        for acc in self.acc.iter_mut().filter(|a| a.active) {
+            let zv = acc.zv;
+            acc.zp += self.f01 * zv + wp;
+            acc.zv = self.f11 * zv + wv;
+        }
         self.f11
     }
 }

@@ -60,8 +60,9 @@ impl FiniteMemoryObserver {
         let n = kernels.len();
         let c = *kernels.config();
         let engine = if c.lag() == 0 {
-            let w = WindowObserver::new(c, vec![WindowSlot::default(); c.capacity()])
-                .expect("a validated configuration and a ring of at least 2 N + 8 samples");
+            let w = WindowObserver::new(c, vec![WindowSlot::default(); c.capacity()]).expect(
+                "a validated configuration: its capacity holds at least MIN_SAMPLES + 1 samples",
+            );
             Engine::Time(match &batch {
                 Some(k) => w.with_uniform(Uniform::new(k.clone(), c.step(), n)),
                 None => w,

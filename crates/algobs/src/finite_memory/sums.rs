@@ -5,10 +5,15 @@
 
 /// Relative slack of the window's span (see the module docs).
 pub(super) const SPAN_SLACK: f64 = 1e-6;
-/// Steps that agree to this relative tolerance share one step model.
-pub(super) const STEP_TOLERANCE: f64 = 1e-7;
-/// Largest `B T` for the sliding sums (the sums lose about `2 B T e^(B T)` in precision).
-pub(super) const SLIDING_MAX_BT: f64 = 6.0;
+/// Steps that agree to this relative tolerance share one step model (the velocity moves by
+/// about this fraction of itself).
+pub(super) const STEP_TOLERANCE: f64 = 1e-10;
+/// A window counts as uniform for the fast path when its steps agree with the nominal one to
+/// this relative tolerance (the fast path's velocity is then off by about this fraction).
+pub(super) const UNIFORM_TOLERANCE: f64 = 1e-9;
+/// Largest `B T` for the sliding sums: their relative precision is about `eps e^(2 B T)`
+/// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here.
+pub(super) const SLIDING_MAX_BT: f64 = 4.6;
 /// Below this `B T`, `psi` is computed by its series (the closed form cancels).
 pub(super) const SERIES_BT: f64 = 0.05;
 /// Terms of `psi`'s series: `(B tau)^12 / 14!` is below `1e-27` for `B tau <= 0.5`.
@@ -116,22 +121,29 @@ pub(super) struct Accumulator {
     /// Index (since the restart) of its first sample.
     pub(super) first: u64,
     pub(super) active: bool,
+    /// Its own zero-state response `z` (position, velocity) since its first sample: bounded by
+    /// the motion over two spans, and an outlier in the input leaves with the accumulator.
+    pub(super) zp: f64,
+    pub(super) zv: f64,
 }
 
 impl Accumulator {
-    pub(super) fn start(&mut self, index: u64, t: f64, w: f64) {
+    /// Start at sample `index` (time `t`, position `y`): `z` is 0 there, so `w = y`.
+    pub(super) fn start(&mut self, index: u64, t: f64, y: f64) {
         *self = Accumulator {
             sums: Sums::default(),
             anchor: t,
-            w_ref: w,
+            w_ref: y,
             e: 1.0,
             first: index,
             active: true,
+            zp: 0.0,
+            zv: 0.0,
         };
     }
 }
 
-/// One sample in a [`crate::WindowObserver`]'s ring (one cache line, 64 bytes): the storage a caller
+/// One sample in a [`crate::WindowObserver`]'s ring (72 bytes): the storage a caller
 /// provides for a no-heap observer, e.g. `[WindowSlot::default(); 220]` for a 0.1 s window at
 /// 1 kHz (see [`crate::FiniteMemoryConfig::capacity`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -142,8 +154,8 @@ pub struct WindowSlot {
     /// Raw input and the direction its switch-model shift used (for a replay).
     pub(super) u: f64,
     pub(super) dir: f64,
-    /// `w = y - z(t)`.
-    pub(super) w: f64,
+    /// `w = y - z(t)` in each accumulator.
+    pub(super) w: [f64; 2],
     /// `e^(-B h)` of the step ending here.
     pub(super) f: f64,
     /// `e^(-B tau)` in each accumulator.

@@ -6,7 +6,8 @@
 //! closed span, with a relative slack of `1e-6 T` on the left so that a uniform grid whose
 //! `T` is a multiple of the step holds `T/h + 1` samples whatever the rounding of its stamps;
 //! the count varies with the grid). Let `z(t)` be the zero-state response of
-//! `z'' + B z' = A u(t)` to the input since the (re)start, `u(t)` interpolated between the
+//! `z'' + B z' = A u(t)` to the input since some time before the window (each accumulator
+//! below keeps its own, started with it), `u(t)` interpolated between the
 //! samples by the [`InputModel`] (linear for `Smooth`, held for `ZeroOrderHold`), computed
 //! step by step with the exact sampled model of each step's own length `h_i`
 //! ([`crate::phi::StepModel`]: `z_(i+1) = F(h_i) z_i + w(h_i)`). Every trajectory of
@@ -48,16 +49,21 @@
 //! per sample). Two accumulators take turns, as in [`super::sliding`]: each is anchored at
 //! its first sample, fills for one window span, serves (holds exactly the window) for one span
 //! and is then started afresh, so no sum lives longer than two spans and rounding never
-//! accumulates over a run; positions enter relative to the accumulator's first `w`, so an
-//! encoder offset or hours of turning one way cost nothing. The solve is a centred `2 x 2`
+//! accumulates over a run. Each accumulator also keeps its own zero-state response `z`,
+//! started at zero with it (a response from another start differs by a free motion, which
+//! the regression absorbs), so `z` and `w` stay the size of the motion over two spans and an
+//! absurd input leaves with the accumulator that saw it; positions enter relative to the
+//! accumulator's first `w`, so an encoder offset or hours of turning one way cost nothing
+//! (a test: an input of 1e300 is forgotten two spans later). The solve is a centred `2 x 2`
 //! system (Cramer's rule): a few dozen flops and two divisions per sample. Where the window
-//! is very long against the motor's time constant (`B T > 6`) the exponential part of `psi`
-//! near the window's start would sink below the rounding of the sums, and the observer
+//! is very long against the motor's time constant (`B T > 4.6`) the exponential part of
+//! `psi` near the window's start sinks towards the rounding of the sums (their relative
+//! precision is about `eps e^(2 B T)`: `5e-10` in the bound at `B T = 3`), and the observer
 //! re-sums the window at every sample instead (O(N), anchored at the window's oldest sample;
 //! also the reference the tests compare the sliding sums with).
 //!
 //! ## The uniform fast path
-//! Where the window is a uniform grid at the nominal step (every step in it within `1e-7` of
+//! Where the window is a uniform grid at the nominal step (every step in it within `1e-9` of
 //! it, and as many samples as the precomputed kernels have), the estimate is the same as the
 //! kernels' FIR ([`crate::FiniteMemoryKernels`]: the same window and model), and the kernels'
 //! own O(1) sliding form ([`super::sliding`]) computes it for half the cost; the accumulators
@@ -71,11 +77,13 @@
 //! ## Steps and time
 //! Times enter relative to the first sample since the (re)start and positions relative to its
 //! position. Each step's model is computed from the step itself; steps that agree to a
-//! relative `1e-7` share one model (a uniform log pays for one, even with f64 stamps at
-//! `t = 1e5 s`, whose 1 ms steps vary by `2e-8` of themselves). A model off by `delta` of its
-//! step perturbs the state by about `delta h (theta', theta'')` per step; what happened before
-//! the window is a change of its initial state, to which the estimate is blind, so only the
-//! window's own steps count, and the velocity moves by about `delta` of itself. A sample whose time does not increase is
+//! relative `1e-10` share one model (a uniform log pays for one while its f64 stamps are
+//! below about `1e3 s` at 1 kHz; later each step gets its own model, which costs time, not
+//! accuracy). A model off by `delta` of its step perturbs the state by about
+//! `delta h (theta', theta'')` per step; what happened before the window is a change of its
+//! initial state, to which the estimate is blind, so only the window's own steps count, and
+//! the velocity moves by about `delta` of itself. A reset forgets the step model too, so what
+//! follows it depends on nothing before it. A sample whose time does not increase is
 //! rejected (state unchanged). Steps of any length are exact; what a gap does to the window
 //! (fewer samples, or none) is the caller's decision to accept or to restart.
 //!
@@ -83,8 +91,8 @@
 //! After a (re)start nothing is reported until the samples span the window (`t_k - t_start >=
 //! T`, with the same slack), and never while the window holds fewer than [`MIN_SAMPLES`]
 //! samples. A step longer than the window empties it: it fills afresh from the sample after
-//! the step, as after a restart (the zero-state response goes on), and reports again once the
-//! new samples span the window. A shorter gap only leaves the window with fewer samples. The window holds at
+//! the step, as after a restart, and reports again once the new samples span the window. A
+//! shorter gap only leaves the window with fewer samples. The window holds at
 //! most `capacity` samples: when more arrive within one span the oldest leave early (the
 //! window is shorter, still exact, and [`TimeWindow::shortened`] counts such samples).
 
@@ -147,7 +155,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             "ring length (samples a window can hold)",
             ring.as_ref().len() as f64,
             (MIN_SAMPLES + 1) as f64,
-            f64::MAX,
+            1e12,
         )?;
         let p = config.params();
         Ok(Self {

@@ -15,40 +15,38 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         // start differs by a free motion, which the regression absorbs), then `w` and the
         // sums, anchored there.
         let mut i = self.tail_slot;
-        self.zp = 0.0;
-        self.zv = 0.0;
-        let (mut prev_t, mut e) = (self.ring.as_ref()[i].t, 1.0);
-        let mut first = None;
+        let first = self.ring.as_ref()[i];
+        self.acc[0].start(self.tail, first.t, first.y);
+        self.acc[1].active = false;
+        self.serving = 0;
+        let (mut prev_t, mut e) = (first.t, 1.0);
         for j in 0..self.len() {
             let WindowSlot { t, y, u, dir, .. } = self.ring.as_ref()[i];
             let u_eff = u - self.coulomb_over_a * dir;
             let f = if j == 0 {
                 1.0
             } else {
-                self.advance_response(t - prev_t, u_eff)
+                let (wp, wv) = self.step_input(t - prev_t, u_eff);
+                let acc = &mut self.acc[0];
+                let zv = acc.zv;
+                acc.zp += self.f01 * zv + wp;
+                acc.zv = self.f11 * zv + wv;
+                e *= self.f11;
+                self.f11
             };
             self.u_prev = u_eff;
             prev_t = t;
-            let w = y - self.zp;
-            if j > 0 {
-                e *= f;
-            }
-            let (anchor, w_ref) = *first.get_or_insert((t, w));
-            let tau = t - anchor;
+            let w = y - self.acc[0].zp;
+            let tau = t - first.t;
             let psi = self.psi(tau, e);
             let slot = &mut self.ring.as_mut()[i];
-            slot.w = w;
+            slot.w[0] = w;
             slot.f = f;
             slot.e[0] = e;
-            if j == 0 {
-                self.acc[0].start(self.tail, t, w);
-            }
-            self.acc[0].sums.add(tau, psi, w - w_ref);
+            self.acc[0].sums.add(tau, psi, w - first.y);
             i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
         self.acc[0].e = e;
-        self.acc[1].active = false;
-        self.serving = 0;
         self.live = true;
     }
 
@@ -57,7 +55,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     pub(super) fn direct_sums(&self) -> (Sums, f64, f64) {
         let mut s = Sums::default();
         let mut i = self.tail_slot;
-        let (anchor, w_ref) = (self.ring.as_ref()[i].t, self.ring.as_ref()[i].w);
+        let k = self.serving;
+        let (anchor, w_ref) = (self.ring.as_ref()[i].t, self.ring.as_ref()[i].w[k]);
         let mut e = 1.0;
         let mut tau = 0.0;
         for j in 0..self.len() {
@@ -66,7 +65,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 e *= slot.f;
             }
             tau = slot.t - anchor;
-            s.add(tau, self.psi(tau, e), slot.w - w_ref);
+            s.add(tau, self.psi(tau, e), slot.w[k] - w_ref);
             i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
         (s, tau, e)
@@ -106,10 +105,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let p1 = self.psi_prime(tau_k, e_k);
         let b = self.b;
         let quad = |g0: f64, g1: f64| (g0 * g0 * vpp - 2.0 * g0 * g1 * vtp + g1 * g1 * vtt) / det;
-        Some([
-            libm::sqrt(quad(1.0, p1).max(0.0)),
-            libm::sqrt(quad(0.0, e_k).max(0.0)),
-            libm::sqrt(quad(b, 1.0).max(0.0)),
-        ])
+        let out = [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)];
+        // (A variance that rounding made negative or NaN: no bound, rather than 0.)
+        if !out.iter().all(|v| *v >= 0.0 && v.is_finite()) {
+            return None;
+        }
+        Some(out.map(libm::sqrt))
     }
 }
