@@ -230,7 +230,9 @@ fn report_renders_in_chromium_with_every_figure_captioned() {
         .replace("@media print{", "@media all{")
         .replace("</body>", &format!("{PROBE}</body>"));
     std::fs::write(&print, as_print).unwrap();
-    let paper = ["2", "3", "4", "6", "7", "9", "10", "11", "12", "13", "14"];
+    let paper = [
+        "2", "3", "4", "5", "6", "7", "8", "9", "10", "11", "12", "13", "14",
+    ];
     let want: Vec<String> = paper
         .iter()
         .chain(&["B1", "B2"])
@@ -247,14 +249,18 @@ fn report_renders_in_chromium_with_every_figure_captioned() {
             let (w, h) = (f["w"].as_f64().unwrap(), f["h"].as_f64().unwrap());
             assert!(w > 300.0 && h > 150.0, "{} is drawn: {w} x {h}", f["id"]);
             let fh = f["fh"].as_f64().unwrap();
-            assert!(fh <= max_h, "{} and its caption fit an A4 page: {fh} px high", f["id"]);
+            assert!(
+                fh <= max_h,
+                "{} and its caption fit an A4 page: {fh} px high",
+                f["id"]
+            );
             let caption = f["caption"].as_str().unwrap();
             let label = f["label"].as_str().unwrap();
             assert!(
                 caption.starts_with(&format!("{label}. ")) && caption.len() > 80,
                 "{caption}"
             );
-            if !label.contains('B') {
+            if !["B", " 5", " 8"].iter().any(|d| label.contains(d)) {
                 assert!(caption.contains("Supports claim"), "{caption}");
             }
         }

@@ -2,7 +2,8 @@
 //! numbered caption under each, styles for the screen and for A4 paper.
 
 use super::markdown::{beyond_markdown, configuration, fmt, open_choices, verdict};
-use crate::paper::{Claim, PaperFigure, Status, Summary};
+use super::Shown;
+use crate::paper::{Claim, Status, Summary};
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -39,7 +40,7 @@ fn inline_svg(svg: &str) -> String {
     format!("{open} role=\"img\"{rest}")
 }
 
-fn claims_table(claims: &[Claim], figs: &[PaperFigure]) -> String {
+fn claims_table(claims: &[Claim], figs: &[Shown]) -> String {
     let mut h = String::from("<table class=\"claims\"><tr><th>claim</th><th>check</th><th>value</th><th>threshold</th><th>result</th><th>figures</th></tr>");
     for c in claims {
         let rows = c.checks.len() + usize::from(c.explanation.is_some());
@@ -69,8 +70,8 @@ fn claims_table(claims: &[Claim], figs: &[PaperFigure]) -> String {
                 let links: Vec<String> = c
                     .figures
                     .iter()
-                    .filter_map(|stem| figs.iter().find(|f| f.figure.name == *stem))
-                    .map(|f| format!("<a href=\"#{}\">{}</a>", f.figure.name, f.label))
+                    .filter_map(|stem| figs.iter().find(|f| f.name == *stem))
+                    .map(|f| format!("<a href=\"#{}\">{}</a>", f.name, f.label))
                     .collect();
                 h += &format!("<td rowspan=\"{rows}\">{}</td>", links.join("<br>"));
             }
@@ -88,7 +89,7 @@ fn claims_table(claims: &[Claim], figs: &[PaperFigure]) -> String {
     h + "</table>"
 }
 
-fn figure(f: &PaperFigure, svg: &str) -> String {
+fn figure(f: &Shown) -> String {
     let claims = if f.claims.is_empty() {
         String::new()
     } else {
@@ -97,9 +98,9 @@ fn figure(f: &PaperFigure, svg: &str) -> String {
     };
     format!(
         "<figure id=\"{}\" data-label=\"{}\"{claims}>{}<figcaption><b>{}.</b> {}</figcaption></figure>",
-        f.figure.name,
+        f.name,
         f.label,
-        inline_svg(svg),
+        inline_svg(&f.svg),
         f.label,
         esc(&f.caption)
     )
@@ -132,8 +133,7 @@ fn markdown_table(md: &str) -> String {
 pub(super) fn report_html(
     s: &Summary,
     claims: &[Claim],
-    figs: &[PaperFigure],
-    svgs: &[String],
+    figs: &[Shown],
     seconds: Option<f64>,
 ) -> String {
     let mut h = format!("<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>Algebraic observers for DC motors: the paper's experiments, reproduced</title><style>{STYLE}</style></head><body>");
@@ -160,9 +160,9 @@ pub(super) fn report_html(
     for line in open_choices(s) {
         h += &format!("<li>{}</li>", esc(&line));
     }
-    h += "</ul><h2>4. The paper's figures</h2><p>Figs. 1, 5 and 8 of the paper are diagrams; every data figure follows, with the paper's number and panel letters. Dashed black: the truth (or the reference), drawn underneath; one colour per estimator in every figure.</p>";
-    for (f, svg) in figs.iter().zip(svgs).filter(|(f, _)| !f.beyond) {
-        h += &figure(f, svg);
+    h += "</ul><h2>4. The paper's figures</h2><p>Every figure of the paper follows with its number and panel letters (Fig. 1, the amplifier's circuit, aside); Figs. 5 and 8 are its block diagrams, drawn. Dashed black: the truth (or the reference), drawn underneath; one colour per estimator in every figure.</p>";
+    for f in figs.iter().filter(|f| !f.beyond) {
+        h += &figure(f);
     }
     let beyond = beyond_markdown(s);
     h += "<h2>5. Beyond the paper: the finite-memory observer</h2>";
@@ -173,8 +173,8 @@ pub(super) fn report_html(
     {
         h += &format!("<p>{}</p>", esc(p).replace('`', ""));
     }
-    for (f, svg) in figs.iter().zip(svgs).filter(|(f, _)| f.beyond) {
-        h += &figure(f, svg);
+    for f in figs.iter().filter(|f| f.beyond) {
+        h += &figure(f);
     }
     h += "<h2>Files</h2><p>All numbers: summary.json; data: open_loop_*.csv, closed_loop_*.csv; every figure as SVG and PNG beside this file; the same report in markdown: report.md.";
     if let Some(sec) = seconds {

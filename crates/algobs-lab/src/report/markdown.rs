@@ -1,7 +1,8 @@
 //! `report.md`: the claims table, the thresholds and why, and the finite-memory observer beside
 //! the paper's estimators.
 
-use crate::paper::{Claim, PaperFigure, Status, Summary, NOT_EVALUATED};
+use super::Shown;
+use crate::paper::{Claim, Status, Summary, NOT_EVALUATED};
 
 pub(super) fn fmt(x: f64) -> String {
     if x == 0.0 {
@@ -98,7 +99,7 @@ pub fn configuration(s: &Summary) -> String {
 pub(super) fn report_markdown(
     s: &Summary,
     claims: &[Claim],
-    figs: &[PaperFigure],
+    figs: &[Shown],
     seconds: Option<f64>,
 ) -> String {
     let mut md = String::new();
@@ -108,7 +109,7 @@ pub(super) fn report_markdown(
     md += "## Claims\n\n";
     let label = |stem: &str| {
         figs.iter()
-            .find(|f| f.figure.name == stem)
+            .find(|f| f.name == stem)
             .map_or(stem.to_string(), |f| {
                 format!(
                     "[{}](#{})",
@@ -128,10 +129,10 @@ pub(super) fn report_markdown(
     }
     md += "\n## The paper's figures\n\n";
     let ext = if crate::plot::PNG { "png" } else { "svg" };
-    let figure = |f: &PaperFigure| {
+    let figure = |f: &Shown| {
         format!(
             "### {}\n\n![{}]({}.{ext})\n\n**{}.** {}\n\n",
-            f.label, f.label, f.figure.name, f.label, f.caption
+            f.label, f.label, f.name, f.label, f.caption
         )
     };
     for f in figs.iter().filter(|f| !f.beyond) {

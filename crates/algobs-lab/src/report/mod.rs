@@ -2,6 +2,7 @@
 //! self-contained `report.html`.
 
 mod data;
+mod diagrams;
 mod html;
 mod markdown;
 
@@ -17,6 +18,22 @@ use html::report_html;
 use markdown::report_markdown;
 use serde::Serialize;
 use std::path::Path;
+
+/// A figure or diagram of the report, in the report's order.
+pub(crate) struct Shown {
+    /// File stem and anchor.
+    pub name: String,
+    /// "Fig. 3".
+    pub label: String,
+    /// What it shows and what it supports.
+    pub caption: String,
+    /// The claims it supports.
+    pub claims: Vec<u8>,
+    /// Beyond the paper.
+    pub beyond: bool,
+    /// The SVG text.
+    pub svg: String,
+}
 
 /// `summary.json`: the summary's keys, then what was run and what the claims came to.
 #[derive(Serialize)]
@@ -120,17 +137,54 @@ pub fn write_paper(
     progress("figures");
     let figs = figures(results, &summary);
     let svgs = write_figures(&figs, dir)?;
+    let mut shown: Vec<Shown> = figs
+        .into_iter()
+        .zip(svgs)
+        .map(|(f, svg)| Shown {
+            name: f.figure.name,
+            label: f.label,
+            caption: f.caption,
+            claims: f.claims,
+            beyond: f.beyond,
+            svg,
+        })
+        .collect();
+    let c = &results.config;
+    for (after, name, svg, caption) in [
+        ("Fig. 4", "fig05_observer_scheme", diagrams::observer_scheme(c), "Scheme of the algebraic observers' implementation: the measured position θₘ and the input V enter iterated integrals (no derivative is taken), the states follow by a division by t³ once t exceeds the start-up time, and the Coulomb estimate of eq. (21) is built on them. A diagram: no claim rests on it."),
+        ("Fig. 7", "fig08_closed_loop", diagrams::closed_loop_scheme(c, summary.control.kp, summary.control.kv), "The PD loop with Coulomb compensation closed on the observer's velocity estimate θ̇ₑ (in Figs. 9-14 the numerical PD uses the backward difference in its place); the voltage is saturated at ±10 V and held between samples. A diagram: no claim rests on it."),
+    ] {
+        write_bytes(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
+        if crate::plot::PNG {
+            let png = crate::plot::svg_to_png(&svg)
+                .map_err(|e| PlotError::Draw(name.into(), e))?;
+            write_bytes(&dir.join(format!("{name}.png")), &png)?;
+        }
+        let at = shown.iter().position(|f| f.label == after).map_or(shown.len(), |i| i + 1);
+        let label = if name.starts_with("fig05") { "Fig. 5" } else { "Fig. 8" };
+        shown.insert(
+            at,
+            Shown {
+                name: name.into(),
+                label: label.into(),
+                caption: caption.into(),
+                claims: vec![],
+                beyond: false,
+                svg,
+            },
+        );
+    }
     progress("report");
     let json = serde_json::to_string_pretty(&SummaryFile::new(&summary, &claims))
         .expect("summary serialises");
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
     write_bytes(
         &dir.join("report.md"),
-        report_markdown(&summary, &claims, &figs, seconds).as_bytes(),
+        report_markdown(&summary, &claims, &shown, seconds).as_bytes(),
     )?;
     write_bytes(
         &dir.join("report.html"),
-        report_html(&summary, &claims, &figs, &svgs, seconds).as_bytes(),
+        report_html(&summary, &claims, &shown, seconds).as_bytes(),
     )?;
     Ok((summary, claims))
 }
