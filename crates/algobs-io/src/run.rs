@@ -2,7 +2,7 @@
 
 use crate::identify::Identification;
 use crate::read::Log;
-use crate::write::number;
+use crate::write::push_number;
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
     FiniteMemoryObserver, InputModel, MotorParams, ParamError, Sample, StateEstimator,
@@ -138,13 +138,30 @@ pub const ESTIMATE_HEADER: &str = "t,position,input,velocity,acceleration,ready,
 /// One row of `estimate`'s output (no newline): the input values echoed exactly, the estimates
 /// empty where not ready (and the disturbance empty where the estimator has none).
 pub fn estimate_row(t: f64, position: f64, input: f64, e: &Estimate) -> String {
-    let head = format!("{},{},{}", number(t), number(position), number(input));
+    let mut s = String::with_capacity(112);
+    push_estimate_row(&mut s, t, position, input, e);
+    s
+}
+
+/// [`estimate_row`] appended to `out`.
+pub fn push_estimate_row(out: &mut String, t: f64, position: f64, input: f64, e: &Estimate) {
+    for (k, x) in [t, position, input].into_iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        push_number(out, x);
+    }
     if e.ready {
-        let d = e.disturbance.map(number).unwrap_or_default();
-        let (v, a) = (number(e.velocity), number(e.acceleration));
-        format!("{head},{v},{a},1,{d}")
+        out.push(',');
+        push_number(out, e.velocity);
+        out.push(',');
+        push_number(out, e.acceleration);
+        out.push_str(",1,");
+        if let Some(d) = e.disturbance {
+            push_number(out, d);
+        }
     } else {
-        format!("{head},,,0,")
+        out.push_str(",,,0,");
     }
 }
 

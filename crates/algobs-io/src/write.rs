@@ -139,12 +139,33 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
 /// A number as CSV text that parses back to the same `f64` (Rust's shortest round-trip form,
 /// in exponent notation for very small or very large magnitudes).
 pub fn number(x: f64) -> String {
+    let mut s = String::new();
+    push_number(&mut s, x);
+    s
+}
+
+/// [`number`] appended to `out`, with the `ryu` crate's shortest round-trip digits (Rust's
+/// formatting's, except at exact ties between two shortest forms, where ryu rounds half to
+/// even; several times faster), in the same form.
+pub fn push_number(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
     let a = x.abs();
-    if a != 0.0 && !(1e-5..1e16).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
+    let exponent = a != 0.0 && !(1e-5..1e16).contains(&a);
+    if x.is_finite() {
+        let mut b = ryu::Buffer::new();
+        let s = b.format_finite(x);
+        // ryu switches to exponent form at the same magnitudes; where it would not, Rust's
+        // formatting decides.
+        if s.bytes().any(|c| c == b'e') == exponent {
+            out.push_str(s.strip_suffix(".0").unwrap_or(s));
+            return;
+        }
     }
+    let _ = if exponent {
+        write!(out, "{x:e}")
+    } else {
+        write!(out, "{x}")
+    };
 }
 
 /// An output path that is the input file.
@@ -203,5 +224,44 @@ mod tests {
             assert!(number(x).len() < 30, "{}", number(x));
         }
         assert_eq!(number(0.001), "0.001");
+    }
+
+    #[test]
+    fn fast_numbers_are_rusts_numbers() {
+        let rust = |x: f64| {
+            let a = x.abs();
+            if a != 0.0 && !(1e-5..1e16).contains(&a) {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            }
+        };
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut xs = vec![
+            0.0, -0.0, 1.0, -1.0, 123.0, 1e-5, 9.99e-6, 1e16, 9.999e15, 0.1,
+        ];
+        xs.extend([f64::NAN, f64::INFINITY, f64::MAX, f64::MIN_POSITIVE, 5e-324]);
+        for k in -330..310 {
+            let p = 10f64.powi(k);
+            xs.extend([p, p * 1.5, p * (1.0 - 1e-16), p * (1.0 + 1e-15), -p]);
+        }
+        for _ in 0..200_000 {
+            z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut y = z;
+            y = (y ^ (y >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            y = (y ^ (y >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            xs.push(f64::from_bits(y ^ (y >> 31)));
+            xs.push((y >> 11) as f64 / (1u64 << 53) as f64 * 100.0);
+        }
+        for x in xs {
+            let (fast, slow) = (number(x), rust(x));
+            if fast != slow {
+                // A tie between two shortest forms (ryu rounds half to even): the same form
+                // and length, and it reads back exactly.
+                assert_eq!(fast.len(), slow.len(), "{fast} {slow}");
+                assert_eq!(fast.contains('e'), slow.contains('e'), "{fast} {slow}");
+                assert_eq!(fast.parse::<f64>().unwrap(), x, "{fast}");
+            }
+        }
     }
 }

@@ -3,12 +3,16 @@
 use super::{read_log, warn};
 use crate::args::EstimateArgs;
 use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
-use algobs_io::pipeline;
+use algobs_io::pipeline::file::{FileError, Progress};
+use algobs_io::pipeline::{self, Prep};
+use algobs_io::read;
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
 use algobs_lab::estimate_plot::{estimate_figure, write_figure};
 use anyhow::{bail, Context, Result};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::time::Instant;
 
 /// Run the command.
 pub fn run(args: &EstimateArgs) -> Result<()> {
@@ -35,6 +39,10 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     let prep = args.columns.prep()?;
+    // Without --identify and --plot nothing needs the whole log: a CSV file streams through.
+    if !args.identify && args.plot.is_none() && read::is_mat(&args.input).is_ok_and(|m| !m) {
+        return streamed(args, output, prep);
+    }
     let data = read_log(&args.input, &args.columns)?;
     let name = args.input.display().to_string();
     let model = args.columns.input_model.model();
@@ -105,6 +113,100 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]).
+fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
+    let spec = args.estimator.spec();
+    let options = spec.options(args.columns.input_model.model(), None)?;
+    let window = spec.finite_memory_window();
+    let mut bar = Bar::new();
+    let mut run = |w: &mut dyn Write| {
+        let (columns, policy) = (args.columns.columns(), args.columns.policy());
+        let mut progress = |p: Progress| bar.show(p);
+        pipeline::file::estimate_csv(
+            &args.input,
+            &columns,
+            policy,
+            options,
+            prep,
+            window,
+            w,
+            &mut progress,
+        )
+    };
+    let pipe = match output {
+        Some(path) => {
+            let mut pipe = None;
+            write_atomically(path, |w: &mut dyn Write| -> Result<()> {
+                pipe = Some(run(w).map_err(|e| {
+                    match e {
+                        FileError::Write(source) => WriteError {
+                            path: path.clone(),
+                            source,
+                        }
+                        .into(),
+                        e => anyhow::Error::from(e),
+                    }
+                })?);
+                Ok(())
+            })?;
+            pipe.expect("written")
+        }
+        None => {
+            let stdout = std::io::stdout();
+            let mut w = stdout.lock();
+            run(&mut w).map_err(|e| match e {
+                FileError::Write(source) => {
+                    anyhow::Error::from(source).context("writing to stdout")
+                }
+                e => e.into(),
+            })?
+        }
+    };
+    bar.finish();
+    let mut pipe = pipe;
+    warn(pipe.take_warnings());
+    warn(pipe.preprocessor().restart_summary());
+    warn(pipe.missing_summary());
+    Ok(())
+}
+
+/// A progress bar on stderr for a run over a second, only when stderr is a terminal.
+struct Bar {
+    start: Instant,
+    bar: Option<indicatif::ProgressBar>,
+    terminal: bool,
+}
+
+impl Bar {
+    fn new() -> Self {
+        Self {
+            start: Instant::now(),
+            bar: None,
+            terminal: std::io::stderr().is_terminal(),
+        }
+    }
+
+    fn show(&mut self, p: Progress) {
+        if self.bar.is_none() && self.terminal && self.start.elapsed().as_secs_f64() > 1.0 {
+            let style = indicatif::ProgressStyle::with_template(
+                "estimating {wide_bar} {bytes}/{total_bytes} {elapsed}, {eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            let bar = indicatif::ProgressBar::new(p.total).with_style(style);
+            self.bar = Some(bar);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position(p.read);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
 }
 
 fn opt(x: Option<f64>) -> String {

@@ -20,12 +20,13 @@
 //! - **heuristics**: warnings that name the option for integer positions without
 //!   `--position-scale` and for time that looks like milliseconds.
 
+pub mod file;
 mod prep;
 
 pub use self::prep::*;
 
 use crate::read::{BadSamples, Log, Stamp};
-use crate::run::{estimate_row, EstimateOptions, EstimatorKind, ESTIMATE_HEADER};
+use crate::run::{push_estimate_row, EstimateOptions, EstimatorKind, ESTIMATE_HEADER};
 use algobs::{Estimate, InputModel, Sample, StateEstimator};
 
 /// Why rows lack an estimate, counted as they go.
@@ -108,15 +109,29 @@ impl Pipeline {
         out: &Output,
         friction: Option<&str>,
     ) -> String {
-        let mut s = estimate_row(t_raw, position, input, &out.estimate);
+        let mut s = String::with_capacity(112);
+        self.push_line(&mut s, t_raw, position, input, out, friction);
+        s
+    }
+
+    /// [`Pipeline::line`] appended to `s`.
+    pub fn push_line(
+        &self,
+        s: &mut String,
+        t_raw: f64,
+        position: f64,
+        input: f64,
+        out: &Output,
+        friction: Option<&str>,
+    ) {
+        push_estimate_row(s, t_raw, position, input, &out.estimate);
         if let Some(f) = friction {
             s.push(',');
-            s += f;
+            s.push_str(f);
         }
         if self.pre.prep.policy == BadSamples::Restart {
-            s += if out.restarted { ",1" } else { ",0" };
+            s.push_str(if out.restarted { ",1" } else { ",0" });
         }
-        s
     }
 
     /// Warnings raised since the last call.

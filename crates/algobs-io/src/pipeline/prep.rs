@@ -379,12 +379,16 @@ impl Preprocessor {
                 }
             } else if !restart {
                 let jump = d.abs();
-                let (period, name) = PERIODS
-                    .iter()
-                    .copied()
-                    .min_by(|a, b| (jump / a.0).ln().abs().total_cmp(&(jump / b.0).ln().abs()))
-                    .expect("periods");
-                if jump > JUMP_FACTOR * self.largest && jump > JUMP_FRACTION * period {
+                // The likely period (its logarithms) only for a jump far over the motion so far.
+                let likely = || {
+                    PERIODS
+                        .iter()
+                        .copied()
+                        .min_by(|a, b| (jump / a.0).ln().abs().total_cmp(&(jump / b.0).ln().abs()))
+                        .expect("periods")
+                };
+                if jump > JUMP_FACTOR * self.largest && jump > JUMP_FRACTION * likely().0 {
+                    let (period, name) = likely();
                     return Err(PipelineError::Wrap {
                         source_name: self.source_name.clone(),
                         line,

@@ -1,7 +1,7 @@
 //! Reading CSV logs.
 
 use super::row::{self, FieldError, Header};
-use super::{BadSamples, Columns, Log, LogError};
+use super::{BadSamples, Columns, Log, LogError, Stamp};
 use std::io::{self, BufRead, Read};
 use std::path::Path;
 
@@ -20,146 +20,245 @@ pub fn parse_csv(source_name: &str, reader: impl Read, columns: &Columns) -> Res
     parse_csv_with(source_name, reader, columns, BadSamples::Error)
 }
 
-/// [`parse_csv`] with a policy for bad samples (NaN or infinite positions or inputs).
-///
-/// The delimiter is `columns.delimiter`, or told from the header line
-/// ([`row::detect_delimiter`]); blank lines and lines that start with `#` are skipped; a row
-/// with more fields than the header, a field that is not UTF-8 and a last row without a line
-/// end (the data cut inside it) are errors naming the line.
+/// [`parse_csv`] with a policy for bad samples (NaN or infinite positions or inputs): the
+/// rows of [`CsvRows`] collected.
 pub fn parse_csv_with(
     source_name: &str,
     reader: impl Read,
     columns: &Columns,
     policy: BadSamples,
 ) -> Result<Log, LogError> {
-    let name = || source_name.to_string();
-    let io_err = |error: io::Error| LogError::Io {
-        source_name: name(),
-        error,
-    };
-    // The header line (the first that is neither blank nor a comment) tells the delimiter.
-    let mut reader = io::BufReader::with_capacity(1 << 16, reader);
-    let mut head = Vec::new();
-    let header_at = loop {
-        let at = head.len();
-        let n = reader.read_until(b'\n', &mut head).map_err(io_err)?;
-        if n == 0 || !row::is_skipped_line(&head[at..]) {
-            break at;
-        }
-    };
-    let delimiter =
-        row::detect_delimiter(&head[header_at..], columns.delimiter).map_err(|reason| {
-            LogError::Delimiter {
-                source_name: name(),
-                reason,
-            }
-        })?;
-    let ends = LineEnds::new(io::Cursor::new(head).chain(reader));
-    let mut rdr = row::builder(delimiter).from_reader(ends);
-    let csv_err = |e: ::csv::Error| match e.kind() {
-        ::csv::ErrorKind::Io(_) => LogError::Io {
+    let mut rows = CsvRows::new(source_name, reader, columns, policy)?;
+    let mut log = Log::default();
+    while let Some(r) = rows.next_row()? {
+        log.t.push(r.t);
+        log.stamp.push(r.stamp);
+        log.position.push(r.position);
+        log.input.push(r.input);
+        log.line.push(r.line);
+    }
+    Ok(log)
+}
+
+/// One row of a log as read.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogRow {
+    /// Where it came from (the line of a CSV file, the element of a MAT variable).
+    pub line: u64,
+    /// Its time stamp as read.
+    pub stamp: Stamp,
+    /// Time.
+    pub t: f64,
+    /// Position.
+    pub position: f64,
+    /// Input.
+    pub input: f64,
+}
+
+type Source<R> = LineEnds<io::Chain<io::Cursor<Vec<u8>>, io::BufReader<R>>>;
+
+/// A CSV log read row by row in constant memory, with the checks of [`parse_csv_with`].
+///
+/// The delimiter is `columns.delimiter`, or told from the header line
+/// ([`row::detect_delimiter`]); blank lines and lines that start with `#` are skipped; a row
+/// with more fields than the header, a field that is not UTF-8 and a last row without a line
+/// end (the data cut inside it) are errors naming the line; the time must increase strictly.
+pub struct CsvRows<R: Read> {
+    rdr: ::csv::Reader<Source<R>>,
+    name: String,
+    width: usize,
+    idx: [Option<usize>; 3],
+    names: [String; 3],
+    policy: BadSamples,
+    /// The record's buffers, kept from row to row.
+    bytes: Option<::csv::ByteRecord>,
+    last_data: Option<u64>,
+    prev: Option<(f64, Stamp)>,
+    rows: u64,
+}
+
+impl<R: Read> CsvRows<R> {
+    /// Read the header of `reader` (named `source_name` in errors) and find the columns.
+    pub fn new(
+        source_name: &str,
+        reader: R,
+        columns: &Columns,
+        policy: BadSamples,
+    ) -> Result<Self, LogError> {
+        let name = || source_name.to_string();
+        let io_err = |error: io::Error| LogError::Io {
             source_name: name(),
+            error,
+        };
+        // The header line (the first that is neither blank nor a comment) tells the delimiter.
+        let mut reader = io::BufReader::with_capacity(1 << 16, reader);
+        let mut head = Vec::new();
+        let header_at = loop {
+            let at = head.len();
+            let n = reader.read_until(b'\n', &mut head).map_err(io_err)?;
+            if n == 0 || !row::is_skipped_line(&head[at..]) {
+                break at;
+            }
+        };
+        let delimiter =
+            row::detect_delimiter(&head[header_at..], columns.delimiter).map_err(|reason| {
+                LogError::Delimiter {
+                    source_name: name(),
+                    reason,
+                }
+            })?;
+        let ends = LineEnds::new(io::Cursor::new(head).chain(reader));
+        let mut rdr = row::builder(delimiter).from_reader(ends);
+        let header_bytes = rdr
+            .byte_headers()
+            .map_err(|e| csv_err(source_name, e))?
+            .clone();
+        let header_line = header_bytes.position().map_or(1, |p| p.line());
+        let header = Header::new(&text(header_bytes).map_err(|reason| LogError::BadRow {
+            source_name: name(),
+            line: header_line,
+            reason,
+        })?);
+        if header.is_empty() {
+            return Err(LogError::Empty {
+                source_name: name(),
+                expected: format!("{}, {}, {}", columns.time, columns.position, columns.input),
+            });
+        }
+        let find = |col: &str, role: &'static str| {
+            header.find(col, role).map_err(|m| LogError::MissingColumn {
+                source_name: name(),
+                column: m.column,
+                role: m.role,
+                found: m.found,
+                hint: m.hint,
+            })
+        };
+        let idx = [
+            Some(find(&columns.time, "time")?),
+            Some(find(&columns.position, "position")?),
+            Some(find(&columns.input, "input")?),
+        ];
+        Ok(Self {
+            rdr,
+            name: name(),
+            width: header.len(),
+            idx,
+            names: [
+                columns.time.clone(),
+                columns.position.clone(),
+                columns.input.clone(),
+            ],
+            policy,
+            bytes: Some(::csv::ByteRecord::new()),
+            last_data: None,
+            prev: None,
+            rows: 0,
+        })
+    }
+
+    /// The bytes read so far (for progress).
+    pub fn bytes_read(&self) -> u64 {
+        self.rdr.position().byte()
+    }
+
+    /// The next row; `None` at the end (a file without rows is an error).
+    pub fn next_row(&mut self) -> Result<Option<LogRow>, LogError> {
+        let name = || self.name.clone();
+        let bad_row = |line: u64, reason: String| LogError::BadRow {
+            source_name: self.name.clone(),
+            line,
+            reason,
+        };
+        loop {
+            let mut bytes = self.bytes.take().unwrap_or_default();
+            if !self
+                .rdr
+                .read_byte_record(&mut bytes)
+                .map_err(|e| csv_err(&self.name, e))?
+            {
+                if let (Some(line), true) = (self.last_data, self.rdr.get_ref().cut_inside_a_row())
+                {
+                    return Err(bad_row(line, row::NO_LINE_END.into()));
+                }
+                if self.rows == 0 {
+                    return Err(LogError::NoRows {
+                        source_name: name(),
+                    });
+                }
+                return Ok(None);
+            }
+            let line = bytes.position().map_or(0, |p| p.line());
+            let record = text(bytes).map_err(|r| bad_row(line, r))?;
+            if row::is_blank(&record) {
+                self.last_data = None;
+                self.bytes = Some(record.into_byte_record());
+                continue;
+            }
+            self.last_data = Some(line);
+            if record.len() > self.width {
+                return Err(bad_row(line, row::long_row(record.len(), self.width)));
+            }
+            let names = &self.names;
+            let r = row::parse_row(&record, self.idx, 0.0, self.policy).map_err(|e| match e {
+                FieldError::Short { column, found } => LogError::ShortRow {
+                    source_name: name(),
+                    line,
+                    found,
+                    expected: self.width,
+                    column: names[column].clone(),
+                },
+                FieldError::NotANumber { column, text } => LogError::NotANumber {
+                    source_name: name(),
+                    line,
+                    column: names[column].clone(),
+                    text,
+                },
+                FieldError::NotFinite { column, text } => LogError::NotFinite {
+                    source_name: name(),
+                    line,
+                    column: names[column].clone(),
+                    text,
+                },
+            })?;
+            self.bytes = Some(record.into_byte_record());
+            let (vals, stamp) = (r.values, r.stamp);
+            if let Some((prev, prev_stamp)) = self.prev {
+                if stamp.since(&prev_stamp) <= 0.0 {
+                    return Err(LogError::TimeNotIncreasing {
+                        source_name: name(),
+                        line,
+                        column: names[0].clone(),
+                        value: vals[0],
+                        previous: prev,
+                    });
+                }
+            }
+            self.prev = Some((vals[0], stamp));
+            self.rows += 1;
+            return Ok(Some(LogRow {
+                line,
+                stamp,
+                t: vals[0],
+                position: vals[1],
+                input: vals[2],
+            }));
+        }
+    }
+}
+
+fn csv_err(source_name: &str, e: ::csv::Error) -> LogError {
+    match e.kind() {
+        ::csv::ErrorKind::Io(_) => LogError::Io {
+            source_name: source_name.to_string(),
             error: io::Error::other(e.to_string()),
         },
         _ => LogError::Csv {
-            source_name: name(),
+            source_name: source_name.to_string(),
             line: e.position().map_or(0, |p| p.line()),
             message: e.to_string(),
         },
-    };
-    let bad_row = |line: u64, reason: String| LogError::BadRow {
-        source_name: name(),
-        line,
-        reason,
-    };
-    let header_bytes = rdr.byte_headers().map_err(csv_err)?.clone();
-    let header_line = header_bytes.position().map_or(1, |p| p.line());
-    let header = Header::new(&text(header_bytes).map_err(|r| bad_row(header_line, r))?);
-    if header.is_empty() {
-        return Err(LogError::Empty {
-            source_name: name(),
-            expected: format!("{}, {}, {}", columns.time, columns.position, columns.input),
-        });
     }
-    let find = |col: &str, role: &'static str| {
-        header.find(col, role).map_err(|m| LogError::MissingColumn {
-            source_name: name(),
-            column: m.column,
-            role: m.role,
-            found: m.found,
-            hint: m.hint,
-        })
-    };
-    let idx = [
-        Some(find(&columns.time, "time")?),
-        Some(find(&columns.position, "position")?),
-        Some(find(&columns.input, "input")?),
-    ];
-    let names = [&columns.time, &columns.position, &columns.input];
-    let mut log = Log::default();
-    let mut bytes = ::csv::ByteRecord::new();
-    let mut last_data = None;
-    while rdr.read_byte_record(&mut bytes).map_err(csv_err)? {
-        let line = bytes.position().map_or(0, |p| p.line());
-        let record = text(std::mem::take(&mut bytes)).map_err(|r| bad_row(line, r))?;
-        if row::is_blank(&record) {
-            last_data = None;
-            bytes = record.into_byte_record();
-            continue;
-        }
-        last_data = Some(line);
-        if record.len() > header.len() {
-            return Err(bad_row(line, row::long_row(record.len(), header.len())));
-        }
-        let r = row::parse_row(&record, idx, 0.0, policy).map_err(|e| match e {
-            FieldError::Short { column, found } => LogError::ShortRow {
-                source_name: name(),
-                line,
-                found,
-                expected: header.len(),
-                column: names[column].clone(),
-            },
-            FieldError::NotANumber { column, text } => LogError::NotANumber {
-                source_name: name(),
-                line,
-                column: names[column].clone(),
-                text,
-            },
-            FieldError::NotFinite { column, text } => LogError::NotFinite {
-                source_name: name(),
-                line,
-                column: names[column].clone(),
-                text,
-            },
-        })?;
-        bytes = record.into_byte_record();
-        let (vals, stamp) = (r.values, r.stamp);
-        if let (Some(&prev), Some(prev_stamp)) = (log.t.last(), log.stamp.last()) {
-            if stamp.since(prev_stamp) <= 0.0 {
-                return Err(LogError::TimeNotIncreasing {
-                    source_name: name(),
-                    line,
-                    column: columns.time.clone(),
-                    value: vals[0],
-                    previous: prev,
-                });
-            }
-        }
-        log.t.push(vals[0]);
-        log.stamp.push(stamp);
-        log.position.push(vals[1]);
-        log.input.push(vals[2]);
-        log.line.push(line);
-    }
-    if let (Some(line), true) = (last_data, rdr.get_ref().cut_inside_a_row()) {
-        return Err(bad_row(line, row::NO_LINE_END.into()));
-    }
-    if log.is_empty() {
-        return Err(LogError::NoRows {
-            source_name: name(),
-        });
-    }
-    Ok(log)
 }
 
 /// A record's fields as text, or why not ([`row::invalid_utf8`]).

@@ -17,7 +17,7 @@ pub mod mat;
 pub mod mat5;
 pub mod row;
 
-pub use self::csv::{parse_csv, parse_csv_with, read_csv};
+pub use self::csv::{parse_csv, parse_csv_with, read_csv, CsvRows, LogRow};
 pub use self::mat::{parse_mat, parse_mat_with};
 
 /// Names of the three columns of a log.
@@ -112,10 +112,11 @@ impl Stamp {
                 Err(_) => return Self::from_f64(v),
             }
         };
+        // ".ddd" parses as "0.ddd" does (no allocation per row).
         let frac: f64 = if fp.is_empty() {
             0.0
         } else {
-            format!("0.{fp}").parse().unwrap_or(0.0)
+            body[ip.len()..].parse().unwrap_or(0.0)
         };
         if neg {
             Self {
@@ -401,6 +402,18 @@ pub enum LogError {
 /// Read a log from a file: a MATLAB level-5 MAT-file (by its header, whatever the name) or CSV.
 pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     read_log_with(path, columns, BadSamples::Error)
+}
+
+/// Whether `path` is read as a MAT-file (by its header, or its `.mat` name) rather than CSV.
+pub fn is_mat(path: &Path) -> io::Result<bool> {
+    use std::io::Read as _;
+    let mut head = Vec::with_capacity(20);
+    std::fs::File::open(path)?.take(19).read_to_end(&mut head)?;
+    Ok(head.starts_with(b"MATLAB 5.0 MAT-file")
+        || head.starts_with(b"MATLAB 7.3 MAT-file")
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mat")))
 }
 
 /// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in

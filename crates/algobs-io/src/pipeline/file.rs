@@ -1,0 +1,152 @@
+//! `estimate` on a CSV file in bounded memory: the rows are read and parsed on a thread of
+//! their own ([`CsvRows`], in chunks), estimated and formatted on the caller's, and written as
+//! they come, so that the peak memory does not grow with the log and the parsing runs beside
+//! the estimator. The rows, their checks and the output bytes are those of
+//! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
+
+use super::{Pipeline, PipelineError, Prep};
+use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
+use crate::run::{EstimateOptions, WindowTooLong};
+use std::io::{self, Write};
+use std::path::Path;
+use std::sync::mpsc;
+
+/// Rows per chunk between the reading thread and the estimator.
+const CHUNK: usize = 4096;
+/// Output bytes gathered before each write.
+const FLUSH: usize = 1 << 16;
+
+/// Why estimating a file stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The log is bad (a row, the header, the file).
+    #[error(transparent)]
+    Log(#[from] LogError),
+    /// A row stops the pipeline (a gap, a wrap jump, a window too short for the step).
+    #[error(transparent)]
+    Pipeline(#[from] PipelineError),
+    /// The window is longer than the log.
+    #[error(transparent)]
+    Window(#[from] WindowTooLong),
+    /// Writing the output failed.
+    #[error("writing the output: {0}")]
+    Write(#[source] io::Error),
+}
+
+/// Where the reading is, for progress: bytes read of the file's `total`.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Bytes read so far.
+    pub read: u64,
+    /// The file's size.
+    pub total: u64,
+}
+
+/// Estimate the CSV log at `path` into `out` (header, then one line per row), row by row; the
+/// pipeline is returned for its warnings and counts. A finite `window` longer than the log
+/// (`--window`) is an error at the end, after the rows were written (a file output written
+/// with [`crate::write::write_atomically`] is then not created). `progress` is called after
+/// each chunk of rows.
+#[allow(clippy::too_many_arguments)]
+pub fn estimate_csv(
+    path: &Path,
+    columns: &Columns,
+    policy: BadSamples,
+    options: EstimateOptions,
+    prep: Prep,
+    window: Option<f64>,
+    out: &mut dyn Write,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Pipeline, FileError> {
+    let name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|error| LogError::Io {
+        source_name: name.clone(),
+        error,
+    })?;
+    let total = file.metadata().map(|m| m.len()).unwrap_or(0);
+    // The header is read here: a missing column fails before anything is written.
+    let mut rows = CsvRows::new(&name, file, columns, policy)?;
+    let (tx, rx) = mpsc::sync_channel::<Result<(Vec<LogRow>, u64), LogError>>(4);
+    std::thread::scope(|scope| {
+        scope.spawn(move || loop {
+            let mut chunk = Vec::with_capacity(CHUNK);
+            let end = loop {
+                match rows.next_row() {
+                    Ok(Some(r)) => {
+                        chunk.push(r);
+                        if chunk.len() == CHUNK {
+                            break Ok(false);
+                        }
+                    }
+                    Ok(None) => break Ok(true),
+                    Err(e) => break Err(e),
+                }
+            };
+            let read = rows.bytes_read();
+            let stop = !matches!(end, Ok(false));
+            let sent = match end {
+                Err(e) if chunk.is_empty() => tx.send(Err(e)),
+                Err(e) => tx.send(Ok((chunk, read))).and_then(|_| tx.send(Err(e))),
+                Ok(_) => tx.send(Ok((chunk, read))),
+            };
+            // The estimator stopped listening (an error of its own): stop reading.
+            if stop || sent.is_err() {
+                break;
+            }
+        });
+        let result = consume(&rx, options, prep, &name, out, total, progress);
+        // Unblock the reader if it is still sending.
+        drop(rx);
+        let (pipe, first, last) = result?;
+        if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
+        {
+            let span = last.since(&first) * prep.time_scale.unwrap_or(1.0);
+            if w > span {
+                return Err(WindowTooLong { window: w, span }.into());
+            }
+        }
+        Ok(pipe)
+    })
+}
+
+type Consumed = (Pipeline, Option<Stamp>, Option<Stamp>);
+
+fn consume(
+    rx: &mpsc::Receiver<Result<(Vec<LogRow>, u64), LogError>>,
+    options: EstimateOptions,
+    prep: Prep,
+    name: &str,
+    out: &mut dyn Write,
+    total: u64,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Consumed, FileError> {
+    let mut pipe = Pipeline::new(options, prep, name);
+    let mut text = String::with_capacity(2 * FLUSH);
+    let (mut first, mut last) = (None, None);
+    let write = |out: &mut dyn Write, text: &mut String| {
+        out.write_all(text.as_bytes()).map_err(FileError::Write)?;
+        text.clear();
+        Ok::<(), FileError>(())
+    };
+    for msg in rx.iter() {
+        let (chunk, read) = msg?;
+        if first.is_none() {
+            text.push_str(&pipe.header(false));
+            text.push('\n');
+            first = chunk.first().map(|r| r.stamp);
+        }
+        for r in &chunk {
+            let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
+            pipe.push_line(&mut text, r.t, r.position, r.input, &o, None);
+            text.push('\n');
+            if text.len() >= FLUSH {
+                write(out, &mut text)?;
+            }
+        }
+        last = chunk.last().map(|r| r.stamp).or(last);
+        progress(Progress { read, total });
+    }
+    write(out, &mut text)?;
+    out.flush().map_err(FileError::Write)?;
+    Ok((pipe, first, last))
+}
