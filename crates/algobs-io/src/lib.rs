@@ -39,6 +39,7 @@
 //! - [`identify`]: A, B, Coulomb friction and offset from a log (modulating functions), with
 //!   its small dense linear algebra ([`identify::linalg`]);
 //! - [`write`](mod@write): atomic file writing and CSV number formatting;
+//! - [`decimate`]: min/max per pixel column for figures of long logs;
 //! - [`sim`]: the DC motor, its inputs, noise, and open- and closed-loop runs.
 //!
 //! ## What the bindings call
@@ -51,6 +52,7 @@
 //!   time base, units and gaps.
 #![forbid(unsafe_code)]
 
+pub mod decimate;
 pub mod identify;
 pub mod pipeline;
 pub mod read;

@@ -5,9 +5,9 @@ use crate::args::EstimateArgs;
 use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
 use algobs_io::pipeline::{self, Prep};
-use algobs_io::read;
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
+use algobs_io::{decimate, read};
 use algobs_lab::estimate_plot::{estimate_figure, write_figure};
 use anyhow::{bail, Context, Result};
 use std::io::{IsTerminal, Write};
@@ -81,10 +81,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         pipeline::write_rows(w, &pipe, &data, &outputs, friction_text.as_deref())
     };
     if let Some(path) = &args.plot {
-        write_figure(
-            &estimate_figure(&data, &estimates, friction.as_deref()),
-            path,
-        )?;
+        // A long log is drawn through the min and max of each pixel column.
+        let (log, est, fr) = decimate::for_figure(&data, &estimates, friction.as_deref());
+        write_figure(&estimate_figure(&log, &est, fr.as_deref()), path)?;
     }
     match output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
