@@ -45,7 +45,11 @@ fn claims_table(claims: &[Claim], figs: &[Shown]) -> String {
     for c in claims {
         let rows = c.checks.len() + usize::from(c.explanation.is_some());
         for (i, k) in c.checks.iter().enumerate() {
-            h += "<tr>";
+            h += &if i == 0 {
+                format!("<tr id=\"claim-{}\">", c.id)
+            } else {
+                "<tr>".to_string()
+            };
             if i == 0 {
                 h += &format!(
                     "<td rowspan=\"{rows}\" title=\"{}\">{}</td>",
@@ -102,7 +106,10 @@ fn figure(f: &Shown) -> String {
         f.label,
         inline_svg(&f.svg),
         f.label,
-        esc(&f.caption)
+        f.claims.iter().fold(esc(&f.caption), |c, n| c.replace(
+            &format!("Supports claim {n}"),
+            &format!("Supports <a href=\"#claim-{n}\">claim {n}</a>")
+        ))
     )
 }
 
