@@ -113,7 +113,7 @@ fn paper_runs_on_another_motor_and_records_it() {
 
 /// Headless Chromium's command (Debian's package `chromium`), or None when it is missing: then
 /// the browser test skips with a message, except in CI (`CI=true`), where it fails.
-fn chromium() -> Option<Vec<String>> {
+fn chromium() -> Option<(Vec<String>, tempfile::TempDir)> {
     let found = Command::new("chromium")
         .arg("--version")
         .output()
@@ -128,24 +128,23 @@ fn chromium() -> Option<Vec<String>> {
         );
         return None;
     }
-    let profile = tempfile::tempdir().unwrap().keep();
-    Some(
-        [
-            "chromium",
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([format!("--user-data-dir={}", profile.display())])
-        .collect(),
-    )
+    let profile = tempfile::tempdir().unwrap();
+    let args = [
+        "chromium",
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([format!("--user-data-dir={}", profile.path().display())])
+    .collect();
+    Some((args, profile))
 }
 
 /// Run chromium with `args`, at most 120 s; its stdout.
@@ -202,7 +201,10 @@ fn probe(base: &[String], page: &std::path::Path, width: u32) -> Vec<serde_json:
 
 #[test]
 fn report_renders_in_chromium_with_every_figure_captioned() {
-    let Some(base) = chromium() else { return };
+    // The browser's profile lives as long as the test.
+    let Some((base, _profile)) = chromium() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("paper");
     let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
