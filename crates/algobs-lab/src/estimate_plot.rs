@@ -74,7 +74,7 @@ pub fn estimate_figure_with(
             log.position.clone(),
         )],
     )];
-    let states: [(&str, &str, &str, &str, Option<&[f64]>, Vec<f64>); 2] = [
+    let states = [
         (
             "Velocity",
             "velocity θ̇ (unit/s)",
@@ -170,7 +170,6 @@ mod tests {
                 velocity: 1.0 + 1e-6,
                 acceleration: 0.0,
                 disturbance: Some(0.0),
-                ..Estimate::default()
             })
             .collect();
         let ones = vec![1.0; t.len()];
