@@ -34,7 +34,7 @@ PY
 echo "log: $rows rows, $(du -h "$log" | cut -f1)"
 measure() {
     # wall seconds and peak resident MB of a command
-    /usr/bin/time -v "$@" 2>"$dir/time" >/dev/null || { cat "$dir/time" >&2; exit 1; }
+    /usr/bin/time -v "$@" 2>"$dir/time" >"$dir/stdout" || { cat "$dir/time" >&2; exit 1; }
     wall=$(grep 'Elapsed (wall clock)' "$dir/time" | awk '{print $NF}' | awk -F: '{ if (NF == 3) print $1*3600 + $2*60 + $3; else print $1*60 + $2 }')
     peak=$(grep 'Maximum resident' "$dir/time" | awk '{printf "%.0f", $NF / 1024}')
     echo "$wall $peak"
@@ -43,5 +43,5 @@ read -r a_wall a_peak < <(measure ./target/release/algobs estimate --input "$log
     --a 61.14 --b 15.14 --output "$dir/algobs.csv")
 read -r p_wall p_peak < <(measure "$py" scripts/bench_vs_polars.py "$log" "$dir/polars.csv")
 echo "algobs estimate: ${a_wall} s, peak ${a_peak} MB"
-echo "polars + numpy : ${p_wall} s, peak ${p_peak} MB (one Python process, imports included)"
+echo "polars + numpy : ${p_wall} s, peak ${p_peak} MB (one Python process; $(cat "$dir/stdout") s of it from the imports on)"
 [ "$(head -1 "$dir/algobs.csv")" = "$(head -1 "$dir/polars.csv")" ] || echo "warning: the headers differ"

@@ -101,7 +101,9 @@ where
         fill(&mut w)?;
         w.flush().map_err(err)?;
     }
-    tmp.as_file().sync_all().map_err(err)?;
+    // No fsync: the promise is no partial file on an error or a signal, which the rename keeps;
+    // durability across a power loss is the file system's (an fsync of a 100 MB output took
+    // longer than computing it).
     // A temporary file is private (0600); the result gets the permissions of the file it
     // replaces, or the usual 0644 for a new file.
     let perms = match fs::metadata(path) {
