@@ -18,8 +18,9 @@ use csv::StringRecord;
 /// `#` skipped as comments.
 pub fn builder(delimiter: u8) -> csv::ReaderBuilder {
     let mut b = csv::ReaderBuilder::new();
+    // Fields are trimmed where they are read ([`Header::new`], [`is_blank`], [`parse_row`]):
+    // the csv crate's trimming copies every record.
     b.flexible(true)
-        .trim(csv::Trim::All)
         .delimiter(delimiter)
         .comment(Some(COMMENT));
     b
@@ -206,7 +207,12 @@ impl Splitter {
 
 /// Whether a record is a blank line.
 pub fn is_blank(record: &StringRecord) -> bool {
-    record.is_empty() || (record.len() == 1 && record[0].is_empty())
+    record.is_empty() || (record.len() == 1 && trim(&record[0]).is_empty())
+}
+
+/// A field without its leading and trailing ASCII whitespace.
+pub fn trim(field: &str) -> &str {
+    field.trim_matches(|c: char| c.is_ascii_whitespace())
 }
 
 /// A header's column names.
@@ -234,7 +240,7 @@ impl Header {
     /// The header of a record.
     pub fn new(record: &StringRecord) -> Self {
         Self {
-            names: record.iter().map(str::to_string).collect(),
+            names: record.iter().map(|f| trim(f).to_string()).collect(),
         }
     }
 
@@ -364,10 +370,10 @@ pub fn parse_row(
     let mut stamp = Stamp::from_f64(time);
     for (column, i) in idx.iter().enumerate() {
         let Some(i) = *i else { continue };
-        let text = record.get(i).ok_or(FieldError::Short {
+        let text = trim(record.get(i).ok_or(FieldError::Short {
             column,
             found: record.len(),
-        })?;
+        })?);
         values[column] = parse_number(text, column > 0 && policy == BadSamples::Restart).map_err(
             |not_a_number| {
                 let text = preview(text);
