@@ -13,6 +13,7 @@ fuzz_target!(|data: &[u8]| {
         time: "t".into(),
         position: "qm".into(),
         input: "vir".into(),
+        ..Columns::default()
     };
     for policy in [BadSamples::Error, BadSamples::Restart] {
         if let Ok(log) = parse_mat_with("fuzz.mat", &bytes, &cols, policy) {
