@@ -9,7 +9,7 @@ pub mod stream;
 
 use crate::args::ColumnArgs;
 use algobs_io::read::{self, Log};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::Path;
 
@@ -26,9 +26,9 @@ fn read_log(input: &Path, columns: &ColumnArgs) -> Result<Log> {
 /// success) where `print!` would panic.
 fn print(text: &str) -> Result<()> {
     let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())?;
-    out.flush()?;
-    Ok(())
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .context("writing to stdout")
 }
 
 /// Print warnings to stderr.
