@@ -151,6 +151,11 @@ pub fn push_estimate_row(out: &mut String, t: f64, position: f64, input: f64, e:
         }
         push_number(out, x);
     }
+    push_estimates(out, e);
+}
+
+/// The estimate columns of [`estimate_row`] (from the comma after the echoed input on).
+pub fn push_estimates(out: &mut String, e: &Estimate) {
     if e.ready {
         out.push(',');
         push_number(out, e.velocity);

@@ -170,6 +170,44 @@ pub fn push_number(out: &mut String, x: f64) {
     };
 }
 
+/// Whether a number's text is exactly what [`number`] prints for its value, so that it can be
+/// echoed as it is: a plain decimal (`-`, digits, a point and digits) without leading zeros
+/// or trailing zeros after the point, at most 15 significant digits, and a magnitude in
+/// `[1e-5, 1e16)` (or zero). Then the text is the shortest that reads back as its value (two
+/// decimals of at most 15 digits never round to the same `f64`), which is what `number`
+/// prints, in the same notation.
+pub fn is_shortest(text: &str) -> bool {
+    let b = text.as_bytes();
+    let body = b.strip_prefix(b"-").unwrap_or(b);
+    let (int, frac) = match body.iter().position(|&c| c == b'.') {
+        Some(i) => (&body[..i], Some(&body[i + 1..])),
+        None => (body, None),
+    };
+    let digits = |s: &[u8]| s.iter().all(u8::is_ascii_digit);
+    if int.is_empty() || !digits(int) || int.len() > 16 || (int.len() > 1 && int[0] == b'0') {
+        return false;
+    }
+    let frac = match frac {
+        Some(f) if f.is_empty() || !digits(f) || f.last() == Some(&b'0') => return false,
+        Some(f) => f,
+        None => &[][..],
+    };
+    let (lead, sig) = if int == b"0" {
+        // 0.000ddd: the zeros after the point are not significant.
+        let zeros = frac.iter().take_while(|&&c| c == b'0').count();
+        if frac.is_empty() {
+            return true;
+        }
+        (zeros, frac.len() - zeros)
+    } else {
+        let int_sig = int.len();
+        // Trailing zeros of the integer part count: they are digits of the shortest form.
+        (0, int_sig + frac.len())
+    };
+    // Below 1e-5: exponent form.
+    lead <= 4 && sig <= 15
+}
+
 /// An output path that is the input file.
 #[derive(Debug, thiserror::Error)]
 #[error("{} is the input file; choose another output path (the input is never modified)", .0.display())]
@@ -226,6 +264,74 @@ mod tests {
             assert!(number(x).len() < 30, "{}", number(x));
         }
         assert_eq!(number(0.001), "0.001");
+    }
+
+    #[test]
+    fn shortest_texts_are_what_number_prints() {
+        let mut z = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: u64| {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            z % m
+        };
+        let mut checked = 0;
+        for _ in 0..300_000 {
+            let mut t = String::new();
+            if next(2) == 0 {
+                t.push('-');
+            }
+            let int_len = next(18) as usize;
+            for k in 0..int_len.max(1) {
+                let d = if int_len == 0 { 0 } else { next(10) };
+                t.push(char::from(
+                    b'0' + if k == 0 && int_len > 1 {
+                        d.max(1) as u8
+                    } else {
+                        d as u8
+                    },
+                ));
+            }
+            if next(3) > 0 {
+                t.push('.');
+                for _ in 0..next(19) {
+                    t.push(char::from(b'0' + next(10) as u8));
+                }
+            }
+            let v: f64 = match t.parse() {
+                Ok(v) => v,
+                Err(_) => continue,
+            };
+            if is_shortest(&t) {
+                assert_eq!(number(v), t, "{t}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+        for (t, yes) in [
+            ("0", true),
+            ("-0", true),
+            ("0.5", true),
+            ("100", true),
+            ("0.00001", true),
+            ("0.000001", false),
+            ("1.0", false),
+            ("01", false),
+            (".5", false),
+            ("1e3", false),
+            ("+1", false),
+            ("0.1234567890123456", false),
+            ("9999999999999999", false),
+            // 16 digits: not taken (zeros of the integer part are counted, conservatively).
+            ("1000000000000000", false),
+            ("100000000000000", true),
+            ("NaN", false),
+        ] {
+            assert_eq!(is_shortest(t), yes, "{t}");
+            if yes {
+                assert_eq!(number(t.parse().unwrap()), t);
+            }
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! `estimate` on a CSV file in bounded memory: the rows are read and parsed on a thread of
-//! their own ([`CsvRows`], in chunks), estimated and formatted on the caller's, and written as
-//! they come, so that the peak memory does not grow with the log and the parsing runs beside
+//! their own ([`CsvRows`], in chunks, with the texts of the echoed columns where they are the
+//! numbers' shortest forms), estimated and formatted on the caller's, and written as they
+//! come, so that the peak memory does not grow with the log and the parsing runs beside
 //! the estimator. The rows, their checks and the output bytes are those of
 //! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
 
@@ -66,15 +67,21 @@ pub fn estimate_csv(
     let total = file.metadata().map(|m| m.len()).unwrap_or(0);
     // The header is read here: a missing column fails before anything is written.
     let mut rows = CsvRows::new(&name, file, columns, policy)?;
-    let (tx, rx) = mpsc::sync_channel::<Result<(Vec<LogRow>, u64), LogError>>(4);
+    let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(4);
     std::thread::scope(|scope| {
         scope.spawn(move || loop {
-            let mut chunk = Vec::with_capacity(CHUNK);
+            let mut chunk = Chunk {
+                rows: Vec::with_capacity(CHUNK),
+                echo: String::with_capacity(64 * CHUNK),
+                ends: Vec::with_capacity(CHUNK),
+                read: 0,
+            };
             let end = loop {
-                match rows.next_row() {
+                match rows.next_row_echo(Some(&mut chunk.echo)) {
                     Ok(Some(r)) => {
-                        chunk.push(r);
-                        if chunk.len() == CHUNK {
+                        chunk.rows.push(r);
+                        chunk.ends.push(chunk.echo.len());
+                        if chunk.rows.len() == CHUNK {
                             break Ok(false);
                         }
                     }
@@ -82,12 +89,12 @@ pub fn estimate_csv(
                     Err(e) => break Err(e),
                 }
             };
-            let read = rows.bytes_read();
+            chunk.read = rows.bytes_read();
             let stop = !matches!(end, Ok(false));
             let sent = match end {
-                Err(e) if chunk.is_empty() => tx.send(Err(e)),
-                Err(e) => tx.send(Ok((chunk, read))).and_then(|_| tx.send(Err(e))),
-                Ok(_) => tx.send(Ok((chunk, read))),
+                Err(e) if chunk.rows.is_empty() => tx.send(Err(e)),
+                Err(e) => tx.send(Ok(chunk)).and_then(|_| tx.send(Err(e))),
+                Ok(_) => tx.send(Ok(chunk)),
             };
             // The estimator stopped listening (an error of its own): stop reading.
             if stop || sent.is_err() {
@@ -111,8 +118,19 @@ pub fn estimate_csv(
 
 type Consumed = (Pipeline, Option<Stamp>, Option<Stamp>);
 
+/// Rows read, with their echoed columns' text (formatted on the reading thread).
+struct Chunk {
+    rows: Vec<LogRow>,
+    /// The rows' `t,position,input` texts, one after the other.
+    echo: String,
+    /// Where each row's text ends in `echo`.
+    ends: Vec<usize>,
+    /// Bytes of the file read so far.
+    read: u64,
+}
+
 fn consume(
-    rx: &mpsc::Receiver<Result<(Vec<LogRow>, u64), LogError>>,
+    rx: &mpsc::Receiver<Result<Chunk, LogError>>,
     options: EstimateOptions,
     prep: Prep,
     name: &str,
@@ -129,22 +147,33 @@ fn consume(
         Ok::<(), FileError>(())
     };
     for msg in rx.iter() {
-        let (chunk, read) = msg?;
+        let chunk = msg?;
         if first.is_none() {
             text.push_str(&pipe.header(false));
             text.push('\n');
-            first = chunk.first().map(|r| r.stamp);
+            first = chunk.rows.first().map(|r| r.stamp);
         }
-        for r in &chunk {
+        let mut start = 0;
+        for (r, &end) in chunk.rows.iter().zip(&chunk.ends) {
             let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
-            pipe.push_line(&mut text, r.t, r.position, r.input, &o, None);
+            if end > start {
+                // The texts as read are the numbers' shortest forms.
+                text.push_str(&chunk.echo[start..end]);
+                pipe.push_tail(&mut text, &o, None);
+            } else {
+                pipe.push_line(&mut text, r.t, r.position, r.input, &o, None);
+            }
+            start = end;
             text.push('\n');
             if text.len() >= FLUSH {
                 write(out, &mut text)?;
             }
         }
-        last = chunk.last().map(|r| r.stamp).or(last);
-        progress(Progress { read, total });
+        last = chunk.rows.last().map(|r| r.stamp).or(last);
+        progress(Progress {
+            read: chunk.read,
+            total,
+        });
     }
     write(out, &mut text)?;
     out.flush().map_err(FileError::Write)?;

@@ -26,7 +26,8 @@ mod prep;
 pub use self::prep::*;
 
 use crate::read::{BadSamples, Log, Stamp};
-use crate::run::{push_estimate_row, EstimateOptions, EstimatorKind, ESTIMATE_HEADER};
+use crate::run::{push_estimates, EstimateOptions, EstimatorKind, ESTIMATE_HEADER};
+use crate::write::push_number;
 use algobs::{Estimate, InputModel, Sample, StateEstimator};
 
 /// Why rows lack an estimate, counted as they go.
@@ -124,7 +125,19 @@ impl Pipeline {
         out: &Output,
         friction: Option<&str>,
     ) {
-        push_estimate_row(s, t_raw, position, input, &out.estimate);
+        for (k, x) in [t_raw, position, input].into_iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            push_number(s, x);
+        }
+        self.push_tail(s, out, friction);
+    }
+
+    /// The columns of [`Pipeline::line`] after the echoed input (from its comma on), for a
+    /// caller that wrote the echoed columns itself.
+    pub fn push_tail(&self, s: &mut String, out: &Output, friction: Option<&str>) {
+        push_estimates(s, &out.estimate);
         if let Some(f) = friction {
             s.push(',');
             s.push_str(f);

@@ -2,6 +2,7 @@
 
 use super::row::{self, FieldError, Header};
 use super::{BadSamples, Columns, Log, LogError, Stamp};
+use crate::write;
 use std::io::{self, BufRead, Read};
 use std::path::Path;
 
@@ -164,6 +165,17 @@ impl<R: Read> CsvRows<R> {
 
     /// The next row; `None` at the end (a file without rows is an error).
     pub fn next_row(&mut self) -> Result<Option<LogRow>, LogError> {
+        self.next_row_echo(None)
+    }
+
+    /// [`CsvRows::next_row`], appending to `echo` the row's time, position and input texts
+    /// (`t,position,input`, no line end) when each is what [`crate::write::number`] prints for
+    /// its value ([`crate::write::is_shortest`]), so that `estimate` echoes them without
+    /// formatting; nothing otherwise.
+    pub fn next_row_echo(
+        &mut self,
+        mut echo: Option<&mut String>,
+    ) -> Result<Option<LogRow>, LogError> {
         let name = || self.name.clone();
         let bad_row = |line: u64, reason: String| LogError::BadRow {
             source_name: self.name.clone(),
@@ -221,8 +233,20 @@ impl<R: Read> CsvRows<R> {
                     text,
                 },
             })?;
-            self.bytes = Some(record.into_byte_record());
             let (vals, stamp) = (r.values, r.stamp);
+            if let Some(out) = echo.as_deref_mut() {
+                let texts = self
+                    .idx
+                    .map(|i| i.and_then(|i| record.get(i)).map(row::trim).unwrap_or(""));
+                if texts.iter().all(|t| write::is_shortest(t)) {
+                    out.push_str(texts[0]);
+                    for t in &texts[1..] {
+                        out.push(',');
+                        out.push_str(t);
+                    }
+                }
+            }
+            self.bytes = Some(record.into_byte_record());
             if let Some((prev, prev_stamp)) = self.prev {
                 if stamp.since(&prev_stamp) <= 0.0 {
                     return Err(LogError::TimeNotIncreasing {
