@@ -20,9 +20,7 @@ pub fn builder(delimiter: u8) -> csv::ReaderBuilder {
     let mut b = csv::ReaderBuilder::new();
     // Fields are trimmed where they are read ([`Header::new`], [`is_blank`], [`parse_row`]):
     // the csv crate's trimming copies every record.
-    b.flexible(true)
-        .delimiter(delimiter)
-        .comment(Some(COMMENT));
+    b.flexible(true).delimiter(delimiter).comment(Some(COMMENT));
     b
 }
 
