@@ -1,11 +1,14 @@
-//! `estimate` streams a CSV file (no --identify, no --plot): the same bytes as the whole-log
-//! path that --plot takes, and an error late in the file leaves no output file.
+//! `estimate` streams a CSV file (without --identify, with or without --plot): the same bytes
+//! as the whole-log path of the library, and an error late in the file leaves no output file.
 
 mod common;
 use common::*;
 
 #[test]
 fn the_streamed_and_the_whole_log_paths_write_the_same_bytes() {
+    use algobs_io::pipeline::{self, Prep};
+    use algobs_io::read::{read_log_with, BadSamples, Columns};
+    use algobs_io::run::{EstimateOptions, EstimatorKind};
     let dir = tempfile::tempdir().unwrap();
     let mut rng = Rng(7);
     let mut t = 0.0;
@@ -16,32 +19,40 @@ fn the_streamed_and_the_whole_log_paths_write_the_same_bytes() {
         })
         .collect();
     let p = write(dir.path(), "log.csv", &exact_csv(&simulate(&times, 3.0)));
-    for extra in [
-        &[][..],
-        &["--on-bad-sample", "restart"][..],
-        &["--estimator", "algebraic"][..],
+    let model = algobs::MotorParams::new(A, B, 0.0).unwrap();
+    let fm = EstimatorKind::FiniteMemory { window: 0.1 };
+    for (extra, kind, policy) in [
+        (&[][..], fm, BadSamples::Error),
+        (&["--on-bad-sample", "restart"][..], fm, BadSamples::Restart),
+        (
+            &["--estimator", "algebraic"][..],
+            EstimatorKind::Algebraic,
+            BadSamples::Error,
+        ),
     ] {
         let out = dir.path().join("streamed.csv");
-        let mut a = vec!["--output", out.to_str().unwrap()];
-        a.extend_from_slice(extra);
-        let o = estimate(&p, &a);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let whole = dir.path().join("whole.csv");
         let svg = dir.path().join("fig.svg");
         let mut a = vec![
             "--output",
-            whole.to_str().unwrap(),
+            out.to_str().unwrap(),
             "--plot",
             svg.to_str().unwrap(),
         ];
         a.extend_from_slice(extra);
         let o = estimate(&p, &a);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert_eq!(
-            std::fs::read(&out).unwrap(),
-            std::fs::read(&whole).unwrap(),
-            "{extra:?}"
-        );
+        assert!(std::fs::metadata(&svg).unwrap().len() > 1000);
+        // The whole log through the library's path.
+        let log = read_log_with(&p, &Columns::default(), policy).unwrap();
+        let prep = Prep {
+            policy,
+            ..Prep::default()
+        };
+        let (rows, pipe) =
+            pipeline::run(&log, EstimateOptions::new(kind, model), prep, "x").unwrap();
+        let mut whole = Vec::new();
+        pipeline::write_rows(&mut whole, &pipe, &log, &rows, None).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), whole, "{extra:?}");
     }
 }
 

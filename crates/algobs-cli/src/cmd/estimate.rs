@@ -2,12 +2,13 @@
 
 use super::{read_log, warn};
 use crate::args::EstimateArgs;
+use algobs_io::decimate::{self, Decimator};
 use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
 use algobs_io::pipeline::{self, Prep};
+use algobs_io::read::{self, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
-use algobs_io::{decimate, read};
 use algobs_lab::estimate_plot::{estimate_figure, write_figure};
 use anyhow::{bail, Context, Result};
 use std::io::{IsTerminal, Write};
@@ -39,8 +40,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     let prep = args.columns.prep()?;
-    // Without --identify and --plot nothing needs the whole log: a CSV file streams through.
-    if !args.identify && args.plot.is_none() && read::is_mat(&args.input).is_ok_and(|m| !m) {
+    // Without --identify nothing needs the whole log: a CSV file streams through (a figure
+    // from the rows a min/max decimation keeps).
+    if !args.identify && read::is_mat(&args.input).is_ok_and(|m| !m) {
         return streamed(args, output, prep);
     }
     let data = read_log(&args.input, &args.columns)?;
@@ -114,15 +116,25 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     Ok(())
 }
 
-/// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]).
+/// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure
+/// (`--plot`) from a [`Decimator`].
 fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
     let spec = args.estimator.spec();
     let options = spec.options(args.columns.input_model.model(), None)?;
     let window = spec.finite_memory_window();
     let mut bar = Bar::new();
+    let mut figure = args
+        .plot
+        .as_ref()
+        .map(|_| Decimator::new(decimate::COLUMNS));
     let mut run = |w: &mut dyn Write| {
         let (columns, policy) = (args.columns.columns(), args.columns.policy());
         let mut progress = |p: Progress| bar.show(p);
+        let mut each = |r: &LogRow, o: &pipeline::Output| {
+            if let Some(d) = figure.as_mut() {
+                d.push(r, &o.estimate);
+            }
+        };
         pipeline::file::estimate_csv(
             &args.input,
             &columns,
@@ -131,6 +143,7 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
             prep,
             window,
             w,
+            &mut each,
             &mut progress,
         )
     };
@@ -164,6 +177,10 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
         }
     };
     bar.finish();
+    if let (Some(path), Some(d)) = (&args.plot, figure) {
+        let (log, est) = d.finish();
+        write_figure(&estimate_figure(&log, &est, None), path)?;
+    }
     let mut pipe = pipe;
     warn(pipe.take_warnings());
     warn(pipe.preprocessor().restart_summary());

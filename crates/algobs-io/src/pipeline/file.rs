@@ -5,7 +5,7 @@
 //! the estimator. The rows, their checks and the output bytes are those of
 //! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
 
-use super::{Pipeline, PipelineError, Prep};
+use super::{Output, Pipeline, PipelineError, Prep};
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
 use crate::run::{EstimateOptions, WindowTooLong};
 use std::io::{self, Write};
@@ -46,7 +46,8 @@ pub struct Progress {
 /// Estimate the CSV log at `path` into `out` (header, then one line per row), row by row; the
 /// pipeline is returned for its warnings and counts. A finite `window` longer than the log
 /// (`--window`) is an error at the end, after the rows were written (a file output written
-/// with [`crate::write::write_atomically`] is then not created). `progress` is called after
+/// with [`crate::write::write_atomically`] is then not created). `each` sees every row and its
+/// results (e.g. a [`crate::decimate::Decimator`] for a figure); `progress` is called after
 /// each chunk of rows.
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_csv(
@@ -57,6 +58,7 @@ pub fn estimate_csv(
     prep: Prep,
     window: Option<f64>,
     out: &mut dyn Write,
+    each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Pipeline, FileError> {
     let name = path.display().to_string();
@@ -101,7 +103,7 @@ pub fn estimate_csv(
                 break;
             }
         });
-        let result = consume(&rx, options, prep, &name, out, total, progress);
+        let result = consume(&rx, options, prep, &name, out, total, each, progress);
         // Unblock the reader if it is still sending.
         drop(rx);
         let (pipe, first, last) = result?;
@@ -129,6 +131,7 @@ struct Chunk {
     read: u64,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn consume(
     rx: &mpsc::Receiver<Result<Chunk, LogError>>,
     options: EstimateOptions,
@@ -136,6 +139,7 @@ fn consume(
     name: &str,
     out: &mut dyn Write,
     total: u64,
+    each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Consumed, FileError> {
     let mut pipe = Pipeline::new(options, prep, name);
@@ -156,6 +160,7 @@ fn consume(
         let mut start = 0;
         for (r, &end) in chunk.rows.iter().zip(&chunk.ends) {
             let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
+            each(r, &o);
             if end > start {
                 // The texts as read are the numbers' shortest forms.
                 text.push_str(&chunk.echo[start..end]);
