@@ -317,13 +317,8 @@ type Fit = (Vec<f64>, Vec<Vec<f64>>, f64, f64);
 /// Generalised least squares over windows of `k` correlated equations each: every window's
 /// rows are whitened with the Cholesky factor of their noise covariance
 /// `S_pq = sum_k (w_p'' - B w_p')(w_q'' - B w_q') dt^2` (white position noise), then ordinary
-/// least squares; returns estimate, covariance and residual RMS.
-fn gls(
-    eqs: &[Equation],
-    k: usize,
-    rows: impl Fn(&Equation) -> Vec<f64>,
-    b: f64,
-) -> Option<Fit> {
+/// least squares; returns estimate, covariance, residual RMS and relative residual.
+fn gls(eqs: &[Equation], k: usize, rows: impl Fn(&Equation) -> Vec<f64>, b: f64) -> Option<Fit> {
     let mut x = Vec::with_capacity(eqs.len());
     let mut y = Vec::with_capacity(eqs.len());
     for block in eqs.chunks(k) {
