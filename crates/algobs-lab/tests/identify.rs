@@ -103,8 +103,9 @@ fn intervals_cover_the_truth_about_95_percent_of_the_time() {
         let log = log_of((a, b, mu, off), 1e-3, 1e-3, seed, sine(0.5, 1.0), 20.0);
         let id = identify(&log, &opts()).unwrap();
         let est = [id.a, id.b, id.coulomb.unwrap(), id.offset.unwrap()];
+        let std = [id.std.a, id.std.b, id.std.coulomb, id.std.offset];
         for (i, truth) in [a, b, mu, off].iter().enumerate() {
-            if (est[i] - truth).abs() <= 1.96 * id.std[i] {
+            if (est[i] - truth).abs() <= 1.96 * std[i] {
                 inside[i] += 1;
             }
         }

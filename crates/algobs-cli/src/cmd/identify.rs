@@ -52,23 +52,35 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     )?;
     let u = UNITS;
     let t = &mut text;
-    row(t, "A", Some(id.a), id.std[0], u.a);
-    row(t, "B", Some(id.b), id.std[1], u.b);
-    row(t, "coulomb", id.coulomb, id.std[2], u.coulomb);
-    row(t, "offset", id.offset, id.std[3], u.coulomb);
+    row(t, "A", Some(id.a), id.std.a, u.a);
+    row(t, "B", Some(id.b), id.std.b, u.b);
+    row(t, "coulomb", id.coulomb, id.std.coulomb, u.coulomb);
+    row(t, "offset", id.offset, id.std.offset, u.coulomb);
     if let Some(k) = id.coulomb_plus_offset {
-        row(t, "coulomb+offset", Some(k), id.std[3], u.coulomb);
+        row(t, "coulomb+offset", Some(k), id.std.offset, u.coulomb);
     }
     if let Some(pd) = &id.per_direction {
         writeln!(
             t,
             "Per direction (theta'' + B+- theta' + coulomb+- sign(theta') = A V, forward +, backward -):"
         )?;
-        row(t, "A", Some(pd.a), pd.std[0], u.a);
-        row(t, "B+", Some(pd.b[0]), pd.std[1], u.b);
-        row(t, "B-", Some(pd.b[1]), pd.std[2], u.b);
-        row(t, "coulomb+", Some(pd.coulomb[0]), pd.std[3], u.coulomb);
-        row(t, "coulomb-", Some(pd.coulomb[1]), pd.std[4], u.coulomb);
+        row(t, "A", Some(pd.a), pd.std.a, u.a);
+        row(t, "B+", Some(pd.b[0]), pd.std.b[0], u.b);
+        row(t, "B-", Some(pd.b[1]), pd.std.b[1], u.b);
+        row(
+            t,
+            "coulomb+",
+            Some(pd.coulomb[0]),
+            pd.std.coulomb[0],
+            u.coulomb,
+        );
+        row(
+            t,
+            "coulomb-",
+            Some(pd.coulomb[1]),
+            pd.std.coulomb[1],
+            u.coulomb,
+        );
     }
     writeln!(
         t,

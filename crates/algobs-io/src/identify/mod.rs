@@ -79,8 +79,8 @@ pub struct Identification {
     pub offset: Option<f64>,
     /// `mu s + c` for the one direction `s` of the data, when `mu` and `c` are not separable.
     pub coulomb_plus_offset: Option<f64>,
-    /// Standard deviations, same order: `A`, `B`, `coulomb`, `offset` (or the combination).
-    pub std: [f64; 4],
+    /// Standard deviations of the estimates.
+    pub std: Std,
     /// Covariance of the estimated parameters (in the order above, 3x3 or 4x4).
     pub covariance: Vec<Vec<f64>>,
     /// Number of windows (equations).
@@ -109,8 +109,43 @@ pub struct PerDirection {
     pub b: [f64; 2],
     /// Coulomb coefficient moving forward, backward (both positive for friction opposing motion).
     pub coulomb: [f64; 2],
-    /// Standard deviations: `A`, `B+`, `B-`, `mu+`, `mu-`.
-    pub std: [f64; 5],
+    /// Standard deviations, same layout (forward, backward).
+    pub std: PerDirectionStd,
+}
+
+/// Standard deviations of an [`Identification`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Std {
+    /// Of `A`.
+    pub a: f64,
+    /// Of `B`.
+    pub b: f64,
+    /// Of the Coulomb coefficient (NaN when it is not separable from the offset).
+    pub coulomb: f64,
+    /// Of the offset, or of `coulomb_plus_offset` when the two are not separable.
+    pub offset: f64,
+}
+
+impl Std {
+    fn from_array([a, b, coulomb, offset]: [f64; 4]) -> Self {
+        Self {
+            a,
+            b,
+            coulomb,
+            offset,
+        }
+    }
+}
+
+/// Standard deviations of a [`PerDirection`] model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PerDirectionStd {
+    /// Of `A`.
+    pub a: f64,
+    /// Of `B` forward, backward.
+    pub b: [f64; 2],
+    /// Of the Coulomb coefficient forward, backward.
+    pub coulomb: [f64; 2],
 }
 
 /// Why identification failed.
@@ -429,7 +464,14 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             a: q[0],
             b: [q[1], q[2]],
             coulomb: [q[3], q[4]],
-            std: [0, 1, 2, 3, 4].map(|i| c[i][i].max(0.0).sqrt()),
+            std: {
+                let [a, b0, b1, c0, c1] = [0, 1, 2, 3, 4].map(|i| c[i][i].max(0.0).sqrt());
+                PerDirectionStd {
+                    a,
+                    b: [b0, b1],
+                    coulomb: [c0, c1],
+                }
+            },
         });
         Ok(Identification {
             per_direction,
@@ -438,7 +480,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             coulomb: Some(p[2]),
             offset: Some(p[3]),
             coulomb_plus_offset: None,
-            std: [0, 1, 2, 3].map(|i| cov[i][i].max(0.0).sqrt()),
+            std: Std::from_array([0, 1, 2, 3].map(|i| cov[i][i].max(0.0).sqrt())),
             covariance: cov,
             windows,
             residual_rms: rms,
@@ -458,7 +500,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             coulomb: None,
             offset: None,
             coulomb_plus_offset: Some(p[2]),
-            std: [sd(0), sd(1), f64::NAN, sd(2)],
+            std: Std::from_array([sd(0), sd(1), f64::NAN, sd(2)]),
             covariance: cov,
             windows,
             residual_rms: rms,
