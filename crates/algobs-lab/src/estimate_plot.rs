@@ -27,6 +27,17 @@ pub fn estimate_figure(log: &Log, est: &[Estimate], friction: Option<&[Option<f6
     estimate_figure_for(Role::FiniteMemory, log, est, friction)
 }
 
+/// The colour role of the estimator `kind` runs (the growing window for `--window inf`).
+pub fn role_of(kind: &algobs_io::run::EstimatorKind) -> Role {
+    use algobs_io::run::EstimatorKind;
+    match kind {
+        EstimatorKind::FiniteMemory { window } if window.is_infinite() => Role::GrowingWindow,
+        EstimatorKind::FiniteMemory { .. } => Role::FiniteMemory,
+        EstimatorKind::Algebraic => Role::Algebraic,
+        EstimatorKind::BackwardDifference => Role::BackwardDifference,
+    }
+}
+
 /// [`estimate_figure_with`] without true values.
 pub fn estimate_figure_for(
     role: Role,
@@ -157,6 +168,19 @@ pub fn write_figure(fig: &Figure, path: &Path) -> Result<(), FigureError> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn each_estimator_keeps_its_colour() {
+        use algobs_io::run::EstimatorKind;
+        let fm = |window| EstimatorKind::FiniteMemory { window };
+        assert_eq!(role_of(&fm(0.1)), Role::FiniteMemory);
+        assert_eq!(role_of(&fm(f64::INFINITY)), Role::GrowingWindow);
+        assert_eq!(role_of(&EstimatorKind::Algebraic), Role::Algebraic);
+        assert_eq!(
+            role_of(&EstimatorKind::BackwardDifference),
+            Role::BackwardDifference
+        );
+    }
+
     use super::*;
 
     #[test]

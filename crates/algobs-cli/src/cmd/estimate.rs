@@ -9,7 +9,7 @@ use algobs_io::pipeline::{self, Prep};
 use algobs_io::read::{self, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
-use algobs_lab::estimate_plot::{estimate_figure, write_figure};
+use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure};
 use anyhow::{bail, Context, Result};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -69,6 +69,8 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         None
     };
     let options = spec.options(model, id.as_ref())?;
+    // The estimator's colour in the figure (the same table as every figure's).
+    let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale)?;
     let (outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
     let estimates: Vec<algobs::Estimate> = outputs.iter().map(|o| o.estimate).collect();
@@ -85,7 +87,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         // A long log is drawn through the min and max of each pixel column.
         let (log, est, fr) = decimate::for_figure(&data, &estimates, friction.as_deref());
-        write_figure(&estimate_figure(&log, &est, fr.as_deref()), path)?;
+        write_figure(&estimate_figure_for(role, &log, &est, fr.as_deref()), path)?;
     }
     match output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
@@ -121,6 +123,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
 fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
     let spec = args.estimator.spec();
     let options = spec.options(args.columns.input_model.model(), None)?;
+    let role = role_of(&options.kind);
     let window = spec.finite_memory_window();
     let mut bar = Bar::new();
     let mut figure = args
@@ -179,7 +182,7 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
     bar.finish();
     if let (Some(path), Some(d)) = (&args.plot, figure) {
         let (log, est) = d.finish();
-        write_figure(&estimate_figure(&log, &est, None), path)?;
+        write_figure(&estimate_figure_for(role, &log, &est, None), path)?;
     }
     let mut pipe = pipe;
     warn(pipe.take_warnings());
