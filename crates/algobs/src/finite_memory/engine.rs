@@ -329,19 +329,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.tail += 1;
             self.tail_slot = if ts + 1 == self.cap { 0 } else { ts + 1 };
         }
-        if index == 0 || (self.tail == index && self.live) {
+        if index == 0 || self.tail == index {
             // The start, or a step longer than the window emptied it: it fills afresh, like
-            // a restart, with fresh accumulators.
-            self.t_fill = t;
-            self.acc[0].start(index, t, y);
-            self.acc[1].active = false;
-            self.serving = 0;
-            self.last_irregular = index;
-            if let Some(fast) = &mut self.uniform {
-                fast.reset();
-            }
-        } else if self.tail == index {
-            // (The same while the fast path served: the accumulators wake up empty.)
+            // a restart, with fresh accumulators (awake again if the fast path served).
             self.t_fill = t;
             self.live = true;
             self.acc[0].start(index, t, y);
