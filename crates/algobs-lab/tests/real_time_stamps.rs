@@ -341,3 +341,27 @@ fn the_switch_model_backfill_works_on_a_jittered_grid_and_reset_forgets_everythi
         assert_eq!(own.update(*s), fresh.update(*s));
     }
 }
+
+/// A clock that runs 5e-8 fast (every step `1e-3 (1 + 5e-8)`), at 100 rad/s: within the
+/// tolerance of a shared step model, which is corrected to first order, and not a uniform
+/// window for the kernels (its span is off by more than 1e-9), so no error of 5e-8 of the
+/// velocity (5e-6 rad/s) creeps in.
+#[test]
+fn a_clock_off_by_a_constant_fraction_is_still_exact() {
+    let p = MotorParams::new(61.14, 15.14, 0.0).unwrap();
+    let v = 100.0;
+    let volts = 15.14 * v / 61.14;
+    let mut obs = FiniteMemoryObserver::new(FiniteMemoryConfig::new(p, WINDOW, 1e-3)).unwrap();
+    let (mut t, mut worst) = (0.0, 0f64);
+    for k in 0..3000 {
+        if k > 0 {
+            t += 1e-3 * (1.0 + 5e-8);
+        }
+        let e = obs.update(Sample::new(t, 3.0 + v * t, volts));
+        if e.ready {
+            worst = worst.max((e.velocity - v).abs());
+        }
+    }
+    println!("clock 5e-8 fast at 100 rad/s: max velocity error {worst:.1e}");
+    assert!(worst < 1e-8, "{worst}");
+}

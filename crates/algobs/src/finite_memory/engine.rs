@@ -35,6 +35,11 @@ pub(crate) struct TimeWindow<S> {
     h: f64,
     f01: f64,
     f11: f64,
+    /// Derivatives of `F_01`, `F_11`, `G0`, `G1` with respect to the step, for the first-order
+    /// correction of a shared model (`d/dh [h^k phi_k(B h)] = h^(k-1) phi_(k-1)(B h)`).
+    df: [f64; 2],
+    dg0: [f64; 2],
+    dg1: [f64; 2],
     g0: [f64; 2],
     g1: [f64; 2],
     /// The ring of the window's samples (its length is the capacity).
@@ -98,6 +103,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             h: f64::NAN,
             f01: 0.0,
             f11: 1.0,
+            df: [0.0; 2],
+            dg0: [0.0; 2],
+            dg1: [0.0; 2],
             g0: [0.0; 2],
             g1: [0.0; 2],
             ring,
@@ -231,6 +239,12 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.f11 = e;
         self.g0 = [ah * h * p2, ah * p1];
         self.g1 = [ah * h * p3, ah * p2];
+        // d F01/dh = e^(-B h), d F11/dh = -B e^(-B h), d G0/dh = A (h phi1, e^(-B h)),
+        // d G1/dh = A (h (phi2 - phi3), phi1 - phi2) (from d/dh [h^k phi_k] = h^(k-1) phi_(k-1)
+        // with G1 = A (h^3 phi3, h^2 phi2)/h).
+        self.df = [e, -self.b * e];
+        self.dg0 = [ah * p1, self.a * e];
+        self.dg1 = [ah * (p2 - p3), self.a * (p1 - p2)];
     }
 
     /// `psi(tau)` from `tau` and `e = e^(-B tau)`.
@@ -405,7 +419,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             return None;
         }
         if let (Some(out), Some(fast)) = (fast_out, &self.uniform) {
-            if self.last_irregular <= self.tail && self.len() == fast.samples() {
+            if self.last_irregular <= self.tail
+                && self.len() == fast.samples()
+                && fast.spans(self.ring.as_ref()[self.tail_slot].t, t)
+            {
                 // A uniform window at the nominal step: the kernels' sliding form serves, and
                 // the accumulators rest until the grid is uneven again.
                 self.live = false;
@@ -488,6 +505,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if let Some(out) = out {
             if self.last_irregular <= self.tail
                 && (index + 1 - self.tail) as usize == fast.samples()
+                && fast.spans(self.ring.as_ref()[self.tail_slot].t, t)
             {
                 self.estimates += 1;
                 return Some(Some(out));
@@ -502,34 +520,44 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         Some(self.general_output(t, u_eff))
     }
 
-    /// The input's effect over a step `h` (the exact sampled model of phi.rs,
-    /// `StepModel::input_effect`), with the step model set for `h` when it changed.
+    /// The model over a step `h`: `(F_01, F_11)` and the input's effect (the exact sampled
+    /// model of phi.rs, `StepModel::input_effect`), the step model set for `h` when it moved
+    /// by more than the tolerance.
     #[inline(always)]
-    fn step_input(&mut self, h: f64, u_eff: f64) -> (f64, f64) {
+    fn step_input(&mut self, h: f64, u_eff: f64) -> [f64; 4] {
         // (NaN in `self.h` fails the comparison: the first step sets the model.)
         if !((h - self.h).abs() <= STEP_TOLERANCE * self.h) {
             self.set_step(h);
         }
-        match self.model {
-            InputModel::ZeroOrderHold => (self.g0[0] * u_eff, self.g0[1] * u_eff),
-            InputModel::Smooth => (
-                (self.g0[0] - self.g1[0]) * self.u_prev + self.g1[0] * u_eff,
-                (self.g0[1] - self.g1[1]) * self.u_prev + self.g1[1] * u_eff,
-            ),
-        }
+        // A model shared by steps within the tolerance, corrected to first order in the
+        // difference (what is left is of the order of its square: 1e-14 of a step).
+        let d = h - self.h;
+        let (f01, f11) = (self.f01 + d * self.df[0], self.f11 + d * self.df[1]);
+        let g0 = [self.g0[0] + d * self.dg0[0], self.g0[1] + d * self.dg0[1]];
+        let (wp, wv) = match self.model {
+            InputModel::ZeroOrderHold => (g0[0] * u_eff, g0[1] * u_eff),
+            InputModel::Smooth => {
+                let g1 = [self.g1[0] + d * self.dg1[0], self.g1[1] + d * self.dg1[1]];
+                (
+                    (g0[0] - g1[0]) * self.u_prev + g1[0] * u_eff,
+                    (g0[1] - g1[1]) * self.u_prev + g1[1] * u_eff,
+                )
+            }
+        };
+        [f01, f11, wp, wv]
     }
 
     /// Every active accumulator's zero-state response over a step `h` to the input `u_eff`;
     /// returns the step's `e^(-B h)`.
     #[inline(always)]
     fn advance_responses(&mut self, h: f64, u_eff: f64) -> f64 {
-        let (wp, wv) = self.step_input(h, u_eff);
+        let [f01, f11, wp, wv] = self.step_input(h, u_eff);
         for acc in self.acc.iter_mut().filter(|a| a.active) {
             let zv = acc.zv;
-            acc.zp += self.f01 * zv + wp;
-            acc.zv = self.f11 * zv + wv;
+            acc.zp += f01 * zv + wp;
+            acc.zv = f11 * zv + wv;
         }
-        self.f11
+        f11
     }
 }
 

@@ -5,12 +5,15 @@
 
 /// Relative slack of the window's span (see the module docs).
 pub(super) const SPAN_SLACK: f64 = 1e-6;
-/// Steps that agree to this relative tolerance share one step model (the velocity moves by
-/// about this fraction of itself).
-pub(super) const STEP_TOLERANCE: f64 = 1e-10;
+/// Steps that agree to this relative tolerance share one step model, corrected to first order
+/// in their difference (so the velocity moves by about the square of it).
+pub(super) const STEP_TOLERANCE: f64 = 1e-7;
 /// A window counts as uniform for the fast path when its steps agree with the nominal one to
-/// this relative tolerance (the fast path's velocity is then off by about this fraction).
-pub(super) const UNIFORM_TOLERANCE: f64 = 1e-9;
+/// this relative tolerance: f64 stamps up to `4e5 s` at 1 kHz, whose steps vary by their
+/// rounding (an error of the size of that rounding); a clock off by a constant fraction
+/// `delta <= 1e-7` of the nominal step moves the fast path's velocity by about `delta` of
+/// itself.
+pub(super) const UNIFORM_TOLERANCE: f64 = 1e-7;
 /// Largest `B T` for the sliding sums: their relative precision is about `eps e^(2 B T)`
 /// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here.
 pub(super) const SLIDING_MAX_BT: f64 = 4.6;

@@ -12,6 +12,8 @@ pub(crate) struct Uniform {
     state: super::sliding::SlidingState,
     step: f64,
     samples: usize,
+    /// `(samples - 1) step`: the span of a uniform window.
+    span: f64,
 }
 
 #[cfg(feature = "alloc")]
@@ -24,6 +26,7 @@ impl Uniform {
             state: super::sliding::SlidingState::default(),
             step,
             samples,
+            span: (samples - 1) as f64 * step,
         }
     }
 
@@ -33,6 +36,13 @@ impl Uniform {
 
     pub(super) fn samples(&self) -> usize {
         self.samples
+    }
+
+    /// Whether a window from `oldest` to `newest` (s) spans the kernels' span to `1e-9` of it:
+    /// a clock off by a constant fraction of the step fails this long before each step fails
+    /// its own tolerance, while f64 rounding of the stamps passes.
+    pub(super) fn spans(&self, oldest: f64, newest: f64) -> bool {
+        (newest - oldest - self.span).abs() <= 1e-9 * self.span
     }
 
     pub(super) fn reset(&mut self) {
@@ -57,6 +67,10 @@ impl Uniform {
     }
 
     pub(super) fn samples(&self) -> usize {
+        match *self {}
+    }
+
+    pub(super) fn spans(&self, _: f64, _: f64) -> bool {
         match *self {}
     }
 

@@ -63,8 +63,10 @@
 //! also the reference the tests compare the sliding sums with).
 //!
 //! ## The uniform fast path
-//! Where the window is a uniform grid at the nominal step (every step in it within `1e-9` of
-//! it, and as many samples as the precomputed kernels have), the estimate is the same as the
+//! Where the window is a uniform grid at the nominal step (every step in it within `1e-7` of
+//! it, as many samples as the precomputed kernels have, and a span within `1e-9` of theirs:
+//! f64 rounding of the stamps passes, a clock off by a constant fraction does not), the
+//! estimate is the same as the
 //! kernels' FIR ([`crate::FiniteMemoryKernels`]: the same window and model), and the kernels'
 //! own O(1) sliding form ([`super::sliding`]) computes it for half the cost; the accumulators
 //! then rest. The first step off the nominal one restarts the kernels' sliding form, and the
@@ -77,12 +79,14 @@
 //! ## Steps and time
 //! Times enter relative to the first sample since the (re)start and positions relative to its
 //! position. Each step's model is computed from the step itself; steps that agree to a
-//! relative `1e-10` share one model (a uniform log pays for one while its f64 stamps are
-//! below about `1e3 s` at 1 kHz; later each step gets its own model, which costs time, not
-//! accuracy). A model off by `delta` of its step perturbs the state by about
-//! `delta h (theta', theta'')` per step; what happened before the window is a change of its
-//! initial state, to which the estimate is blind, so only the window's own steps count, and
-//! the velocity moves by about `delta` of itself. A reset forgets the step model too, so what
+//! relative `1e-7` share one model, corrected to first order in their difference (with
+//! `d/dh [h^k phi_k(B h)] = h^(k-1) phi_(k-1)(B h)`), so a uniform log pays for one model
+//! whatever the rounding of its stamps. A model off by `delta` of its step would perturb the
+//! state by about `delta h (theta', theta'')` per step; what happened before the window is a
+//! change of its initial state, to which the estimate is blind, so only the window's own
+//! steps count: uncorrected, the velocity would move by about `delta` of itself; corrected,
+//! by about `delta^2` (a test: a clock 5e-8 fast at 100 rad/s, 4e-10 rad/s).
+//! A reset forgets the step model too, so what
 //! follows it depends on nothing before it. A sample whose time does not increase is
 //! rejected (state unchanged). Steps of any length are exact; what a gap does to the window
 //! (fewer samples, or none) is the caller's decision to accept or to restart.

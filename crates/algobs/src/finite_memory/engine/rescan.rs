@@ -26,13 +26,13 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             let f = if j == 0 {
                 1.0
             } else {
-                let (wp, wv) = self.step_input(t - prev_t, u_eff);
+                let [f01, f11, wp, wv] = self.step_input(t - prev_t, u_eff);
                 let acc = &mut self.acc[0];
                 let zv = acc.zv;
-                acc.zp += self.f01 * zv + wp;
-                acc.zv = self.f11 * zv + wv;
-                e *= self.f11;
-                self.f11
+                acc.zp += f01 * zv + wp;
+                acc.zv = f11 * zv + wv;
+                e *= f11;
+                f11
             };
             self.u_prev = u_eff;
             prev_t = t;
