@@ -342,10 +342,11 @@ fn the_switch_model_backfill_works_on_a_jittered_grid_and_reset_forgets_everythi
     }
 }
 
-/// A clock that runs 5e-8 fast (every step `1e-3 (1 + 5e-8)`), at 100 rad/s: within the
+/// A clock that runs 8e-8 fast (every step `1e-3 (1 + 8e-8)`), at 100 rad/s: within the
 /// tolerance of a shared step model, which is corrected to first order, and not a uniform
-/// window for the kernels (its span is off by more than 1e-9), so no error of 5e-8 of the
-/// velocity (5e-6 rad/s) creeps in.
+/// window for the kernels (its span is off by more than 5e-8), so no error of 8e-8 of the
+/// velocity (8e-6 rad/s) creeps in; and time summed in f64 (`t += 1e-3` from 3e5 s, a clock
+/// running 4e-9 fast by rounding) still takes the fast path.
 #[test]
 fn a_clock_off_by_a_constant_fraction_is_still_exact() {
     let p = MotorParams::new(61.14, 15.14, 0.0).unwrap();
@@ -355,13 +356,21 @@ fn a_clock_off_by_a_constant_fraction_is_still_exact() {
     let (mut t, mut worst) = (0.0, 0f64);
     for k in 0..3000 {
         if k > 0 {
-            t += 1e-3 * (1.0 + 5e-8);
+            t += 1e-3 * (1.0 + 8e-8);
         }
         let e = obs.update(Sample::new(t, 3.0 + v * t, volts));
         if e.ready {
             worst = worst.max((e.velocity - v).abs());
         }
     }
-    println!("clock 5e-8 fast at 100 rad/s: max velocity error {worst:.1e}");
+    println!("clock 8e-8 fast at 100 rad/s: max velocity error {worst:.1e}");
     assert!(worst < 1e-8, "{worst}");
+    let mut obs = observer(WINDOW);
+    let (mut t, mut served) = (3e5, 0);
+    for _ in 0..20_000 {
+        t += 1e-3;
+        let _ = obs.update(Sample::new(t, (2.0 * t).sin(), (3.0 * t).cos()));
+        served += usize::from(obs.serves_uniform_kernels());
+    }
+    assert!(served > 19_800, "{served}");
 }

@@ -421,7 +421,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if let (Some(out), Some(fast)) = (fast_out, &self.uniform) {
             if self.last_irregular <= self.tail
                 && self.len() == fast.samples()
-                && fast.spans(self.ring.as_ref()[self.tail_slot].t, t)
+                && fast.spans(
+                    self.ring.as_ref()[self.tail_slot].t,
+                    t,
+                    self.t_base.abs() + t,
+                )
             {
                 // A uniform window at the nominal step: the kernels' sliding form serves, and
                 // the accumulators rest until the grid is uneven again.
@@ -505,7 +509,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if let Some(out) = out {
             if self.last_irregular <= self.tail
                 && (index + 1 - self.tail) as usize == fast.samples()
-                && fast.spans(self.ring.as_ref()[self.tail_slot].t, t)
+                && fast.spans(
+                    self.ring.as_ref()[self.tail_slot].t,
+                    t,
+                    self.t_base.abs() + t,
+                )
             {
                 self.estimates += 1;
                 return Some(Some(out));

@@ -38,11 +38,14 @@ impl Uniform {
         self.samples
     }
 
-    /// Whether a window from `oldest` to `newest` (s) spans the kernels' span to `1e-9` of it:
-    /// a clock off by a constant fraction of the step fails this long before each step fails
-    /// its own tolerance, while f64 rounding of the stamps passes.
-    pub(super) fn spans(&self, oldest: f64, newest: f64) -> bool {
-        (newest - oldest - self.span).abs() <= 1e-9 * self.span
+    /// Whether a window from `oldest` to `newest` spans the kernels' span to `5e-8` of it
+    /// (plus the resolution of the stamps as they came, `8 eps magnitude`, `magnitude` the size
+    /// of the absolute time). Rounded stamps pass, even summed in f64 (`t += h` runs fast or
+    /// slow by up to half an ulp per step: 3e-8 of a 1 ms step at `t = 4e5 s`); a clock off
+    /// by a constant fraction `delta` of the step passes only for `delta <= 5e-8`, which moves
+    /// the kernels' velocity by about `delta` of itself; beyond, the exact general path serves.
+    pub(super) fn spans(&self, oldest: f64, newest: f64, magnitude: f64) -> bool {
+        (newest - oldest - self.span).abs() <= 5e-8 * self.span + 8.0 * f64::EPSILON * magnitude
     }
 
     pub(super) fn reset(&mut self) {
@@ -70,7 +73,7 @@ impl Uniform {
         match *self {}
     }
 
-    pub(super) fn spans(&self, _: f64, _: f64) -> bool {
+    pub(super) fn spans(&self, _: f64, _: f64, _: f64) -> bool {
         match *self {}
     }
 

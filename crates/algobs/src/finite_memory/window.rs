@@ -64,8 +64,9 @@
 //!
 //! ## The uniform fast path
 //! Where the window is a uniform grid at the nominal step (every step in it within `1e-7` of
-//! it, as many samples as the precomputed kernels have, and a span within `1e-9` of theirs:
-//! f64 rounding of the stamps passes, a clock off by a constant fraction does not), the
+//! it, as many samples as the precomputed kernels have, and a span within `5e-8` of theirs:
+//! f64 rounding of the stamps passes, a clock off by a larger constant fraction does not;
+//! within it the kernels' velocity is off by at most that fraction of itself), the
 //! estimate is the same as the
 //! kernels' FIR ([`crate::FiniteMemoryKernels`]: the same window and model), and the kernels'
 //! own O(1) sliding form ([`super::sliding`]) computes it for half the cost; the accumulators
