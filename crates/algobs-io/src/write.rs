@@ -16,6 +16,16 @@ pub struct WriteError {
     pub source: io::Error,
 }
 
+impl WriteError {
+    /// A closure that names `path` in an I/O error.
+    fn at(path: &Path) -> impl Fn(io::Error) -> WriteError + Copy + '_ {
+        move |source| WriteError {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
 /// The temporary files of the writes under way ([`write_atomically`]), for
 /// [`remove_temporary_files`].
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -55,10 +65,7 @@ pub fn write_atomically<E>(
 where
     E: From<WriteError>,
 {
-    let err = |source: io::Error| WriteError {
-        path: path.to_path_buf(),
-        source,
-    };
+    let err = WriteError::at(path);
     if is_special(path) {
         let f = fs::OpenOptions::new().write(true).open(path).map_err(err)?;
         let mut w = BufWriter::with_capacity(1 << 16, f);
@@ -92,10 +99,7 @@ fn fill_and_persist<E>(
 where
     E: From<WriteError>,
 {
-    let err = |source: io::Error| WriteError {
-        path: path.to_path_buf(),
-        source,
-    };
+    let err = WriteError::at(path);
     {
         let mut w = BufWriter::with_capacity(1 << 16, tmp.as_file());
         fill(&mut w)?;

@@ -99,9 +99,9 @@ pub struct StdJson {
     pub offset: Option<f64>,
 }
 
-/// The per-direction model.
+/// The per-direction values (or their standard deviations).
 #[derive(Clone, Debug, Serialize)]
-pub struct PerDirectionJson {
+pub struct PerDirectionValues {
     /// A.
     #[serde(rename = "A")]
     pub a: f64,
@@ -115,26 +115,28 @@ pub struct PerDirectionJson {
     pub coulomb_backward: f64,
     /// Coulomb moving forward.
     pub coulomb_forward: f64,
-    /// Their standard deviations.
-    pub std: PerDirectionStd,
 }
 
-/// Standard deviations of the per-direction model.
+impl PerDirectionValues {
+    fn of(a: f64, b: [f64; 2], coulomb: [f64; 2]) -> Self {
+        Self {
+            a,
+            b_backward: b[1],
+            b_forward: b[0],
+            coulomb_backward: coulomb[1],
+            coulomb_forward: coulomb[0],
+        }
+    }
+}
+
+/// The per-direction model: its values and, under `std`, their standard deviations.
 #[derive(Clone, Debug, Serialize)]
-pub struct PerDirectionStd {
-    /// Of A.
-    #[serde(rename = "A")]
-    pub a: f64,
-    /// Of B backward.
-    #[serde(rename = "B_backward")]
-    pub b_backward: f64,
-    /// Of B forward.
-    #[serde(rename = "B_forward")]
-    pub b_forward: f64,
-    /// Of Coulomb backward.
-    pub coulomb_backward: f64,
-    /// Of Coulomb forward.
-    pub coulomb_forward: f64,
+pub struct PerDirectionJson {
+    /// The values.
+    #[serde(flatten)]
+    pub values: PerDirectionValues,
+    /// Their standard deviations.
+    pub std: PerDirectionValues,
 }
 
 /// Physical parameters (or their standard deviations).
@@ -202,18 +204,8 @@ impl IdentifyJson {
             note: id.note.clone(),
             offset: id.offset,
             per_direction: id.per_direction.as_ref().map(|pd| PerDirectionJson {
-                a: pd.a,
-                b_backward: pd.b[1],
-                b_forward: pd.b[0],
-                coulomb_backward: pd.coulomb[1],
-                coulomb_forward: pd.coulomb[0],
-                std: PerDirectionStd {
-                    a: pd.std.a,
-                    b_backward: pd.std.b[1],
-                    b_forward: pd.std.b[0],
-                    coulomb_backward: pd.std.coulomb[1],
-                    coulomb_forward: pd.std.coulomb[0],
-                },
+                values: PerDirectionValues::of(pd.a, pd.b, pd.coulomb),
+                std: PerDirectionValues::of(pd.std.a, pd.std.b, pd.std.coulomb),
             }),
             physical,
             physical_std,

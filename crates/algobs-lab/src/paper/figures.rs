@@ -2,7 +2,7 @@
 //! letters) and two beyond it, from the runs; their captions are in [`super::captions`].
 
 use super::captions::{caption, scenario};
-use super::runs::{mu_values, PaperResults, FINITE_MEMORY_WINDOW};
+use super::runs::{mu_values, OpenLoopRun, PaperResults, FINITE_MEMORY_WINDOW};
 use super::summary::Summary;
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, Role, Series};
@@ -58,6 +58,34 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
     let true_mu = || Series::level(Role::Truth, "true μ", span, mu);
     let mu_err = |c: &[Option<CoulombEstimate>]| mus(c).iter().map(|m| m - mu).collect::<Vec<_>>();
     let (nt, yt) = (&n.trajectory, &y.trajectory);
+    // Panels (e) and (f) of Figs. 3 and 4: both estimators' errors against the truth.
+    let error_panels = |run: &OpenLoopRun, titles: [&str; 2]| {
+        let tr = &run.trajectory;
+        let pair = |f: fn(&Estimate) -> f64, truth: &[f64]| {
+            vec![
+                ser(
+                    Role::BackwardDifference,
+                    BD,
+                    minus(&ys(&run.backward, f), truth),
+                ),
+                ser(Role::Algebraic, ALG, minus(&ys(&run.algebraic, f), truth)),
+            ]
+        };
+        [
+            Panel::error(
+                titles[0],
+                "θ̇ₑ − θ̇",
+                "rad/s",
+                pair(|e| e.velocity, &tr.omega),
+            ),
+            Panel::error(
+                titles[1],
+                "θ̈ₑ − θ̈",
+                "rad/s²",
+                pair(|e| e.acceleration, &tr.alpha),
+            ),
+        ]
+    };
     let mut figs = Vec::new();
     let mut push = |key: &str, name: &str, fig: Figure| {
         let (label, caption, claims) = caption(key, r, s);
@@ -91,6 +119,13 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
                 ),
             ],
         ),
+    );
+    let [e3, f3] = error_panels(
+        n,
+        [
+            "(e) Velocity error against the truth",
+            "(f) Acceleration error against the truth",
+        ],
     );
     push(
         "3",
@@ -135,37 +170,14 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
                         minus(&acc(&n.backward), &acc(&n.algebraic)),
                     )],
                 ),
-                Panel::error(
-                    "(e) Velocity error against the truth",
-                    "θ̇ₑ − θ̇",
-                    "rad/s",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            BD,
-                            minus(&vel(&n.backward), &nt.omega),
-                        ),
-                        ser(Role::Algebraic, ALG, minus(&vel(&n.algebraic), &nt.omega)),
-                    ],
-                ),
-                Panel::error(
-                    "(f) Acceleration error against the truth",
-                    "θ̈ₑ − θ̈",
-                    "rad/s²",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            BD,
-                            minus(&acc(&n.backward), &nt.alpha),
-                        ),
-                        ser(Role::Algebraic, ALG, minus(&acc(&n.algebraic), &nt.alpha)),
-                    ],
-                ),
+                e3,
+                f3,
             ],
         )
         .columns(2),
     );
     let noisy = scenario(r, "Open loop, position noise");
+    let [e4, f4] = error_panels(y, ["(e) Velocity errors", "(f) Acceleration errors"]);
     push(
         "4",
         "fig04_noisy_estimates",
@@ -205,32 +217,8 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
                         ser(Role::Algebraic, ALG, acc(&y.algebraic)),
                     ],
                 ),
-                Panel::error(
-                    "(e) Velocity errors",
-                    "θ̇ₑ − θ̇",
-                    "rad/s",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            BD,
-                            minus(&vel(&y.backward), &yt.omega),
-                        ),
-                        ser(Role::Algebraic, ALG, minus(&vel(&y.algebraic), &yt.omega)),
-                    ],
-                ),
-                Panel::error(
-                    "(f) Acceleration errors",
-                    "θ̈ₑ − θ̈",
-                    "rad/s²",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            BD,
-                            minus(&acc(&y.backward), &yt.alpha),
-                        ),
-                        ser(Role::Algebraic, ALG, minus(&acc(&y.algebraic), &yt.alpha)),
-                    ],
-                ),
+                e4,
+                f4,
             ],
         )
         .columns(2),
