@@ -45,7 +45,10 @@
 //! ## What the bindings call
 //! - **Python** (next): [`read::read_log_with`] (a file to a [`read::Log`]),
 //!   [`pipeline::run`] with [`run::EstimateOptions`] (a log to estimates, exactly what
-//!   `algobs estimate` computes), [`stream::Stream::push`] (one line at a time),
+//!   `algobs estimate` computes), [`pipeline::columns::run_columns`] (the same on arrays,
+//!   each row checked as the reader checks it; `crates/algobs-py` calls it),
+//!   [`read::log_from_columns`] (arrays to a checked [`read::Log`], e.g. for identify),
+//!   [`stream::Stream::push`] (one line at a time),
 //!   [`identify::identify`], and [`sim::open_loop`] / [`sim::closed_loop`] for test data.
 //! - **C**: the core crate's streaming estimators directly (`algobs`: a config, `new`,
 //!   `update(sample)`); for files, [`pipeline::Pipeline::push`] row by row, which owns the

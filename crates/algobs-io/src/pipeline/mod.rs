@@ -20,6 +20,7 @@
 //! - **heuristics**: warnings that name the option for integer positions without
 //!   `--position-scale` and for time that looks like milliseconds.
 
+pub mod columns;
 pub mod file;
 mod prep;
 

@@ -12,11 +12,13 @@
 use std::io;
 use std::path::Path;
 
+pub mod columns;
 pub mod csv;
 pub mod mat;
 pub mod mat5;
 pub mod row;
 
+pub use self::columns::log_from_columns;
 pub use self::csv::{parse_csv, parse_csv_with, read_csv, CsvRows, LogRow};
 pub use self::mat::{parse_mat, parse_mat_with};
 
