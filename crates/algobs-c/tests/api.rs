@@ -1,0 +1,158 @@
+// The exported functions are `unsafe` (raw pointers from C); every pointer given here is
+// NULL, or an aligned buffer of the size asked for, or a deliberately bad one the function
+// must refuse without touching it.
+#![allow(unsafe_code)]
+//! The C API through its Rust symbols: the same numbers as the core's `WindowObserver`, and
+//! every error code.
+
+use algobs::{FiniteMemoryConfig, MotorParams, Sample, StateEstimator, WindowObserver, WindowSlot};
+use algobs_c::*;
+use std::ffi::{c_void, CStr};
+
+fn config() -> AlgobsFmConfig {
+    AlgobsFmConfig {
+        a: 61.14,
+        b: 15.14,
+        mu: 0.0,
+        window: 0.05,
+        step: 1e-3,
+        direction_threshold: 0.0,
+        input_model: ALGOBS_INPUT_SMOOTH,
+    }
+}
+
+/// A buffer of `bytes` bytes, aligned to 8.
+fn buffer(bytes: usize) -> Vec<u64> {
+    vec![0u64; bytes.div_ceil(8)]
+}
+
+#[test]
+fn matches_the_core_observer_and_resets() {
+    let c = config();
+    let n = algobs_fm_size(c.window, c.step);
+    assert_eq!(
+        n,
+        ALGOBS_FM_HEADER_BYTES + ALGOBS_FM_SLOT_BYTES * (2 * 51 + 8)
+    );
+    let mut buf = buffer(n);
+    let state = buf.as_mut_ptr() as *mut c_void;
+    assert_eq!(unsafe { algobs_fm_init(state, n, &c) }, ALGOBS_OK);
+    let core = FiniteMemoryConfig::new(MotorParams::new(61.14, 15.14, 0.0).unwrap(), 0.05, 1e-3);
+    let mut ring = vec![WindowSlot::default(); core.capacity()];
+    let mut reference = WindowObserver::new(core, &mut ring[..]).unwrap();
+    let mut ready = 0;
+    for round in 0..2 {
+        for k in 0..300 {
+            // Jittered stamps, a reversal.
+            let t = k as f64 * 1e-3 + 2e-4 * ((k * 7 % 5) as f64 - 2.0) / 2.0;
+            let s = Sample::new(t, (3.0 * t).sin() + 0.2 * t, 0.1 * (5.0 * t).cos());
+            let mut e = AlgobsEstimate::default();
+            assert_eq!(
+                unsafe { algobs_fm_update(state, s.t, s.position, s.input, &mut e) },
+                ALGOBS_OK
+            );
+            let r = reference.update(s);
+            assert_eq!(e.ready != 0, r.ready);
+            assert_eq!(e.velocity.to_bits(), r.velocity.to_bits());
+            assert_eq!(e.acceleration.to_bits(), r.acceleration.to_bits());
+            assert_eq!(e.disturbance_ready != 0, r.disturbance.is_some());
+            assert_eq!(e.disturbance, r.disturbance.unwrap_or(0.0));
+            ready += e.ready;
+        }
+        assert_eq!(unsafe { algobs_fm_reset(state) }, ALGOBS_OK);
+        reference.reset();
+        assert!(round < 2);
+    }
+    assert!(ready > 400, "{ready}");
+}
+
+#[test]
+fn error_codes() {
+    let c = config();
+    let n = algobs_fm_size(c.window, c.step);
+    let mut buf = buffer(n + 8);
+    let state = buf.as_mut_ptr() as *mut c_void;
+    let mut e = AlgobsEstimate::default();
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 0.0, 0.0, 0.0, &mut e) },
+        ALGOBS_ERR_NOT_INITIALISED
+    );
+    assert_eq!(
+        unsafe { algobs_fm_reset(std::ptr::null_mut()) },
+        ALGOBS_ERR_NULL
+    );
+    assert_eq!(
+        unsafe { algobs_fm_init(state, n - 1, &c) },
+        ALGOBS_ERR_BUFFER_TOO_SMALL
+    );
+    let odd = (buf.as_mut_ptr() as *mut u8).wrapping_add(4) as *mut c_void;
+    assert_eq!(unsafe { algobs_fm_init(odd, n, &c) }, ALGOBS_ERR_MISALIGNED);
+    assert_eq!(
+        unsafe { algobs_fm_init(state, n, std::ptr::null()) },
+        ALGOBS_ERR_NULL
+    );
+    let bad = AlgobsFmConfig { window: 1e-3, ..c };
+    assert_eq!(unsafe { algobs_fm_init(state, n, &bad) }, ALGOBS_ERR_CONFIG);
+    let mut msg = [0u8; 200];
+    assert_eq!(
+        unsafe { algobs_fm_check(&bad, msg.as_mut_ptr().cast(), msg.len()) },
+        ALGOBS_ERR_CONFIG
+    );
+    let text = CStr::from_bytes_until_nul(&msg).unwrap().to_str().unwrap();
+    assert!(text.contains("window/step"), "{text}");
+    let mut short = [0u8; 8];
+    unsafe { algobs_fm_check(&bad, short.as_mut_ptr().cast(), short.len()) };
+    assert_eq!(short[7], 0);
+    assert_eq!(
+        unsafe { algobs_fm_check(&c, std::ptr::null_mut(), 0) },
+        ALGOBS_OK
+    );
+    let hold = AlgobsFmConfig {
+        input_model: 7,
+        ..c
+    };
+    assert_eq!(
+        unsafe { algobs_fm_check(&hold, std::ptr::null_mut(), 0) },
+        ALGOBS_ERR_CONFIG
+    );
+    assert_eq!(algobs_fm_size(0.05, 0.05), 0);
+    assert_eq!(algobs_fm_size(f64::NAN, 1e-3), 0);
+
+    assert_eq!(unsafe { algobs_fm_init(state, n, &c) }, ALGOBS_OK);
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 0.0, 0.0, 0.0, std::ptr::null_mut()) },
+        ALGOBS_ERR_NULL
+    );
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 0.0, f64::NAN, 0.0, &mut e) },
+        ALGOBS_ERR_NOT_FINITE
+    );
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 0.0, 0.0, 0.0, &mut e) },
+        ALGOBS_OK
+    );
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 0.0, 0.0, 0.0, &mut e) },
+        ALGOBS_ERR_TIME_NOT_INCREASING
+    );
+    assert_eq!(e.ready, 0);
+    // A copied state is refused, the original still works.
+    let mut copy = buf.clone();
+    let moved = copy.as_mut_ptr() as *mut c_void;
+    assert_eq!(
+        unsafe { algobs_fm_update(moved, 1e-3, 0.0, 0.0, &mut e) },
+        ALGOBS_ERR_MOVED
+    );
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 1e-3, 0.0, 0.0, &mut e) },
+        ALGOBS_OK
+    );
+    for code in [0, -1, -2, -3, -4, -5, -6, -7, -8, -9, 42] {
+        // SAFETY: a static NUL-terminated string.
+        let m = unsafe { CStr::from_ptr(algobs_error_message(code)) };
+        assert!(!m.to_bytes().is_empty());
+    }
+    // SAFETY: a static NUL-terminated string.
+    let v = unsafe { CStr::from_ptr(algobs_version()) };
+    assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+}
