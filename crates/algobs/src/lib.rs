@@ -42,6 +42,8 @@
 //!   that is exact on the samples' own time stamps (uneven steps, dropped samples) and of
 //!   minimum variance there, with a friction-switch model for reversals; [`WindowObserver`] is
 //!   the same estimate on a ring the caller provides ([`WindowSlot`]s), with no heap at all;
+//!   [`FiniteMemoryF32`] is it in single precision for a microcontroller's FPU, on steps and
+//!   position increments ([`WrappingCounter`] for encoder and timer registers);
 //! - [`GrowingWindowObserver`]: the window that never closes (all data since the last
 //!   reversal), at the Cramer-Rao bound of all that data;
 //! - [`CoulombEstimator`] (eq. 21) and [`PdController`] (eqs. 22-27);
@@ -68,6 +70,7 @@ extern crate alloc;
 pub mod algebraic;
 pub mod backward_difference;
 pub mod control;
+pub mod counter;
 pub mod estimator;
 pub mod finite_memory;
 pub mod friction;
@@ -79,8 +82,9 @@ mod quadrature;
 pub use algebraic::{AlgebraicConfig, AlgebraicObserver};
 pub use backward_difference::BackwardDifference;
 pub use control::{PdConfig, PdController};
+pub use counter::WrappingCounter;
 pub use estimator::{Estimate, InputModel, PerOutput, Sample, StateEstimator};
-pub use finite_memory::{FiniteMemoryConfig, WindowObserver, WindowSlot};
+pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryF32, SlotF32, WindowObserver, WindowSlot};
 #[cfg(feature = "alloc")]
 pub use finite_memory::{FiniteMemoryKernels, FiniteMemoryObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};

@@ -5,7 +5,9 @@
 //! stamps, its derivation, and [`WindowObserver`] on caller-provided storage: no heap),
 //! `kernels.rs` ([`FiniteMemoryKernels`], the uniform grid's FIR below), `sliding.rs` (their
 //! exact O(1) sliding form and the batch path), `observer.rs` ([`FiniteMemoryObserver`]: a
-//! window observer on its own storage, the uniform fast path, the centred smoother).
+//! window observer on its own storage, the uniform fast path, the centred smoother),
+//! `single.rs` ([`FiniteMemoryF32`]: the causal estimate in `f32` for a microcontroller, on
+//! steps and position increments).
 //!
 //! ## Model inside a window
 //! Over a window of `N = n + 1` samples `t_j = t_0 + j h` (`tau_j = j h`, `T = n h`), with the
@@ -80,6 +82,7 @@ mod engine;
 mod kernels;
 #[cfg(feature = "alloc")]
 mod observer;
+mod single;
 #[cfg(feature = "alloc")]
 pub(crate) mod sliding;
 mod sums;
@@ -91,5 +94,6 @@ pub use config::FiniteMemoryConfig;
 pub use kernels::FiniteMemoryKernels;
 #[cfg(feature = "alloc")]
 pub use observer::FiniteMemoryObserver;
+pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 pub use window::WindowObserver;
