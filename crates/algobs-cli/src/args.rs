@@ -19,6 +19,14 @@ pub enum EstimatorArg {
     BackwardDifference,
 }
 
+/// A `compare` scenario run on its own.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ScenarioArg {
+    /// The firmware estimators (ODrive, moteus, SimpleFOC) on a quantized 8 kHz log with a
+    /// load step, creep and reversals.
+    Firmware,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 pub enum InputModelArg {
     /// The input is a smooth signal sampled at the rows' times.

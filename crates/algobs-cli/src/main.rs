@@ -43,6 +43,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
+        /// One scenario instead of the standard set: `firmware`, the velocity estimators of
+        /// ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step.
+        #[arg(long, value_enum)]
+        scenario: Option<args::ScenarioArg>,
     },
     /// Batch throughput of every estimator on one synthetic log (best of several runs).
     Bench {
@@ -64,7 +68,14 @@ fn main() {
         Command::Identify(args) => cmd::identify::run(&args),
         Command::Stream(args) => cmd::stream::run(&args),
         Command::Bench { samples, json } => cmd::bench::run(samples, json),
-        Command::Compare { out } => cmd::compare::run(&out),
+        Command::Compare {
+            out,
+            scenario: Some(args::ScenarioArg::Firmware),
+        } => cmd::firmware::run(&out),
+        Command::Compare {
+            out,
+            scenario: None,
+        } => cmd::compare::run(&out),
     };
     if let Err(e) = result {
         if manners::is_broken_pipe(&e) {

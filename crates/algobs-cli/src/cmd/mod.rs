@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod compare;
 pub mod estimate;
+pub mod firmware;
 pub mod identify;
 pub mod paper;
 pub mod stream;

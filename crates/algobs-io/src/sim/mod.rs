@@ -4,8 +4,11 @@
 //!   saturating amplifier;
 //! - [`signal`]: inputs and references (the rest-to-rest Bezier polynomial, constants, sines);
 //! - [`noise`]: seeded, portable Gaussian measurement noise;
-//! - [`simulate`]: open- and closed-loop runs that feed estimators only what a sensor gives.
+//! - [`simulate`]: open- and closed-loop runs that feed estimators only what a sensor gives;
+//! - [`load`]: open-loop runs with a load torque (a window or a sine), any input function and
+//!   an encoder's quantization.
 
+pub mod load;
 pub mod noise;
 pub mod ode;
 pub mod plant;

@@ -9,9 +9,22 @@
 //!   Numerical Algorithms 2009): a least-squares polynomial fit of degree `N` over a sliding
 //!   window with the Jacobi weight `u^kappa (1-u)^mu`, differentiated at the window's end
 //!   (causal, no delay). It uses no model: no input, no parameters.
+//!
+//! The velocity estimators built into motor-controller firmware, each written from its
+//! firmware's source (named in its file), model-free, velocity only (they report acceleration 0):
+//! - [`OdrivePll`]: ODrive v3's encoder PLL (bandwidth in rad/s, default 1000);
+//! - [`MoteusPll`]: moteus' second-order PLL (natural frequency in Hz, 100 here);
+//! - [`SimpleFocVelocity`]: SimpleFOC's `delta angle / delta t` and first-order low-pass
+//!   (`Tf`, default 5 ms).
 
 mod jacobi;
 mod kalman;
+mod moteus;
+mod odrive;
+mod simplefoc;
 
 pub use jacobi::JacobiDifferentiator;
 pub use kalman::KalmanFilter;
+pub use moteus::MoteusPll;
+pub use odrive::OdrivePll;
+pub use simplefoc::SimpleFocVelocity;

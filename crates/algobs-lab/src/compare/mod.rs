@@ -8,7 +8,11 @@
 //! 0.25 s on (past every start-up). The finite-memory observer is given the Coulomb coefficient
 //! for its friction-switch model (direction threshold 0.05 rad/s); the Kalman filter is tuned
 //! as [`KalmanFilter::tuned`](crate::baselines::KalmanFilter::tuned) says.
+//!
+//! [`firmware`] is the separate scenario of `algobs compare --scenario firmware`: the
+//! velocity estimators of ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step.
 
+pub mod firmware;
 mod lineup;
 mod table;
 

@@ -1,0 +1,47 @@
+//! `algobs compare --scenario firmware` end to end: the table on stdout and in its files, every
+//! estimator in it, and the standard scenarios not run.
+
+use std::process::Command;
+
+#[test]
+fn firmware_scenario_writes_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fw");
+    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args([
+            "compare",
+            "--scenario",
+            "firmware",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    let rows: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare_firmware.json")).unwrap())
+            .unwrap();
+    let md = std::fs::read_to_string(out.join("compare_firmware.md")).unwrap();
+    for name in [
+        "algobs finite-memory (--mu 2, f64)",
+        "ODrive PLL, default",
+        "moteus PLL, default",
+        "SimpleFOC, default",
+        "ODrive PLL, truth-tuned (geometric mean of the phases)",
+        "moteus PLL, truth-tuned (geometric mean of the phases)",
+        "SimpleFOC, truth-tuned (geometric mean of the phases)",
+    ] {
+        assert!(rows.iter().any(|r| r["estimator"] == name), "{name}");
+        assert!(
+            md.contains(&format!("| {name} |")) && stdout.contains(name),
+            "{name}"
+        );
+    }
+    for r in &rows {
+        let rms = r["rms"].as_array().unwrap();
+        assert_eq!(rms.len(), 3);
+        assert!(rms.iter().all(|x| x.as_f64().unwrap() > 0.0), "{r}");
+    }
+    assert!(!out.join("compare.json").exists());
+}
