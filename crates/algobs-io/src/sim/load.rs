@@ -133,7 +133,15 @@ mod tests {
         assert_eq!(free.omega[500], loaded.omega[500]);
         assert!(loaded.omega[700] < free.omega[700] - 0.1);
         // The truth's acceleration carries the load.
-        assert!((free.alpha[600] - loaded.alpha[600] - 6.0).abs() < 0.2);
+        let p = MotorParams::PAPER;
+        let expected = p.a() * 0.5 - p.b() * loaded.omega[600] - p.mu() - 6.0;
+        assert!((loaded.alpha[600] - expected).abs() < 1e-12);
+        assert!(
+            (loaded.alpha[800]
+                - (expected + 6.0 - p.b() * (loaded.omega[800] - loaded.omega[600])))
+                .abs()
+                < 1e-12
+        );
         let q = 2.0 * core::f64::consts::PI / 8192.0;
         for (m, th) in loaded.measured.iter().zip(&loaded.theta) {
             assert!(*m <= *th && th - m < q);
