@@ -161,9 +161,45 @@ pub struct EstimatorArgs {
     /// Start-up time of the algebraic observer (s), >= 0.
     #[arg(long, default_value_t = algobs::AlgebraicConfig::DEFAULT_STARTUP)]
     pub startup: f64,
+    /// Arithmetic of the finite-memory observer: `f32` runs the single-precision core on the
+    /// steps and position increments, as a microcontroller computes it (finite --window only).
+    #[arg(long, value_enum, default_value = "f64")]
+    pub precision: PrecisionArg,
+}
+
+/// `--precision`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// Double precision.
+    F64,
+    /// Single precision, as on a microcontroller's FPU.
+    F32,
 }
 
 impl EstimatorArgs {
+    /// The estimate options of [`EstimatorSpec::options`] with `--precision` applied (refused
+    /// for an estimator other than the finite-memory one with a finite window).
+    pub fn options(
+        &self,
+        input_model: algobs::InputModel,
+        id: Option<&algobs_io::identify::Identification>,
+    ) -> anyhow::Result<algobs_io::run::EstimateOptions> {
+        let mut options = self.spec().options(input_model, id)?;
+        if self.precision == PrecisionArg::F32 {
+            let finite = matches!(
+                options.kind,
+                algobs_io::run::EstimatorKind::FiniteMemory { window } if window.is_finite()
+            );
+            if !finite {
+                anyhow::bail!(
+                    "--precision f32 runs only the finite-memory observer with a finite --window (--estimator finite-memory --window SECONDS)"
+                );
+            }
+            options.precision = algobs_io::run::Precision::F32;
+        }
+        Ok(options)
+    }
+
     /// The estimator as the user gave it (checked by [`EstimatorSpec::options`]).
     pub fn spec(&self) -> EstimatorSpec {
         EstimatorSpec {

@@ -61,5 +61,6 @@ pub mod pipeline;
 pub mod read;
 pub mod run;
 pub mod sim;
+pub mod single;
 pub mod stream;
 pub mod write;

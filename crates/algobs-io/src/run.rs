@@ -57,6 +57,19 @@ pub struct EstimateOptions {
     /// buffers; the estimates use the samples' own times. 0: the log's first interval
     /// ([`crate::pipeline::Pipeline`]).
     pub step: f64,
+    /// The finite-memory observer's arithmetic: [`Precision::F32`] runs the single-precision
+    /// core as a controller would ([`crate::single`]); only for a finite window.
+    pub precision: Precision,
+}
+
+/// The arithmetic of the finite-memory observer on a log.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    /// Double precision (the default).
+    #[default]
+    F64,
+    /// Single precision on steps and position increments ([`algobs::FiniteMemoryF32`]).
+    F32,
 }
 
 impl EstimateOptions {
@@ -70,11 +83,23 @@ impl EstimateOptions {
             coulomb: 0.0,
             direction_threshold: 0.0,
             step: 0.0,
+            precision: Precision::F64,
         }
     }
 
     /// The streaming estimator these options describe (`step` must be set for finite memory).
     pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+        if self.precision == Precision::F32 {
+            return match self.kind {
+                EstimatorKind::FiniteMemory { window } if window.is_finite() => Ok(Box::new(
+                    crate::single::F32OnSamples::new(self.finite_memory_config(window))?,
+                )),
+                _ => Err(ParamError::Singular {
+                    what:
+                        "--precision f32 runs only --estimator finite-memory with a finite --window",
+                }),
+            };
+        }
         Ok(match self.kind {
             EstimatorKind::FiniteMemory { window } if window == f64::INFINITY => {
                 let mut c = algobs::GrowingWindowConfig::new(self.params);
@@ -83,13 +108,9 @@ impl EstimateOptions {
                 c = c.with_startup(self.startup);
                 Box::new(algobs::GrowingWindowObserver::new(c)?)
             }
-            EstimatorKind::FiniteMemory { window } => {
-                let mut c = FiniteMemoryConfig::new(self.params, window, self.step);
-                c = c.with_input_model(self.input_model);
-                c = c.with_coulomb(self.coulomb);
-                c = c.with_direction_threshold(self.direction_threshold);
-                Box::new(FiniteMemoryObserver::new(c)?)
-            }
+            EstimatorKind::FiniteMemory { window } => Box::new(FiniteMemoryObserver::new(
+                self.finite_memory_config(window),
+            )?),
             EstimatorKind::Algebraic => Box::new(AlgebraicObserver::new(
                 AlgebraicConfig::new(self.params)
                     .with_startup(self.startup)
@@ -97,6 +118,15 @@ impl EstimateOptions {
             )?),
             EstimatorKind::BackwardDifference => Box::new(BackwardDifference::new()),
         })
+    }
+}
+
+impl EstimateOptions {
+    fn finite_memory_config(&self, window: f64) -> FiniteMemoryConfig {
+        FiniteMemoryConfig::new(self.params, window, self.step)
+            .with_input_model(self.input_model)
+            .with_coulomb(self.coulomb)
+            .with_direction_threshold(self.direction_threshold)
     }
 }
 

@@ -68,7 +68,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     } else {
         None
     };
-    let options = spec.options(model, id.as_ref())?;
+    let options = args.estimator.options(model, id.as_ref())?;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale)?;
@@ -122,7 +122,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
 /// (`--plot`) from a [`Decimator`].
 fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
     let spec = args.estimator.spec();
-    let options = spec.options(args.columns.input_model.model(), None)?;
+    let options = args
+        .estimator
+        .options(args.columns.input_model.model(), None)?;
     let role = role_of(&options.kind);
     let window = spec.finite_memory_window();
     let mut bar = Bar::new();

@@ -11,7 +11,6 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     let mut prep = args.columns.prep()?;
     let options = args
         .estimator
-        .spec()
         .options(args.columns.input_model.model(), None)?;
     if let Some(h) = args.step {
         prep.step = Some(h);

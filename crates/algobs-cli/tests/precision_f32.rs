@@ -1,0 +1,80 @@
+//! `estimate --precision f32`: the single-precision core on a log, as a controller computes
+//! it, against `--precision f64` on the firmware scenario of `compare --scenario firmware`
+//! (8 kHz, 8192 counts per revolution, the paper's motor with `mu = 2`, reversals, a 6 rad/s^2
+//! load step on [2.5, 3.2) s that the model leaves out, a creep at ~0.1 rad/s), per phase,
+//! windows 0.02, 0.05 and 0.1 s. Run with `--nocapture` to see the numbers.
+
+mod common;
+
+use algobs_lab::compare::firmware::{log, phase_rms, PHASES, WINDOWS};
+use common::*;
+
+/// The velocity column of `estimate`'s output (None where not ready).
+fn velocities(out: &std::process::Output) -> Vec<Option<f64>> {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    fields(&String::from_utf8_lossy(&out.stdout))
+        .iter()
+        .map(|f| (f[5] == "1").then(|| f[3].parse().unwrap()))
+        .collect()
+}
+
+#[test]
+fn f32_is_within_1_5x_of_f64_in_every_phase() {
+    let traj = log();
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        csv((0..traj.t.len())
+            .map(|k| format!("{},{},{}", traj.t[k], traj.measured[k], traj.input[k])));
+    let path = write(dir.path(), "firmware.csv", &text);
+    for window in WINDOWS {
+        let w = window.to_string();
+        let base = ["--mu", "2", "--window", w.as_str()];
+        let rms = |precision: &str| {
+            let mut args = base.to_vec();
+            args.extend(["--precision", precision]);
+            phase_rms(&traj, &velocities(&estimate(&path, &args)))
+        };
+        let (single, double) = (rms("f32"), rms("f64"));
+        for (k, phase) in PHASES.iter().enumerate() {
+            let ratio = single[k] / double[k];
+            eprintln!(
+                "window {window} s, {}: f32 {:.3e}, f64 {:.3e} rad/s (ratio {ratio:.3})",
+                phase.name, single[k], double[k]
+            );
+            // The issue asks for 1.5x; measured 1.000 (f32's rounding is far below the
+            // quantization's 2.2e-4 rad), so anything above 1.02 is a defect.
+            assert!(ratio <= 1.02, "window {window}, {}: {ratio}", phase.name);
+        }
+    }
+}
+
+#[test]
+fn f32_needs_a_finite_window_and_the_finite_memory_observer() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(
+        dir.path(),
+        "x.csv",
+        &exact_csv(&simulate(&uniform(1000.0, 0.5), 0.0)),
+    );
+    for extra in [
+        &["--window", "inf", "--precision", "f32"][..],
+        &["--estimator", "algebraic", "--precision", "f32"][..],
+    ] {
+        let out = estimate(&path, extra);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--precision f32 runs only the finite-memory observer"),
+            "{err}"
+        );
+    }
+    // B T > 3 in f32: refused with the reason.
+    let out = estimate(&path, &["--window", "0.25", "--precision", "f32"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("B T"), "{err}");
+}
