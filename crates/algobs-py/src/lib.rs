@@ -1,0 +1,654 @@
+//! # algobs-py: the native half of the `algobs` Python package
+//!
+//! `python/algobs/__init__.py` is the API (keyword arguments, docstrings, result objects);
+//! this module is the thin layer under it, on `algobs-io`, the library of the command line:
+//! - `estimate` runs [`algobs_io::pipeline::columns::run_columns`], the per-sample path of
+//!   `algobs estimate` on the arrays, each row checked as the file reader checks it, so the
+//!   numbers are the CLI's for a log of the same numbers;
+//! - `identify` is `algobs identify` ([`algobs_io::pipeline::prepare`], then
+//!   [`algobs_io::identify::identify`]), its result the CLI's `--json` object;
+//! - `Streamer` is one [`algobs_io::pipeline::Pipeline`] fed row by row (the CLI's row
+//!   convention: the same row of a log goes in);
+//! - `read_log` is the CLI's reader, `simulate` the paper's motor ([`algobs_io::sim`]).
+//!
+//! Errors are `ValueError`s with the CLI's explanation, the flags named as the keyword
+//! arguments (`--max-gap` as `max_gap`) and, for arrays, a 0-based index instead of a line
+//! number. A panic (a bug) is caught and raised as `RuntimeError`, never an abort. Batch work
+//! runs with the GIL released.
+
+use algobs::{InputModel, MotorParams};
+use algobs_io::identify::json::IdentifyJson;
+use algobs_io::identify::{check_gain, identify as identify_log, IdentifyError, IdentifyOptions};
+use algobs_io::pipeline::columns::run_columns;
+use algobs_io::pipeline::{self, Output, Pipeline, Prep};
+use algobs_io::read::columns::check_row;
+use algobs_io::read::{self, log_from_columns, BadSamples, Columns, Stamp};
+use algobs_io::run::{Estimator, EstimatorSpec};
+use algobs_io::sim::{open_loop, Plant, RunSpec, Signal};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+mod batch;
+
+/// The name of the arrays in messages.
+pub(crate) const ARRAYS: &str = "arrays";
+/// The keyword arguments that name the three columns.
+pub(crate) const NAMES: [&str; 3] = ["t", "position", "input"];
+
+/// A message of the CLI in the words of the Python API: `--flag-name` as `flag_name`,
+/// `--on-bad-sample restart` as `on_bad_sample="restart"`, and with `index` the lines of an
+/// array log (numbered from 0) as indices.
+fn pythonic(message: &str, index: bool) -> String {
+    let mut s = message
+        .replace("--on-bad-sample restart", "on_bad_sample=\"restart\"")
+        .replace("--input-model hold", "input_model=\"hold\"");
+    if index {
+        s = s.replace(&format!("{ARRAYS}: "), "");
+        s = s
+            .replace(" line ", " index ")
+            .replace(" lines ", " indices ");
+        s = s
+            .replace("(line ", "(index ")
+            .replace("(lines ", "(indices ");
+        if let Some(rest) = s.strip_prefix("line ") {
+            s = format!("index {rest}");
+        }
+        s = s.replace(", column '", ", argument '");
+        s = s.replace("(previous row: ", "(previous: ");
+    }
+    let mut out = String::with_capacity(s.len());
+    let mut rest = s.as_str();
+    while let Some(i) = rest.find("--") {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 2..];
+        let n = after
+            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
+            .unwrap_or(after.len());
+        if n == 0 {
+            out.push_str("--");
+        } else {
+            out.push_str(&after[..n].replace('-', "_"));
+        }
+        rest = &after[n..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn value_error(message: impl std::fmt::Display, index: bool) -> PyErr {
+    PyValueError::new_err(pythonic(&message.to_string(), index))
+}
+
+/// Run `f` with the GIL released; a panic becomes a `RuntimeError`.
+fn detached<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, PyErrLater> + Send,
+) -> PyResult<T> {
+    let r = py.detach(move || catch_unwind(AssertUnwindSafe(f)));
+    match r {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(e.into_py()),
+        Err(p) => Err(panic_error(p)),
+    }
+}
+
+fn panic_error(p: Box<dyn std::any::Any + Send>) -> PyErr {
+    let what = p
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown".into());
+    PyRuntimeError::new_err(format!(
+        "internal error in algobs (a bug: please report it): {what}"
+    ))
+}
+
+/// An error made without the GIL, raised once it is held again.
+struct PyErrLater {
+    message: String,
+    index: bool,
+}
+
+impl PyErrLater {
+    fn new(message: impl std::fmt::Display, index: bool) -> Self {
+        Self {
+            message: message.to_string(),
+            index,
+        }
+    }
+
+    fn into_py(self) -> PyErr {
+        value_error(self.message, self.index)
+    }
+}
+
+fn input_model(name: &str) -> PyResult<InputModel> {
+    match name {
+        "smooth" => Ok(InputModel::Smooth),
+        "hold" => Ok(InputModel::ZeroOrderHold),
+        _ => Err(PyValueError::new_err(format!(
+            "input_model={name:?}: must be \"smooth\" (a sampled smooth input) or \"hold\" (row k's input held until row k+1)"
+        ))),
+    }
+}
+
+fn policy(name: &str) -> PyResult<BadSamples> {
+    match name {
+        "error" => Ok(BadSamples::Error),
+        "restart" => Ok(BadSamples::Restart),
+        _ => Err(PyValueError::new_err(format!(
+            "on_bad_sample={name:?}: must be \"error\" (refuse the log) or \"restart\" (restart the estimators after a NaN sample or a gap)"
+        ))),
+    }
+}
+
+fn estimator(name: &str) -> PyResult<Estimator> {
+    match name {
+        "finite-memory" | "finite_memory" => Ok(Estimator::FiniteMemory),
+        "algebraic" => Ok(Estimator::Algebraic),
+        "backward-difference" | "backward_difference" => Ok(Estimator::BackwardDifference),
+        _ => Err(PyValueError::new_err(format!(
+            "estimator={name:?}: must be \"finite-memory\", \"algebraic\" or \"backward-difference\""
+        ))),
+    }
+}
+
+/// The preprocessing options, checked (the CLI's `ColumnArgs::prep`).
+#[allow(clippy::too_many_arguments)]
+fn prep(
+    time_scale: Option<f64>,
+    position_scale: Option<f64>,
+    input_scale: Option<f64>,
+    wrap: Option<f64>,
+    max_gap: Option<f64>,
+    step: Option<f64>,
+    on_bad_sample: &str,
+) -> PyResult<Prep> {
+    let prep = Prep {
+        time_scale,
+        position_scale,
+        input_scale,
+        wrap,
+        max_gap,
+        step,
+        policy: policy(on_bad_sample)?,
+    };
+    prep.check().map_err(|e| value_error(e, false))?;
+    prep.check_step().map_err(|e| value_error(e, false))?;
+    Ok(prep)
+}
+
+/// The estimator settings as the CLI's `EstimatorArgs::spec`.
+#[allow(clippy::too_many_arguments)]
+fn spec(
+    a: f64,
+    b: f64,
+    estimator_name: &str,
+    window: f64,
+    mu: Option<f64>,
+    direction_threshold: f64,
+    startup: Option<f64>,
+) -> PyResult<EstimatorSpec> {
+    Ok(EstimatorSpec {
+        estimator: estimator(estimator_name)?,
+        a: Some(a),
+        b: Some(b),
+        window,
+        mu: mu.unwrap_or(0.0),
+        direction_threshold,
+        startup: startup.unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+    })
+}
+
+type Columns5<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+);
+
+/// The results of the rows as arrays (NaN where not ready).
+#[derive(Default)]
+pub(crate) struct Results {
+    pub(crate) velocity: Vec<f64>,
+    pub(crate) acceleration: Vec<f64>,
+    pub(crate) disturbance: Vec<f64>,
+    pub(crate) ready: Vec<bool>,
+    pub(crate) restarted: Vec<bool>,
+}
+
+impl Results {
+    pub(crate) fn with_capacity(n: usize) -> Self {
+        Self {
+            velocity: Vec::with_capacity(n),
+            acceleration: Vec::with_capacity(n),
+            disturbance: Vec::with_capacity(n),
+            ready: Vec::with_capacity(n),
+            restarted: Vec::with_capacity(n),
+        }
+    }
+
+    pub(crate) fn push(&mut self, o: &Output) {
+        let e = &o.estimate;
+        let nan = f64::NAN;
+        self.velocity.push(if e.ready { e.velocity } else { nan });
+        self.acceleration
+            .push(if e.ready { e.acceleration } else { nan });
+        self.disturbance
+            .push(e.disturbance.filter(|_| e.ready).unwrap_or(nan));
+        self.ready.push(e.ready);
+        self.restarted.push(o.restarted);
+    }
+
+    fn into_py<'py>(self, py: Python<'py>) -> Columns5<'py> {
+        (
+            self.velocity.into_pyarray(py),
+            self.acceleration.into_pyarray(py),
+            self.disturbance.into_pyarray(py),
+            self.ready.into_pyarray(py),
+            self.restarted.into_pyarray(py),
+        )
+    }
+}
+
+/// The warnings of a finished run: the heuristics' and the restarts' summary.
+pub(crate) fn warnings_of(pipe: &mut Pipeline) -> Vec<String> {
+    let mut w = pipe.take_warnings();
+    w.extend(pipe.preprocessor().restart_summary());
+    w.into_iter().map(|m| pythonic(&m, true)).collect()
+}
+
+/// `algobs estimate` on arrays: (velocity, acceleration, disturbance, ready, restarted),
+/// warnings. See `algobs.estimate` for the arguments; `exact`: always the CLI's per-sample
+/// path (else [`batch::estimate`] where the log allows it).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[allow(clippy::type_complexity)]
+fn estimate<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    position: PyReadonlyArray1<'py, f64>,
+    input: PyReadonlyArray1<'py, f64>,
+    a: f64,
+    b: f64,
+    estimator_name: &str,
+    window: f64,
+    mu: Option<f64>,
+    input_model_name: &str,
+    direction_threshold: f64,
+    startup: Option<f64>,
+    time_scale: Option<f64>,
+    position_scale: Option<f64>,
+    input_scale: Option<f64>,
+    wrap: Option<f64>,
+    max_gap: Option<f64>,
+    on_bad_sample: &str,
+    exact: bool,
+) -> PyResult<(Columns5<'py>, Vec<String>)> {
+    let prep = prep(
+        time_scale,
+        position_scale,
+        input_scale,
+        wrap,
+        max_gap,
+        None,
+        on_bad_sample,
+    )?;
+    let spec = spec(
+        a,
+        b,
+        estimator_name,
+        window,
+        mu,
+        direction_threshold,
+        startup,
+    )?;
+    let options = spec
+        .options(input_model(input_model_name)?, None)
+        .map_err(|e| value_error(e, false))?;
+    let (t, x, u) = (t.as_slice()?, position.as_slice()?, input.as_slice()?);
+    let (results, warnings) = detached(py, || {
+        if !exact {
+            if let Some(r) = batch::estimate(t, x, u, &options, prep) {
+                return r.map_err(|e| PyErrLater::new(e, true));
+            }
+        }
+        let mut r = Results::with_capacity(t.len());
+        let window = spec.finite_memory_window();
+        let mut each = |o: &Output| r.push(o);
+        let mut pipe = run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
+            .map_err(|e| PyErrLater::new(e, true))?;
+        Ok((r, warnings_of(&mut pipe)))
+    })?;
+    Ok((results.into_py(py), warnings))
+}
+
+/// `algobs identify` on arrays: the CLI's `--json` object as text, warnings.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn identify<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    position: PyReadonlyArray1<'py, f64>,
+    input: PyReadonlyArray1<'py, f64>,
+    gain: Option<f64>,
+    mf_window: f64,
+    input_model_name: &str,
+    time_scale: Option<f64>,
+    position_scale: Option<f64>,
+    input_scale: Option<f64>,
+    wrap: Option<f64>,
+    max_gap: Option<f64>,
+    on_bad_sample: &str,
+) -> PyResult<(String, Vec<String>)> {
+    check_gain(gain).map_err(|e| value_error(e, false))?;
+    let prep = prep(
+        time_scale,
+        position_scale,
+        input_scale,
+        wrap,
+        max_gap,
+        None,
+        on_bad_sample,
+    )?;
+    let model = input_model(input_model_name)?;
+    let (t, x, u) = (
+        t.as_slice()?.to_vec(),
+        position.as_slice()?.to_vec(),
+        input.as_slice()?.to_vec(),
+    );
+    detached(py, move || {
+        let later = |e: &dyn std::fmt::Display| PyErrLater::new(e, true);
+        let raw =
+            log_from_columns(ARRAYS, t, x, u, NAMES, prep.policy, 0).map_err(|e| later(&e))?;
+        let (data, max_gap, mut warnings) =
+            pipeline::prepare(&raw, prep, ARRAYS, None).map_err(|e| later(&e))?;
+        let opts = IdentifyOptions {
+            window: mf_window,
+            input_model: model,
+            max_gap,
+            ..IdentifyOptions::default()
+        };
+        let id = match identify_log(&data, &opts) {
+            Ok(id) => id,
+            Err(e @ IdentifyError::TooShort { .. }) => {
+                return Err(later(&format!(
+                    "{e}; use a shorter --mf-window or a longer log"
+                )))
+            }
+            Err(e) => return Err(later(&e)),
+        };
+        if prep.policy == BadSamples::Restart {
+            warnings.extend(algobs_io::identify::left_out_warning(
+                &data, max_gap, ARRAYS,
+            ));
+        }
+        let json = serde_json::to_string(&IdentifyJson::new(&id, gain)).map_err(|e| later(&e))?;
+        let warnings = warnings.into_iter().map(|m| pythonic(&m, true)).collect();
+        Ok((json, warnings))
+    })
+}
+
+/// A log read by the CLI's reader (CSV or MAT): (t, position, input).
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn read_log<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    time_col: String,
+    position_col: String,
+    input_col: String,
+    delimiter: Option<String>,
+    on_bad_sample: &str,
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+)> {
+    let policy = policy(on_bad_sample)?;
+    let delimiter = match delimiter.as_deref() {
+        None => None,
+        Some("tab" | "\t") => Some(b'\t'),
+        Some(d) if d.len() == 1 && !matches!(d.as_bytes()[0], b'"' | b'#' | b'\n' | b'\r') => {
+            Some(d.as_bytes()[0])
+        }
+        Some(d) => {
+            return Err(PyValueError::new_err(format!(
+                "delimiter={d:?}: one character such as , or ; or \"tab\" (not a quote, # or a line end)"
+            )))
+        }
+    };
+    let columns = Columns {
+        time: time_col,
+        position: position_col,
+        input: input_col,
+        delimiter,
+    };
+    let log = detached(py, move || {
+        read::read_log_with(&path, &columns, policy).map_err(|e| PyErrLater::new(e, false))
+    })?;
+    Ok((
+        log.t.into_pyarray(py),
+        log.position.into_pyarray(py),
+        log.input.into_pyarray(py),
+    ))
+}
+
+/// The paper's motor in open loop (ode5): (t, theta, omega, alpha, input, measured).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[allow(clippy::type_complexity)]
+fn simulate<'py>(
+    py: Python<'py>,
+    a: f64,
+    b: f64,
+    mu: f64,
+    offset: f64,
+    rate: f64,
+    duration: f64,
+    noise: f64,
+    seed: u64,
+    initial_position: f64,
+    initial_velocity: f64,
+    amplitude: f64,
+    sine_frequency: Option<f64>,
+) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
+    let params = MotorParams::new(a, b, mu).map_err(|e| value_error(e, false))?;
+    let mut plant = Plant::new(params);
+    plant.offset = offset;
+    plant.validate().map_err(|e| value_error(e, false))?;
+    let finite_positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "{name}={v}: must be a finite number > 0"
+            )))
+        }
+    };
+    finite_positive("rate", rate)?;
+    finite_positive("duration", duration)?;
+    if !(noise.is_finite() && noise >= 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "noise={noise}: must be a finite number >= 0 (the position noise's standard deviation)"
+        )));
+    }
+    if !(initial_position.is_finite() && initial_velocity.is_finite() && amplitude.is_finite()) {
+        return Err(PyValueError::new_err(
+            "initial_position, initial_velocity and amplitude must be finite",
+        ));
+    }
+    if duration * rate > 1e9 {
+        return Err(PyValueError::new_err(format!(
+            "duration={duration} at rate={rate} is more than 1e9 samples"
+        )));
+    }
+    let signal = match sine_frequency {
+        None => Signal::paper_input(amplitude),
+        Some(f) => {
+            finite_positive("sine_frequency", f)?;
+            Signal::Sine {
+                offset: 0.0,
+                amplitude,
+                frequency: f,
+                phase: 0.0,
+            }
+        }
+    };
+    let spec = RunSpec {
+        step: 1.0 / rate,
+        duration,
+        initial: [initial_position, initial_velocity],
+        noise,
+        seed,
+    };
+    let traj = detached(py, move || Ok(open_loop(&plant, &signal, &spec)))?;
+    Ok(vec![
+        traj.t.into_pyarray(py),
+        traj.theta.into_pyarray(py),
+        traj.omega.into_pyarray(py),
+        traj.alpha.into_pyarray(py),
+        traj.input.into_pyarray(py),
+        traj.measured.into_pyarray(py),
+    ])
+}
+
+/// One pipeline fed row by row (the streaming estimators of `algobs`): `update(t, position,
+/// input)` takes a log's row as `algobs estimate` reads it and returns (velocity,
+/// acceleration, disturbance, ready, restarted).
+#[pyclass(unsendable, module = "algobs._algobs")]
+struct Streamer {
+    options: algobs_io::run::EstimateOptions,
+    prep: Prep,
+    pipe: Pipeline,
+    row: u64,
+    last_t: Option<f64>,
+}
+
+#[pymethods]
+impl Streamer {
+    #[new]
+    #[pyo3(signature = (a, b, estimator_name, window, mu, input_model_name, direction_threshold, startup, step, time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        a: f64,
+        b: f64,
+        estimator_name: &str,
+        window: f64,
+        mu: Option<f64>,
+        input_model_name: &str,
+        direction_threshold: f64,
+        startup: Option<f64>,
+        step: Option<f64>,
+        time_scale: Option<f64>,
+        position_scale: Option<f64>,
+        input_scale: Option<f64>,
+        wrap: Option<f64>,
+        max_gap: Option<f64>,
+        on_bad_sample: &str,
+    ) -> PyResult<Self> {
+        let prep = prep(
+            time_scale,
+            position_scale,
+            input_scale,
+            wrap,
+            max_gap,
+            step,
+            on_bad_sample,
+        )?;
+        let spec = spec(
+            a,
+            b,
+            estimator_name,
+            window,
+            mu,
+            direction_threshold,
+            startup,
+        )?;
+        let options = spec
+            .options(input_model(input_model_name)?, None)
+            .map_err(|e| value_error(e, false))?;
+        Ok(Self {
+            options,
+            prep,
+            pipe: Pipeline::new(options, prep, ARRAYS),
+            row: 0,
+            last_t: None,
+        })
+    }
+
+    /// Feed one row; on an error the state is unchanged.
+    fn update(
+        &mut self,
+        t: f64,
+        position: f64,
+        input: f64,
+    ) -> PyResult<(f64, f64, f64, bool, bool)> {
+        let line = self.row;
+        let row = [t, position, input];
+        let pipe = &mut self.pipe;
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            check_row(ARRAYS, NAMES, line, row, self.last_t, self.prep.policy)
+                .map_err(|e| e.to_string())?;
+            pipe.push(line, Stamp::from_f64(t), position, input)
+                .map_err(|e| e.to_string())
+        }));
+        let o = match r {
+            Ok(Ok(o)) => o,
+            Ok(Err(m)) => return Err(value_error(m, true)),
+            Err(p) => return Err(panic_error(p)),
+        };
+        self.row += 1;
+        self.last_t = Some(t);
+        let e = o.estimate;
+        let nan = f64::NAN;
+        Ok(if e.ready {
+            (
+                e.velocity,
+                e.acceleration,
+                e.disturbance.unwrap_or(nan),
+                true,
+                o.restarted,
+            )
+        } else {
+            (nan, nan, nan, false, o.restarted)
+        })
+    }
+
+    /// Forget every row: the next row starts afresh, as the first row of a log.
+    fn reset(&mut self) {
+        self.pipe = Pipeline::new(self.options, self.prep, ARRAYS);
+        self.row = 0;
+        self.last_t = None;
+    }
+
+    /// Rows fed since the start or the last reset.
+    #[getter]
+    fn rows(&self) -> u64 {
+        self.row
+    }
+
+    /// Warnings raised since the last call.
+    fn take_warnings(&mut self) -> Vec<String> {
+        self.pipe
+            .take_warnings()
+            .into_iter()
+            .map(|m| pythonic(&m, true))
+            .collect()
+    }
+}
+
+/// The native module of the `algobs` package (its API is `algobs`, `python/algobs/`).
+#[pymodule]
+fn _algobs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(estimate, m)?)?;
+    m.add_function(wrap_pyfunction!(identify, m)?)?;
+    m.add_function(wrap_pyfunction!(read_log, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_class::<Streamer>()?;
+    Ok(())
+}
