@@ -48,6 +48,9 @@ enum Command {
         #[arg(long, value_enum)]
         scenario: Option<args::ScenarioArg>,
     },
+    /// The finite-memory observer's frequency response: position noise to velocity, and the
+    /// disturbance estimate's gain, phase, -3 dB bandwidth and delay (table, --plot SVG).
+    Response(cmd::response::ResponseArgs),
     /// Batch throughput of every estimator on one synthetic log (best of several runs).
     Bench {
         /// Samples in the log.
@@ -68,6 +71,7 @@ fn main() {
         Command::Identify(args) => cmd::identify::run(&args),
         Command::Stream(args) => cmd::stream::run(&args),
         Command::Bench { samples, json } => cmd::bench::run(samples, json),
+        Command::Response(args) => cmd::response::run(&args),
         Command::Compare {
             out,
             scenario: Some(args::ScenarioArg::Firmware),

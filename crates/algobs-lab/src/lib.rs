@@ -11,6 +11,8 @@
 //! - [`metrics`]: error statistics over time ranges, control-effort measures;
 //! - [`plot`]: figures as SVG, and PNG with the `png` feature (on by default; resvg);
 //! - [`estimate_plot`]: the figure of `algobs estimate --plot`;
+//! - [`response`]: `algobs response`: the finite-memory observer's frequency response, from
+//!   its kernels; the window of a `--bandwidth`;
 //! - [`report`]: the `paper` command's outputs: CSV data, figures, `summary.json`, `report.md`,
 //!   `report.html`.
 //!
@@ -39,6 +41,7 @@ pub mod metrics;
 pub mod paper;
 pub mod plot;
 pub mod report;
+pub mod response;
 
 pub use algobs_io::identify::{self, linalg};
 pub use algobs_io::sim::{noise, ode, plant, signal, simulate};

@@ -6,6 +6,7 @@ pub mod estimate;
 pub mod firmware;
 pub mod identify;
 pub mod paper;
+pub mod response;
 pub mod stream;
 
 use crate::args::ColumnArgs;
