@@ -32,7 +32,8 @@
 #define ALGOBS_ERR_MISALIGNED -4
 
 /*
- The state was not initialised by `algobs_fm_init`.
+ The state was not initialised by `algobs_fm_init` (or, for the `algobs_fm32_` functions,
+ by `algobs_fm32_init`).
  */
 #define ALGOBS_ERR_NOT_INITIALISED -5
 
@@ -83,6 +84,17 @@
  Bytes of one sample's slot in the ring.
  */
 #define ALGOBS_FM_SLOT_BYTES 72
+
+/*
+ Bytes of the single-precision state's header; its ring of slots follows. For a static
+ buffer: `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * capacity`.
+ */
+#define ALGOBS_FM32_HEADER_BYTES 512
+
+/*
+ Bytes of one sample's slot in the single-precision ring.
+ */
+#define ALGOBS_FM32_SLOT_BYTES 24
 
 /*
  The finite-memory observer's configuration: the motor `theta'' + b theta' + Gamma = a V`,
@@ -148,6 +160,29 @@ typedef struct {
   int32_t disturbance_ready;
 } algobs_estimate;
 
+/*
+ One single-precision estimate. When `ready` is 0 there is none yet (start-up, or a refused
+ sample) and the numbers are 0.
+ */
+typedef struct {
+  /*
+   Velocity theta' (position unit / s).
+   */
+  float velocity;
+  /*
+   Acceleration theta'' (position unit / s^2).
+   */
+  float acceleration;
+  /*
+   Disturbance Gamma (friction and offset, acceleration units).
+   */
+  float disturbance;
+  /*
+   1 when the three numbers are estimates, else 0.
+   */
+  int32_t ready;
+} algobs_estimate_f32;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -204,6 +239,49 @@ int32_t algobs_fm_update(void *state,
  As for `algobs_fm_update`'s `state`.
  */
 int32_t algobs_fm_reset(void *state);
+
+/*
+ Bytes of a single-precision state whose ring holds `2 N + 8` samples,
+ `N = round(window / step) + 1` (as `algobs_fm_size`, and as `algobs estimate --precision
+ f32`); 0 when window / step is out of [3, 1e7]. `algobs_fm32_init` uses every slot of the
+ buffer it is given: a smaller buffer, `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES *
+ (window / shortest step + 2)`, keeps every window whole too (a full ring shortens the
+ window, still exact).
+ */
+size_t algobs_fm32_size(double window, double step);
+
+/*
+ Initialise the single-precision observer in `state` (`size` bytes, aligned to
+ `ALGOBS_FM_ALIGN`; its ring is every whole slot after the header, at least 5):
+ `ALGOBS_OK` or an error code. The configuration's `step` is only checked (window / step in
+ [3, 1e7]); B times the window must be at most 3 in single precision.
+
+ # Safety
+ As for `algobs_fm_init`.
+ */
+int32_t algobs_fm32_init(void *state, size_t size, const algobs_fm_config *config);
+
+/*
+ Feed one sample in single precision: `dt` the time since the previous sample (s; ignored
+ for the first after init or reset), `dy` the position's change since the previous sample
+ (e.g. `(float)(int16_t)(count - last_count) * scale` from a 16-bit encoder register: exact,
+ whatever the wraps and the offset), `input` (V). No absolute time or position enters, so
+ hours of running cost nothing. Writes the estimate to `out`; a sample with a non-finite
+ value, or a `dt <= 0` after the first, is refused (its code, `out` not ready, the state
+ unchanged).
+
+ # Safety
+ As for `algobs_fm_update` (a state given to `algobs_fm32_init`).
+ */
+int32_t algobs_fm32_update(void *state, float dt, float dy, float input, algobs_estimate_f32 *out);
+
+/*
+ Forget every sample of a single-precision state: the next one starts a new estimation.
+
+ # Safety
+ As for `algobs_fm_update`'s `state`.
+ */
+int32_t algobs_fm32_reset(void *state);
 
 /*
  A static, NUL-terminated English message for a return code.

@@ -13,6 +13,12 @@
 //! puts(algobs_error_message(rc));
 //! ```
 //!
+//! Single precision (a Cortex-M4F's FPU; `algobs::FiniteMemoryF32`): `algobs_fm32_size`,
+//! `algobs_fm32_init`, `algobs_fm32_update(state, dt, dy, input, &e)` with the step and the
+//! position's increment since the previous sample (no absolute time or position: an hour at
+//! 8 kHz or a 1e4-turn offset costs nothing), `algobs_fm32_reset`; same configuration and
+//! codes.
+//!
 //! The state holds a pointer into itself (the observer's ring follows its header in the same
 //! buffer): it must not be moved or copied after `algobs_fm_init` (a moved or copied state is
 //! refused with `ALGOBS_ERR_MOVED`; initialise it again). One state per observer, used from
@@ -27,8 +33,8 @@
 #![warn(unsafe_op_in_unsafe_fn)]
 
 use algobs::{
-    FiniteMemoryConfig, InputModel, MotorParams, ParamError, Sample, StateEstimator,
-    WindowObserver, WindowSlot,
+    FiniteMemoryConfig, FiniteMemoryF32, InputModel, MotorParams, ParamError, Sample, SlotF32,
+    StateEstimator, WindowObserver, WindowSlot,
 };
 use core::ffi::{c_char, c_void};
 use core::fmt::Write as _;
@@ -43,7 +49,8 @@ pub const ALGOBS_ERR_CONFIG: i32 = -2;
 pub const ALGOBS_ERR_BUFFER_TOO_SMALL: i32 = -3;
 /// The state buffer is not aligned to `ALGOBS_FM_ALIGN` bytes.
 pub const ALGOBS_ERR_MISALIGNED: i32 = -4;
-/// The state was not initialised by `algobs_fm_init`.
+/// The state was not initialised by `algobs_fm_init` (or, for the `algobs_fm32_` functions,
+/// by `algobs_fm32_init`).
 pub const ALGOBS_ERR_NOT_INITIALISED: i32 = -5;
 /// The state was moved or copied after `algobs_fm_init` (it points into itself).
 pub const ALGOBS_ERR_MOVED: i32 = -6;
@@ -389,6 +396,221 @@ pub unsafe extern "C" fn algobs_fm_reset(state: *mut c_void) -> i32 {
         Ok(s) => {
             s.observer.reset();
             s.last_t = f64::NEG_INFINITY;
+            ALGOBS_OK
+        }
+    })
+}
+
+/// Bytes of the single-precision state's header; its ring of slots follows. For a static
+/// buffer: `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * capacity`.
+pub const ALGOBS_FM32_HEADER_BYTES: usize = 512;
+/// Bytes of one sample's slot in the single-precision ring.
+pub const ALGOBS_FM32_SLOT_BYTES: usize = 24;
+
+/// One single-precision estimate. When `ready` is 0 there is none yet (start-up, or a refused
+/// sample) and the numbers are 0.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AlgobsEstimateF32 {
+    /// Velocity theta' (position unit / s).
+    pub velocity: f32,
+    /// Acceleration theta'' (position unit / s^2).
+    pub acceleration: f32,
+    /// Disturbance Gamma (friction and offset, acceleration units).
+    pub disturbance: f32,
+    /// 1 when the three numbers are estimates, else 0.
+    pub ready: i32,
+}
+
+/// "algobs" and the layout's version, first in an initialised single-precision state.
+const MAGIC_F32: u64 = 0x616c_676f_6273_0101;
+
+/// The single-precision state's header; the ring follows at `ALGOBS_FM32_HEADER_BYTES`.
+#[repr(C)]
+struct StateF32 {
+    magic: u64,
+    addr: usize,
+    /// Whether a sample was taken since init or reset (the first one's `dt` is ignored).
+    started: bool,
+    /// As for [`State`]: the ring is the buffer's own tail.
+    observer: FiniteMemoryF32<&'static mut [SlotF32]>,
+}
+
+const _: () = assert!(core::mem::size_of::<StateF32>() <= ALGOBS_FM32_HEADER_BYTES);
+const _: () = assert!(core::mem::size_of::<SlotF32>() == ALGOBS_FM32_SLOT_BYTES);
+const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<StateF32>() == 0);
+const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<SlotF32>() == 0);
+const _: () = assert!(ALGOBS_FM32_HEADER_BYTES % core::mem::align_of::<SlotF32>() == 0);
+
+/// The initialised single-precision state behind `state`, or the error code.
+///
+/// # Safety
+/// As for [`state_mut`].
+#[allow(unsafe_code)]
+unsafe fn state_f32_mut<'a>(state: *mut c_void) -> Result<&'a mut StateF32, i32> {
+    if state.is_null() {
+        return Err(ALGOBS_ERR_NULL);
+    }
+    if state as usize % ALGOBS_FM_ALIGN != 0 {
+        return Err(ALGOBS_ERR_MISALIGNED);
+    }
+    // SAFETY: as in `state_mut`: non-NULL, aligned, at least the header's bytes.
+    let magic = unsafe { (state as *const u64).read() };
+    if magic != MAGIC_F32 {
+        return Err(ALGOBS_ERR_NOT_INITIALISED);
+    }
+    // SAFETY: the magic says `algobs_fm32_init` wrote a StateF32 here.
+    let s = unsafe { &mut *(state as *mut StateF32) };
+    if s.addr != state as usize {
+        return Err(ALGOBS_ERR_MOVED);
+    }
+    Ok(s)
+}
+
+/// Bytes of a single-precision state whose ring holds `2 N + 8` samples,
+/// `N = round(window / step) + 1` (as `algobs_fm_size`, and as `algobs estimate --precision
+/// f32`); 0 when window / step is out of [3, 1e7]. `algobs_fm32_init` uses every slot of the
+/// buffer it is given: a smaller buffer, `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES *
+/// (window / shortest step + 2)`, keeps every window whole too (a full ring shortens the
+/// window, still exact).
+#[allow(unsafe_code)]
+#[no_mangle]
+pub extern "C" fn algobs_fm32_size(window: f64, step: f64) -> usize {
+    let config = FiniteMemoryConfig::new(MotorParams::PAPER, window, step);
+    if config.validate().is_err() {
+        return 0;
+    }
+    config
+        .capacity()
+        .checked_mul(ALGOBS_FM32_SLOT_BYTES)
+        .and_then(|n| n.checked_add(ALGOBS_FM32_HEADER_BYTES))
+        .unwrap_or(0)
+}
+
+/// Initialise the single-precision observer in `state` (`size` bytes, aligned to
+/// `ALGOBS_FM_ALIGN`; its ring is every whole slot after the header, at least 5):
+/// `ALGOBS_OK` or an error code. The configuration's `step` is only checked (window / step in
+/// [3, 1e7]); B times the window must be at most 3 in single precision.
+///
+/// # Safety
+/// As for `algobs_fm_init`.
+#[allow(unsafe_code)]
+#[no_mangle]
+pub unsafe extern "C" fn algobs_fm32_init(
+    state: *mut c_void,
+    size: usize,
+    config: *const AlgobsFmConfig,
+) -> i32 {
+    guard(|| {
+        // SAFETY: the function's contract.
+        let Some(c) = (unsafe { deref(config) }) else {
+            return ALGOBS_ERR_NULL;
+        };
+        if state.is_null() {
+            return ALGOBS_ERR_NULL;
+        }
+        if state as usize % ALGOBS_FM_ALIGN != 0 {
+            return ALGOBS_ERR_MISALIGNED;
+        }
+        let Ok(config) = core_config(c) else {
+            return ALGOBS_ERR_CONFIG;
+        };
+        let capacity = size.saturating_sub(ALGOBS_FM32_HEADER_BYTES) / ALGOBS_FM32_SLOT_BYTES;
+        if size < ALGOBS_FM32_HEADER_BYTES || capacity <= algobs::finite_memory::MIN_SAMPLES {
+            return ALGOBS_ERR_BUFFER_TOO_SMALL;
+        }
+        // SAFETY: `size >= HEADER + capacity * SLOT`: the offset stays inside the buffer.
+        let ring = unsafe { (state as *mut u8).add(ALGOBS_FM32_HEADER_BYTES) } as *mut SlotF32;
+        for i in 0..capacity {
+            // SAFETY: slot `i < capacity` is inside the buffer and aligned (as in
+            // `algobs_fm_init`).
+            unsafe { ring.add(i).write(SlotF32::default()) };
+        }
+        // SAFETY: the slots were just written and nothing else refers to them; they live as
+        // long as the caller's buffer.
+        let ring = unsafe { core::slice::from_raw_parts_mut(ring, capacity) };
+        let Ok(observer) = FiniteMemoryF32::new(config, ring) else {
+            return ALGOBS_ERR_CONFIG;
+        };
+        let s = StateF32 {
+            magic: MAGIC_F32,
+            addr: state as usize,
+            started: false,
+            observer,
+        };
+        // SAFETY: the header's bytes are in the buffer and aligned for StateF32.
+        unsafe { (state as *mut StateF32).write(s) };
+        ALGOBS_OK
+    })
+}
+
+/// Feed one sample in single precision: `dt` the time since the previous sample (s; ignored
+/// for the first after init or reset), `dy` the position's change since the previous sample
+/// (e.g. `(float)(int16_t)(count - last_count) * scale` from a 16-bit encoder register: exact,
+/// whatever the wraps and the offset), `input` (V). No absolute time or position enters, so
+/// hours of running cost nothing. Writes the estimate to `out`; a sample with a non-finite
+/// value, or a `dt <= 0` after the first, is refused (its code, `out` not ready, the state
+/// unchanged).
+///
+/// # Safety
+/// As for `algobs_fm_update` (a state given to `algobs_fm32_init`).
+#[allow(unsafe_code)]
+#[no_mangle]
+pub unsafe extern "C" fn algobs_fm32_update(
+    state: *mut c_void,
+    dt: f32,
+    dy: f32,
+    input: f32,
+    out: *mut AlgobsEstimateF32,
+) -> i32 {
+    guard(|| {
+        if out.is_null() || !out.is_aligned() {
+            return ALGOBS_ERR_NULL;
+        }
+        // SAFETY: the function's contract.
+        let (code, e) = match unsafe { state_f32_mut(state) } {
+            Err(code) => (code, AlgobsEstimateF32::default()),
+            Ok(s) => update_f32(s, dt, dy, input),
+        };
+        // SAFETY: non-NULL and aligned (checked); the contract: it points to an estimate.
+        unsafe { out.write(e) };
+        code
+    })
+}
+
+fn update_f32(s: &mut StateF32, dt: f32, dy: f32, input: f32) -> (i32, AlgobsEstimateF32) {
+    if !(dt.is_finite() && dy.is_finite() && input.is_finite()) {
+        return (ALGOBS_ERR_NOT_FINITE, AlgobsEstimateF32::default());
+    }
+    if s.started && dt <= 0.0 {
+        return (ALGOBS_ERR_TIME_NOT_INCREASING, AlgobsEstimateF32::default());
+    }
+    s.started = true;
+    let out = match s.observer.update(dt, dy, input) {
+        Some(o) => AlgobsEstimateF32 {
+            velocity: o.velocity,
+            acceleration: o.acceleration,
+            disturbance: o.disturbance,
+            ready: 1,
+        },
+        None => AlgobsEstimateF32::default(),
+    };
+    (ALGOBS_OK, out)
+}
+
+/// Forget every sample of a single-precision state: the next one starts a new estimation.
+///
+/// # Safety
+/// As for `algobs_fm_update`'s `state`.
+#[allow(unsafe_code)]
+#[no_mangle]
+pub unsafe extern "C" fn algobs_fm32_reset(state: *mut c_void) -> i32 {
+    // SAFETY: the function's contract.
+    guard(|| match unsafe { state_f32_mut(state) } {
+        Err(code) => code,
+        Ok(s) => {
+            s.observer.reset();
+            s.started = false;
             ALGOBS_OK
         }
     })

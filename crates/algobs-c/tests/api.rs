@@ -156,3 +156,77 @@ fn error_codes() {
     let v = unsafe { CStr::from_ptr(algobs_version()) };
     assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
 }
+
+#[test]
+fn single_precision_matches_the_core_and_refuses_bad_samples() {
+    use algobs::{FiniteMemoryF32, SlotF32};
+    let c = AlgobsFmConfig {
+        step: 1.25e-4,
+        ..config()
+    };
+    let n = algobs_fm32_size(c.window, c.step);
+    assert_eq!(
+        n,
+        ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * (2 * 401 + 8)
+    );
+    // A tight buffer: 411 slots (the window at 8 kHz with 2 % jitter, and one more).
+    let tight = ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * 411;
+    let mut buf = buffer(tight);
+    let state = buf.as_mut_ptr() as *mut c_void;
+    assert_eq!(unsafe { algobs_fm32_init(state, tight, &c) }, ALGOBS_OK);
+    let core = FiniteMemoryConfig::new(MotorParams::new(61.14, 15.14, 0.0).unwrap(), 0.05, 1.25e-4);
+    let mut ring = vec![SlotF32::default(); 411];
+    let mut reference = FiniteMemoryF32::new(core, &mut ring[..]).unwrap();
+    let mut e = AlgobsEstimateF32::default();
+    let mut ready = 0;
+    for k in 0..1200 {
+        let dt = 1.25e-4 * (1.0 + 0.02 * ((k * 7 % 5) as f32 - 2.0) / 2.0);
+        let t = k as f32 * 1.25e-4;
+        let dy = 3.0 * (2.0 * t).cos() * dt;
+        let u = 0.5 * (3.0 * t).sin();
+        assert_eq!(
+            unsafe { algobs_fm32_update(state, dt, dy, u, &mut e) },
+            ALGOBS_OK
+        );
+        let r = reference.update(dt, dy, u);
+        assert_eq!(e.ready != 0, r.is_some());
+        if let Some(r) = r {
+            assert_eq!(e.velocity.to_bits(), r.velocity.to_bits());
+            assert_eq!(e.acceleration.to_bits(), r.acceleration.to_bits());
+            assert_eq!(e.disturbance.to_bits(), r.disturbance.to_bits());
+            ready += 1;
+        }
+    }
+    assert!(ready > 700, "{ready}");
+    assert_eq!(
+        unsafe { algobs_fm32_update(state, 0.0, 0.0, 0.0, &mut e) },
+        ALGOBS_ERR_TIME_NOT_INCREASING
+    );
+    assert_eq!(
+        unsafe { algobs_fm32_update(state, 1e-4, f32::NAN, 0.0, &mut e) },
+        ALGOBS_ERR_NOT_FINITE
+    );
+    assert_eq!(e.ready, 0);
+    // The f64 functions refuse an f32 state and the other way round.
+    let mut e64 = AlgobsEstimate::default();
+    assert_eq!(
+        unsafe { algobs_fm_update(state, 1.0, 0.0, 0.0, &mut e64) },
+        ALGOBS_ERR_NOT_INITIALISED
+    );
+    assert_eq!(unsafe { algobs_fm32_reset(state) }, ALGOBS_OK);
+    // After a reset the first dt is ignored (0 is fine).
+    assert_eq!(
+        unsafe { algobs_fm32_update(state, 0.0, 0.0, 0.0, &mut e) },
+        ALGOBS_OK
+    );
+    assert_eq!(
+        unsafe { algobs_fm32_init(state, ALGOBS_FM32_HEADER_BYTES + 4 * 24, &c) },
+        ALGOBS_ERR_BUFFER_TOO_SMALL
+    );
+    // B T above 3 is refused in single precision.
+    let long = AlgobsFmConfig { window: 0.25, ..c };
+    assert_eq!(
+        unsafe { algobs_fm32_init(state, tight, &long) },
+        ALGOBS_ERR_CONFIG
+    );
+}
