@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The C API from C: build the static library (crates/algobs-c) and examples/c/estimate.c with
 # gcc, simulate a log, run the C example and `algobs estimate` on it, and check that every
-# estimate agrees to 1e-12 relative (f64). Exit 0 when they do.
+# estimate agrees to 1e-12 relative: f64 (smooth input, held input, the friction-switch
+# model) and f32 (`--f32` against `--precision f32`: the same float operations, so the same
+# bits). Exit 0 when they do.
 #
 #   scripts/c-example.sh        (WORK=dir keeps the files there; default a temporary folder)
 set -euo pipefail
@@ -23,13 +25,14 @@ target/release/examples/simulate_log csv --rate 1000 --seconds 2 --jitter 0.2 > 
 echo "$(($(wc -l < "$work/log.csv") - 1)) rows"
 
 status=0
-for variant in "smooth:" "hold:--hold" "mu:--mu 2"; do
+for variant in "smooth:" "hold:--hold" "mu:--mu 2" "f32:--f32"; do
   name=${variant%%:*}
   c_args=${variant#*:}
   cli_args=""
   case $name in
     hold) cli_args="--input-model hold" ;;
     mu) cli_args="--mu 2" ;;
+    f32) cli_args="--precision f32" ;;
   esac
   # shellcheck disable=SC2086
   "$work/estimate" --window 0.1 $c_args < "$work/log.csv" > "$work/c_$name.csv"

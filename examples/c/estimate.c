@@ -6,11 +6,13 @@
  * `t,position,input,velocity,acceleration,ready,disturbance` (the columns of
  * `algobs estimate`; the estimates empty where ready is 0).
  *
- *   estimate [--a A] [--b B] [--mu MU] [--window T] [--hold] < log.csv > estimates.csv
+ *   estimate [--a A] [--b B] [--mu MU] [--window T] [--hold] [--f32] < log.csv > estimates.csv
  *
  * Defaults: the paper's motor (A = 61.14, B = 15.14), mu = 0 (the friction is part of the
  * constant disturbance), window 0.1 s, smooth input; --hold: row k's input was output at t_k
- * and held until t_(k+1), as `algobs estimate --input-model hold`.
+ * and held until t_(k+1), as `algobs estimate --input-model hold`. --f32: the single-precision
+ * observer (algobs_fm32_*: each row's step and position increment in float, as a controller
+ * would feed it), as `algobs estimate --precision f32`.
  *
  * It does what `algobs estimate` does with a CSV log, so the two agree to rounding:
  * - times relative to the first row, its integer and fractional digits subtracted apart (a
@@ -128,6 +130,19 @@ static void print_row(const row *r, const algobs_estimate *e) {
     }
 }
 
+/* The single-precision estimate as the double one (every float is a double). */
+static algobs_estimate widen(const algobs_estimate_f32 *e) {
+    algobs_estimate w = {0};
+    if (e->ready) {
+        w.velocity = e->velocity;
+        w.acceleration = e->acceleration;
+        w.disturbance = e->disturbance;
+        w.ready = 1;
+        w.disturbance_ready = 1;
+    }
+    return w;
+}
+
 static void check(int rc, const char *what) {
     if (rc != ALGOBS_OK) {
         fprintf(stderr, "estimate: %s: %s\n", what, algobs_error_message(rc));
@@ -138,14 +153,20 @@ static void check(int rc, const char *what) {
 int main(int argc, char **argv) {
     algobs_fm_config config = {.a = 61.14, .b = 15.14, .mu = 0.0, .window = 0.1, .step = 0.0,
                                .direction_threshold = 0.0, .input_model = ALGOBS_INPUT_SMOOTH};
+    int single = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--hold") == 0) {
             config.input_model = ALGOBS_INPUT_HOLD;
             continue;
         }
+        if (strcmp(a, "--f32") == 0) {
+            single = 1;
+            continue;
+        }
         if (i + 1 >= argc) {
-            fprintf(stderr, "usage: estimate [--a A] [--b B] [--mu MU] [--window T] [--hold]\n");
+            fprintf(stderr,
+                    "usage: estimate [--a A] [--b B] [--mu MU] [--window T] [--hold] [--f32]\n");
             return 2;
         }
         double v = number(argv[++i], 0, a);
@@ -169,7 +190,7 @@ int main(int argc, char **argv) {
 
     void *state = NULL;
     stamp s0 = {0, 0.0};
-    row first = {0};
+    row first = {0}, prev = {0};
     int rows = 0;
     double prev_input = 0.0, last_t = 0.0;
     while (fgets(buf, sizeof buf, stdin)) {
@@ -223,7 +244,8 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "estimate: %s\n", why);
                 return 1;
             }
-            size_t size = algobs_fm_size(config.window, config.step);
+            size_t size = single ? algobs_fm32_size(config.window, config.step)
+                                 : algobs_fm_size(config.window, config.step);
             /* aligned_alloc wants a multiple of the alignment. */
             size = (size + ALGOBS_FM_ALIGN - 1) / ALGOBS_FM_ALIGN * ALGOBS_FM_ALIGN;
             state = aligned_alloc(ALGOBS_FM_ALIGN, size);
@@ -231,11 +253,29 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "estimate: out of memory (%zu bytes)\n", size);
                 return 1;
             }
-            check(algobs_fm_init(state, size, &config), "init");
-            check(algobs_fm_update(state, first.tv, first.pv, first.uv, &e), "update");
+            if (single) {
+                algobs_estimate_f32 e32;
+                check(algobs_fm32_init(state, size, &config), "init");
+                check(algobs_fm32_update(state, 0.0f, 0.0f, (float)first.uv, &e32), "update");
+                e = widen(&e32);
+            } else {
+                check(algobs_fm_init(state, size, &config), "init");
+                check(algobs_fm_update(state, first.tv, first.pv, first.uv, &e), "update");
+            }
             print_row(&first, &e);
+            prev = first;
         }
-        check(algobs_fm_update(state, r.tv, r.pv, u, &e), "update");
+        if (single) {
+            /* Step and increment computed in double from the row's values, then rounded once. */
+            algobs_estimate_f32 e32;
+            check(algobs_fm32_update(state, (float)(r.tv - prev.tv), (float)(r.pv - prev.pv),
+                                     (float)u, &e32),
+                  "update");
+            e = widen(&e32);
+        } else {
+            check(algobs_fm_update(state, r.tv, r.pv, u, &e), "update");
+        }
+        prev = r;
         print_row(&r, &e);
     }
     if (rows == 1) {
