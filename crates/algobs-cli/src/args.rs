@@ -227,6 +227,12 @@ pub struct EstimateArgs {
     pub columns: ColumnArgs,
     #[command(flatten)]
     pub estimator: EstimatorArgs,
+    /// The finite-memory observer's window given by its bandwidth instead of --window: the
+    /// -3 dB frequency (Hz) of its disturbance estimate's response to a sinusoidal
+    /// disturbance, for the model's B (continuous-time limit; `algobs response --bandwidth HZ`
+    /// prints the response, `crates/algobs-lab/src/response.rs` the mapping).
+    #[arg(long, value_name = "HZ", conflicts_with = "window")]
+    pub bandwidth: Option<f64>,
     /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed, and they are
     /// ignored if given); adds the column `friction` (the identified friction at the estimated
     /// direction) and uses the identified Coulomb coefficient for the switch model.
@@ -240,6 +246,38 @@ pub struct EstimateArgs {
     /// figure: SVG, or PNG when the name ends in .png.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+impl EstimateArgs {
+    /// The estimator's arguments with `--bandwidth` turned into the window it names for the
+    /// viscous coefficient `b` (the identified one with --identify, else --b; 0 when neither
+    /// is known yet, for the provisional window of --identify's own preprocessing), with a
+    /// note on stderr when `note` is set.
+    pub fn estimator_for(&self, b: Option<f64>, note: bool) -> anyhow::Result<EstimatorArgs> {
+        let mut e = self.estimator.clone();
+        let Some(hz) = self.bandwidth else {
+            return Ok(e);
+        };
+        if e.estimator != EstimatorArg::FiniteMemory {
+            anyhow::bail!(
+                "--bandwidth sets the finite-memory observer's window: use it with --estimator finite-memory"
+            );
+        }
+        let b = match b {
+            Some(b) => b,
+            None if self.identify => 0.0,
+            None => anyhow::bail!("--bandwidth needs the model's --b (or --identify)"),
+        };
+        e.window = algobs_lab::response::window_for_bandwidth(b, hz).ok_or_else(|| {
+            anyhow::anyhow!(
+                "--bandwidth {hz} must be a number of Hz > 0 (and --b {b} finite and >= 0)"
+            )
+        })?;
+        if note {
+            eprintln!("--bandwidth {hz} Hz: window {:.6} s (B = {b})", e.window);
+        }
+        Ok(e)
+    }
 }
 
 #[derive(Args)]

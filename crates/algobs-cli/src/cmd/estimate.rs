@@ -48,7 +48,10 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     let data = read_log(&args.input, &args.columns)?;
     let name = args.input.display().to_string();
     let model = args.columns.input_model.model();
-    let spec = args.estimator.spec();
+    // (With --bandwidth and --identify: a provisional window for the identification's own
+    // preprocessing, the estimates' window from the identified B below.)
+    let estimator = args.estimator_for(args.estimator.b, !args.identify)?;
+    let spec = estimator.spec();
     let window = spec.finite_memory_window();
     let id = if args.identify {
         // The same preprocessing as the estimates (its warnings come with those).
@@ -68,7 +71,15 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     } else {
         None
     };
-    let options = args.estimator.options(model, id.as_ref())?;
+    let (estimator, window) = match &id {
+        Some(id) if args.bandwidth.is_some() => {
+            let e = args.estimator_for(Some(id.b), true)?;
+            let w = e.spec().finite_memory_window();
+            (e, w)
+        }
+        _ => (estimator, window),
+    };
+    let options = estimator.options(model, id.as_ref())?;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale)?;
@@ -121,10 +132,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
 /// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure
 /// (`--plot`) from a [`Decimator`].
 fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
-    let spec = args.estimator.spec();
-    let options = args
-        .estimator
-        .options(args.columns.input_model.model(), None)?;
+    let estimator = args.estimator_for(args.estimator.b, true)?;
+    let spec = estimator.spec();
+    let options = estimator.options(args.columns.input_model.model(), None)?;
     let role = role_of(&options.kind);
     let window = spec.finite_memory_window();
     let mut bar = Bar::new();
