@@ -4,7 +4,9 @@
 # qemu-system-arm), simulates a recorded log (0.25 s at 8 kHz), builds embedded/stm32f405 with
 # the log in flash (RUSTC_BOOTSTRAP=1 /usr/bin/cargo, core built from source, linked by
 # arm-none-eabi-gcc with cortex-m-rt's link.x), runs it in QEMU, compares its estimates with
-# the host's, and prints flash and RAM use and the instructions per update.
+# the host's, and prints flash and RAM use and the instructions per update: first the f32
+# observer (the FPU's precision, the firmware's default), then the f64 one (software double,
+# feature f64) for comparison.
 # Exit non-zero on a mismatch or any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,42 +30,45 @@ fi
 t1=$(date +%s)
 echo "install: $((t1 - t0)) s"
 
-echo "== the recorded log (host): 0.25 s at 8 kHz, stamps with 2 % jitter"
+echo "== the recorded logs (host): 0.25 s at 8 kHz, stamps with 2 % jitter"
 # The host's tools build with the workspace's own toolchain into the workspace's target.
 CARGO_TARGET_DIR=$root/target cargo build --release -q -p algobs-c --example simulate_log
 sim=$root/target/release/examples/simulate_log
-"$sim" bin "$fw/target/log.bin" --rate 8000 --seconds 0.25 --jitter 0.02
-export ALGOBS_FW_LOG=$fw/target/log.bin
-
-echo "== build: thumbv7em-none-eabihf (Debian's rustc $(/usr/bin/rustc --version | cut -d' ' -f2), build-std core)"
-t2=$(date +%s)
-(cd "$fw" && RUSTC_BOOTSTRAP=1 RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc \
-  /usr/bin/cargo build --release -q)
+# f32: steps, increments of an 8192-count encoder, inputs; f64: times, positions, inputs.
+"$sim" bin32 "$fw/target/log32.bin" --rate 8000 --seconds 0.25 --jitter 0.02 --counts 8192
+"$sim" bin "$fw/target/log64.bin" --rate 8000 --seconds 0.25 --jitter 0.02
 elf=$fw/target/thumbv7em-none-eabihf/release/algobs-stm32f405
-t3=$(date +%s)
-echo "firmware build: $((t3 - t2)) s"
+build_s=0
 
-echo "== run: qemu-system-arm -M netduinoplus2 -icount shift=0"
-out=$fw/target/out.txt
-timeout 300 qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none \
-  -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf" > "$out"
-t4=$(date +%s)
-echo "QEMU: $((t4 - t3)) s, $(grep -c '^E ' "$out") estimates"
+# run VARIANT: build with the log in flash, run in QEMU, compare, report.
+run() {
+  local v=$1 features=() check=check-firmware32
+  if [ "$v" = f64 ]; then features=(--features f64); check=check-firmware; fi
+  local log=$fw/target/log${v#f}.bin out=$fw/target/out-$v.txt
+  echo "== $v: build for thumbv7em-none-eabihf (Debian's rustc $(/usr/bin/rustc --version | cut -d' ' -f2), build-std core)"
+  local b0; b0=$(date +%s)
+  (cd "$fw" && ALGOBS_FW_LOG=$log RUSTC_BOOTSTRAP=1 RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc \
+    /usr/bin/cargo build --release -q "${features[@]}")
+  local b1; b1=$(date +%s)
+  build_s=$((build_s + b1 - b0))
+  echo "$v: firmware build $((b1 - b0)) s"
+  timeout 300 qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none \
+    -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf" > "$out"
+  echo "$v: QEMU $(( $(date +%s) - b1 )) s, $(grep -c '^E ' "$out") estimates"
+  "$sim" "$check" "$log" "$out" --window 0.05
+  arm-none-eabi-size "$elf"
+  local text data bss stack log_bytes
+  read -r text data bss _ < <(arm-none-eabi-size "$elf" | tail -1)
+  log_bytes=$(stat -c %s "$log")
+  stack=$(awk '$1 == "S" { print $2 }' "$out")
+  echo "$v: flash $((text + data)) bytes = program $((text + data - log_bytes)) + the recorded log $log_bytes"
+  echo "$v: RAM $((data + bss + stack)) bytes = $((data + bss)) static (the observer's ring) + $stack of stack at most"
+  awk -v v="$v" '$1 == "T" {
+    n = $2; total = $3; worst = $4; over = $5; per = $6 / $7
+    printf "%s: %.0f instructions per update on average, %.0f at most, over %d updates (SysTick under -icount: %.4f ticks per instruction, calibrated on 2e6 loop instructions)\n", v, (total - n * over) / n / per, (worst - over) / per, n, per
+  }' "$out"
+}
 
-echo "== compare with the host"
-"$sim" check-firmware "$fw/target/log.bin" "$out" --window 0.05
-
-echo "== footprint (arm-none-eabi-size)"
-arm-none-eabi-size "$elf"
-log_bytes=$(stat -c %s "$fw/target/log.bin")
-read -r text data bss _ < <(arm-none-eabi-size "$elf" | tail -1)
-stack=$(awk '$1 == "S" { print $2 }' "$out")
-echo "flash: $((text + data)) bytes, of which the recorded log $log_bytes: program $((text + data - log_bytes)) bytes"
-echo "RAM: $((data + bss)) bytes static (the ring: $(( (2 * 401 + 8) * 72 )) bytes, 810 slots of 72) + $stack bytes of stack at most"
-
-echo "== instructions per update (SysTick under -icount, calibrated on 2e6 loop instructions)"
-awk '$1 == "T" {
-  n = $2; total = $3; worst = $4; over = $5; per = $6 / $7
-  printf "%d updates: %.0f instructions per update on average, %.0f at most (%.4f SysTick ticks per instruction)\n", n, (total - n * over) / n / per, (worst - over) / per, per
-}' "$out"
-echo "firmware: $(( $(date +%s) - t0 )) s in all"
+run f32
+run f64
+echo "firmware builds: $build_s s; firmware.sh: $(( $(date +%s) - t0 )) s in all"

@@ -5,6 +5,9 @@
 //! simulate_log csv [--rate HZ] [--seconds S] [--jitter J]         t,position,input CSV on stdout
 //! simulate_log bin FILE [--rate HZ] [--seconds S] [--jitter J]    the same log as little-endian f64 triples
 //! simulate_log check-firmware FILE OUTPUT [--window S]            the firmware's estimates against the host's
+//! simulate_log bin32 FILE [--rate HZ] [--seconds S] [--jitter J] [--counts C]
+//!                                                                 f32 triples (dt, dy, input), the position in encoder counts
+//! simulate_log check-firmware32 FILE OUTPUT [--window S] [--capacity N]
 //! ```
 //!
 //! The log: the paper's motor (A = 61.14, B = 15.14, Coulomb mu = 2) driven by
@@ -19,6 +22,17 @@
 //! disturbance` (f64 bits in hex) in OUTPUT: exit 0 when each is within 1e-12 relative (the
 //! Cortex-M4F's software double is IEEE-exact, and the same Rust code runs on both, so the
 //! bits are expected equal; the maximum difference is printed).
+//!
+//! `bin32` is the log as a controller feeds the single-precision observer: each step
+//! `dt = (t_k - t_(k-1))` rounded to f32 (0 for the first), the position quantised to `C`
+//! counts per turn (default 8192) and `dy` the count difference times `2 pi / C` in f32, the
+//! input in f32. `check-firmware32` runs the core's `FiniteMemoryF32` on it (ring `--capacity`,
+//! default 411, as the firmware) and compares with the firmware's f32 bits: each number within
+//! 1e-6 relative (of itself, or of a millionth of its column's largest; the M4F's FPU and
+//! the host round every f32 operation the same way, IEEE 754 to nearest, and the same Rust
+//! code runs on both, so the bits are expected equal). It also runs the f64 `WindowObserver` on
+//! the same samples (times and positions summed from the steps in f64) and prints the RMS of
+//! the f32-f64 velocity difference.
 
 use algobs::{FiniteMemoryConfig, MotorParams, Sample, StateEstimator, WindowObserver, WindowSlot};
 use algobs_io::sim::simulate::{jittered_times, open_loop_at};
@@ -31,6 +45,8 @@ struct Opts {
     seconds: f64,
     jitter: f64,
     window: f64,
+    counts: f64,
+    capacity: usize,
 }
 
 fn parse(args: &[String]) -> Result<Opts, String> {
@@ -39,6 +55,8 @@ fn parse(args: &[String]) -> Result<Opts, String> {
         seconds: 2.0,
         jitter: 0.2,
         window: 0.05,
+        counts: 8192.0,
+        capacity: 411,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -52,6 +70,8 @@ fn parse(args: &[String]) -> Result<Opts, String> {
             "--seconds" => o.seconds = v,
             "--jitter" => o.jitter = v,
             "--window" => o.window = v,
+            "--counts" => o.counts = v,
+            "--capacity" => o.capacity = v as usize,
             _ => return Err(format!("unknown option {a}")),
         }
     }
@@ -154,9 +174,134 @@ fn check_firmware(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
     Ok(())
 }
 
+/// The log as f32 steps, count increments and inputs.
+fn single(log: &[[f64; 3]], counts: f64) -> Vec<[f32; 3]> {
+    let q = 2.0 * std::f64::consts::PI / counts;
+    let count = |y: f64| (y / q).round() as i64;
+    (0..log.len())
+        .map(|k| {
+            let [t, y, u] = log[k];
+            if k == 0 {
+                return [0.0, 0.0, u as f32];
+            }
+            let [t0, y0, _] = log[k - 1];
+            let dc = count(y) - count(y0);
+            [(t - t0) as f32, dc as f32 * q as f32, u as f32]
+        })
+        .collect()
+}
+
+fn read_bin32(path: &str) -> Result<Vec<[f32; 3]>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
+    let f = |c: &[u8]| f32::from_le_bytes(c.try_into().expect("4 bytes"));
+    Ok(bytes
+        .chunks_exact(12)
+        .map(|r| [f(&r[0..4]), f(&r[4..8]), f(&r[8..12])])
+        .collect())
+}
+
+fn check_firmware32(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
+    use algobs::{FiniteMemoryF32, SlotF32};
+    let log = read_bin32(bin)?;
+    let step = (log[1][0] as f64 * 1e6).round() / 1e6;
+    let params = MotorParams::new(61.14, 15.14, 0.0).expect("model");
+    let config = FiniteMemoryConfig::new(params, o.window, step);
+    let mut ring = vec![SlotF32::default(); o.capacity];
+    let mut obs = FiniteMemoryF32::new(config, &mut ring[..]).map_err(|e| e.to_string())?;
+    let host: Vec<Option<[f32; 3]>> = log
+        .iter()
+        .map(|&[dt, dy, u]| {
+            obs.update(dt, dy, u)
+                .map(|e| [e.velocity, e.acceleration, e.disturbance])
+        })
+        .collect();
+    // The f64 observer on the same samples.
+    let mut ring64 = vec![WindowSlot::default(); config.capacity()];
+    let mut obs64 = WindowObserver::new(config, &mut ring64[..]).expect("config");
+    let (mut t, mut y) = (0.0f64, 0.0f64);
+    let double: Vec<Option<f64>> = log
+        .iter()
+        .map(|&[dt, dy, u]| {
+            t += dt as f64;
+            y += dy as f64;
+            let e = obs64.update(Sample::new(t, y, u as f64));
+            e.ready.then_some(e.velocity)
+        })
+        .collect();
+    let mut scale = [0.0f32; 3];
+    for h in host.iter().flatten() {
+        for j in 0..3 {
+            scale[j] = scale[j].max(h[j].abs());
+        }
+    }
+    let text = std::fs::read_to_string(output).map_err(|e| format!("{output}: {e}"))?;
+    let (mut n, mut worst, mut equal_bits) = (0usize, 0.0f64, 0usize);
+    let mut seen = vec![false; host.len()];
+    for line in text.lines().filter(|l| l.starts_with("E ")) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let bad = || format!("{output}: bad line {line:?}");
+        if f.len() != 5 {
+            return Err(bad());
+        }
+        let k: usize = f[1].parse().map_err(|_| bad())?;
+        let mut fw = [0.0f32; 3];
+        for (j, x) in fw.iter_mut().enumerate() {
+            *x = f32::from_bits(u32::from_str_radix(f[2 + j], 16).map_err(|_| bad())?);
+        }
+        let Some(Some(h)) = host.get(k) else {
+            return Err(format!(
+                "sample {k}: the firmware has an estimate, the host none"
+            ));
+        };
+        seen[k] = true;
+        n += 1;
+        for j in 0..3 {
+            let (a, b) = (fw[j] as f64, h[j] as f64);
+            let m = a.abs().max(b.abs()).max(1e-6 * scale[j] as f64).max(1e-30);
+            let d = if a == b { 0.0 } else { (a - b).abs() / m };
+            worst = worst.max(d);
+            equal_bits += (fw[j].to_bits() == h[j].to_bits()) as usize;
+            if d.is_nan() || d > 1e-6 {
+                return Err(format!(
+                    "sample {k}, output {j}: firmware {a:e}, host {b:e} (relative difference {d:e})"
+                ));
+            }
+        }
+    }
+    let missing = host
+        .iter()
+        .zip(&seen)
+        .filter(|(h, s)| h.is_some() && !**s)
+        .count();
+    if missing > 0 || n == 0 {
+        return Err(format!(
+            "{missing} host estimates have no firmware line ({n} lines)"
+        ));
+    }
+    let (mut sq, mut sq64, mut m) = (0.0, 0.0, 0usize);
+    for (h, d) in host.iter().zip(&double) {
+        if let (Some(h), Some(d)) = (h, d) {
+            sq += (h[0] as f64 - d).powi(2);
+            sq64 += d * d;
+            m += 1;
+        }
+    }
+    println!(
+        "firmware (f32) = host (f32) on all {n} estimates of {} samples: max relative difference {worst:e}, {equal_bits} of {} numbers bit-identical",
+        log.len(),
+        3 * n
+    );
+    println!(
+        "f32 against f64 on the same samples: velocity RMS difference {:.3e} rad/s (RMS velocity {:.3}) over {m} estimates",
+        (sq / m as f64).sqrt(),
+        (sq64 / m as f64).sqrt()
+    );
+    Ok(())
+}
+
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: simulate_log csv|bin FILE|check-firmware FILE OUTPUT [options]";
+    let usage = "usage: simulate_log csv|bin FILE|bin32 FILE|check-firmware FILE OUTPUT|check-firmware32 FILE OUTPUT [options]";
     let mode = args.first().ok_or(usage)?.as_str();
     let out = std::io::stdout();
     match mode {
@@ -178,6 +323,19 @@ fn run() -> Result<(), String> {
                 .flat_map(|r| r.iter().flat_map(|x| x.to_le_bytes()))
                 .collect();
             std::fs::write(path, bytes).map_err(|e| format!("{path}: {e}"))
+        }
+        "bin32" => {
+            let path = args.get(1).ok_or(usage)?;
+            let o = parse(&args[2..])?;
+            let bytes: Vec<u8> = single(&simulate(&o), o.counts)
+                .iter()
+                .flat_map(|r| r.iter().flat_map(|x| x.to_le_bytes()))
+                .collect();
+            std::fs::write(path, bytes).map_err(|e| format!("{path}: {e}"))
+        }
+        "check-firmware32" => {
+            let (bin, output) = (args.get(1).ok_or(usage)?, args.get(2).ok_or(usage)?);
+            check_firmware32(bin, output, &parse(&args[3..])?)
         }
         "check-firmware" => {
             let (bin, output) = (args.get(1).ok_or(usage)?, args.get(2).ok_or(usage)?);

@@ -1,8 +1,13 @@
 //! The finite-memory observer on an STM32F405 (Cortex-M4F, 168 MHz), as firmware would run
-//! it: a recorded log in flash goes through `WindowObserver` (0.05 s window at 8 kHz, the ring
-//! a static buffer), each estimate goes out over semihosting as the bits of its numbers (hex:
+//! it: a recorded log in flash goes through the observer (0.05 s window at 8 kHz, the ring a
+//! static buffer), each estimate goes out over semihosting as the bits of its numbers (hex:
 //! exact, and no float formatting code in flash), and the cost of each update is timed with
 //! SysTick.
+//!
+//! Default: `FiniteMemoryF32` (the FPU's single precision) on the log's steps and encoder
+//! increments (f32 triples `dt, dy, input`, from `simulate_log bin32`: 8192 counts per turn),
+//! a ring of 411 slots of 24 bytes. Feature `f64`: `WindowObserver` (software double) on the
+//! log's `t, position, input` (f64 triples, `simulate_log bin`), 810 slots of 72 bytes.
 //!
 //! Instructions per update: under `qemu-system-arm -icount shift=0` the virtual clock
 //! advances by the same amount per executed instruction, and SysTick counts that clock. The
@@ -11,22 +16,27 @@
 //! prints the raw ticks; `scripts/firmware.sh` divides. (The DWT cycle counter reads 0 under
 //! QEMU, and QEMU does not model the M4's pipeline: an instruction count, not cycles.)
 //!
-//! Output lines: `E k velocity acceleration disturbance` (f64 bits in hex) for every sample k
+//! Output lines: `E k velocity acceleration disturbance` (f32 or f64 bits in hex) for every
+//! sample k
 //! with an estimate, then `T updates ticks_total ticks_max ticks_overhead calib_ticks
 //! calib_instructions`, then `S stack_bytes` (the deepest stack use, from a painted stack).
 
 #![no_std]
 #![no_main]
 
-use algobs::{FiniteMemoryConfig, MotorParams, Sample, StateEstimator, WindowObserver, WindowSlot};
+use algobs::{FiniteMemoryConfig, MotorParams};
+#[cfg(not(feature = "f64"))]
+use algobs::{FiniteMemoryF32, SlotF32};
+#[cfg(feature = "f64")]
+use algobs::{Sample, StateEstimator, WindowObserver, WindowSlot};
 use core::hint::black_box;
 use core::mem::MaybeUninit;
 use core::ptr::addr_of_mut;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 
-/// The recorded log: little-endian f64 triples (t, position, input), from
-/// `simulate_log bin` (scripts/firmware.sh).
+/// The recorded log: little-endian triples, f32 (dt, dy, input) from `simulate_log bin32`, or
+/// with `f64` f64 (t, position, input) from `simulate_log bin` (scripts/firmware.sh).
 static LOG: &[u8] = include_bytes!(env!("ALGOBS_FW_LOG"));
 
 /// The observer's configuration: the paper's motor without friction, 0.05 s at 8 kHz.
@@ -34,11 +44,20 @@ const A: f64 = 61.14;
 const B: f64 = 15.14;
 const WINDOW: f64 = 0.05;
 const STEP: f64 = 1.25e-4;
-/// `FiniteMemoryConfig::capacity()`: 2 (round(T/h) + 1) + 8 (checked at start).
+/// f64: `FiniteMemoryConfig::capacity()`, 2 (round(T/h) + 1) + 8 (checked at start).
+#[cfg(feature = "f64")]
 const CAPACITY: usize = 2 * 401 + 8;
+/// f32: the most samples a window of the log holds (steps at least 0.98 h: 409) and two more.
+#[cfg(not(feature = "f64"))]
+const CAPACITY: usize = 411;
 
-/// The observer's ring (58 KB in f64).
-static mut RING: [MaybeUninit<WindowSlot>; CAPACITY] = [const { MaybeUninit::uninit() }; CAPACITY];
+#[cfg(feature = "f64")]
+type Slot = WindowSlot;
+#[cfg(not(feature = "f64"))]
+type Slot = SlotF32;
+
+/// The observer's ring: 58 KB in f64, 9.9 KB in f32.
+static mut RING: [MaybeUninit<Slot>; CAPACITY] = [const { MaybeUninit::uninit() }; CAPACITY];
 
 const SYST_CSR: *mut u32 = 0xE000_E010 as *mut u32;
 const SYST_RVR: *mut u32 = 0xE000_E014 as *mut u32;
@@ -102,14 +121,15 @@ impl Out {
         self.buf[self.n..self.n + b.len()].copy_from_slice(b);
         self.n += b.len();
     }
-    fn hex(&mut self, x: u64) {
+    /// ` ` and the low `digits` hex digits of `x`.
+    fn hex(&mut self, x: u64, digits: usize) {
         let mut s = [0u8; 17];
         s[0] = b' ';
-        for (i, c) in s[1..].iter_mut().enumerate() {
-            let d = (x >> (60 - 4 * i)) & 0xf;
+        for (i, c) in s[1..=digits].iter_mut().enumerate() {
+            let d = (x >> (4 * (digits - 1 - i))) & 0xf;
             *c = b"0123456789abcdef"[d as usize];
         }
-        self.bytes(&s);
+        self.bytes(&s[..=digits]);
     }
     fn dec(&mut self, mut x: u64) {
         let mut s = [0u8; 21];
@@ -172,13 +192,13 @@ fn main() -> ! {
     systick_start();
     // The ring: a static buffer (in .bss), its slots written before use.
     // SAFETY: `main` runs once and is RING's only user.
-    let raw: &'static mut [MaybeUninit<WindowSlot>] = unsafe { &mut *addr_of_mut!(RING) };
+    let raw: &'static mut [MaybeUninit<Slot>] = unsafe { &mut *addr_of_mut!(RING) };
     for slot in raw.iter_mut() {
-        slot.write(WindowSlot::default());
+        slot.write(Slot::default());
     }
     // SAFETY: every slot was just initialised; MaybeUninit<T> has T's layout.
-    let ring: &'static mut [WindowSlot] =
-        unsafe { &mut *(raw as *mut [MaybeUninit<WindowSlot>] as *mut [WindowSlot]) };
+    let ring: &'static mut [Slot] =
+        unsafe { &mut *(raw as *mut [MaybeUninit<Slot>] as *mut [Slot]) };
 
     let stream = match hio::hstdout() {
         Ok(s) => s,
@@ -193,12 +213,18 @@ fn main() -> ! {
         fail()
     };
     let config = FiniteMemoryConfig::new(params, WINDOW, STEP);
+    #[cfg(feature = "f64")]
     if config.capacity() != CAPACITY {
         out.bytes(b"error: CAPACITY is not config.capacity()\n");
         out.flush();
         fail();
     }
+    #[cfg(feature = "f64")]
     let Ok(mut observer) = WindowObserver::new(config, ring) else {
+        fail()
+    };
+    #[cfg(not(feature = "f64"))]
+    let Ok(mut observer) = FiniteMemoryF32::new(config, ring) else {
         fail()
     };
 
@@ -212,13 +238,10 @@ fn main() -> ! {
         overhead = overhead.min(elapsed(t0, now()));
     }
 
-    let f = |c: &[u8]| {
-        let mut b = [0u8; 8];
-        b.copy_from_slice(c);
-        f64::from_le_bytes(b)
-    };
     let (mut total, mut worst, mut updates) = (0u64, 0u32, 0u64);
+    #[cfg(feature = "f64")]
     for (k, row) in LOG.chunks_exact(24).enumerate() {
+        let f = |c: &[u8]| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]);
         let s = black_box(Sample::new(f(&row[0..8]), f(&row[8..16]), f(&row[16..24])));
         let t0 = now();
         let e = observer.update(s);
@@ -230,9 +253,29 @@ fn main() -> ! {
         if e.ready {
             out.bytes(b"E");
             out.dec(k as u64);
-            out.hex(e.velocity.to_bits());
-            out.hex(e.acceleration.to_bits());
-            out.hex(e.disturbance.unwrap_or(0.0).to_bits());
+            out.hex(e.velocity.to_bits(), 16);
+            out.hex(e.acceleration.to_bits(), 16);
+            out.hex(e.disturbance.unwrap_or(0.0).to_bits(), 16);
+            out.bytes(b"\n");
+        }
+    }
+    #[cfg(not(feature = "f64"))]
+    for (k, row) in LOG.chunks_exact(12).enumerate() {
+        let f = |c: &[u8]| f32::from_le_bytes([c[0], c[1], c[2], c[3]]);
+        let (dt, dy, u) = black_box((f(&row[0..4]), f(&row[4..8]), f(&row[8..12])));
+        let t0 = now();
+        let e = observer.update(dt, dy, u);
+        black_box(&e);
+        let ticks = elapsed(t0, now());
+        total += ticks as u64;
+        worst = worst.max(ticks);
+        updates += 1;
+        if let Some(e) = e {
+            out.bytes(b"E");
+            out.dec(k as u64);
+            out.hex(e.velocity.to_bits() as u64, 8);
+            out.hex(e.acceleration.to_bits() as u64, 8);
+            out.hex(e.disturbance.to_bits() as u64, 8);
             out.bytes(b"\n");
         }
     }
