@@ -48,6 +48,20 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
     assert!(w10[2] < w05[2] / 2.0 && w05[2] < w02[2] / 3.0);
     assert!(w10[1] > 2.0 * w05[1]);
     assert!(w02[0] > 3.0 * w05[0] && w05[0] > 2.0 * w10[0]);
+    // The f32 observer (as a controller computes it) within 1 % of f64 in every phase.
+    for (w, f64_row) in [
+        ("window 0.02", w02),
+        ("window 0.05", w05),
+        ("window 0.1 ", w10),
+    ] {
+        let f32_row = row(&rows, "algobs finite-memory (--mu 2, f32)", w);
+        for p in 0..3 {
+            assert!(
+                rel(f32_row[p], f64_row[p]) < 0.01,
+                "{w}: {f32_row:?} {f64_row:?}"
+            );
+        }
+    }
     // The tuning is no worse than the default on its criterion (the geometric mean).
     let geo = |r: &[f64; 3]| r.iter().map(|x| x.ln()).sum::<f64>();
     for (t, d) in tuned.iter().zip(&defaults) {

@@ -20,7 +20,8 @@
 //! was measured.
 //!
 //! Rows: algobs' causal finite-memory observer as `algobs estimate --mu 2 --window W` runs it
-//! (smooth input, direction threshold 0, f64) for `W` = 0.02, 0.05, 0.1 s; each firmware
+//! (smooth input, direction threshold 0, f64) for `W` = 0.02, 0.05, 0.1 s, and the same in
+//! `f32` as a controller computes it (`--precision f32`, [`algobs_io::single::F32OnSamples`]); each firmware
 //! estimator at its default and at its most favourable setting on a grid ([`GRIDS`]) tuned on
 //! the truth. The tuning criterion is the geometric mean of the three phases' RMS errors (one
 //! setting for the whole log, each phase weighted alike whatever its scale); the "best per
@@ -246,6 +247,17 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
         let v = run_estimator(&mut finite_memory(w), &traj);
         rows.push(FirmwareRow {
             estimator: "algobs finite-memory (--mu 2, f64)".into(),
+            setting: format!("window {w} s"),
+            rms: phase_rms(&traj, &v),
+        });
+    }
+    for w in WINDOWS {
+        progress("firmware: algobs f32");
+        let mut e = algobs_io::single::F32OnSamples::new(*finite_memory(w).kernels().config())
+            .expect("a valid configuration");
+        let v = run_estimator(&mut e, &traj);
+        rows.push(FirmwareRow {
+            estimator: "algobs finite-memory (--mu 2, f32)".into(),
             setting: format!("window {w} s"),
             rms: phase_rms(&traj, &v),
         });
