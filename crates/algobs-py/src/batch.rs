@@ -15,7 +15,7 @@ use algobs::{FiniteMemoryConfig, FiniteMemoryObserver, InputModel};
 use algobs_io::pipeline::columns::run_columns;
 use algobs_io::pipeline::file::FileError;
 use algobs_io::pipeline::{Output, Prep};
-use algobs_io::read::Stamp;
+use algobs_io::read::columns::stamp_as_read;
 use algobs_io::run::{EstimateOptions, EstimatorKind, WindowTooLong};
 
 /// The largest position step (log's unit) that can never look like a wrapping counter: the
@@ -46,7 +46,7 @@ pub(crate) fn estimate(
         return None;
     }
     let ts = prep.time_scale.unwrap_or(1.0);
-    let span = Stamp::from_f64(t[n - 1]).since(&Stamp::from_f64(t[0])) * ts;
+    let span = stamp_as_read(t[n - 1]).since(&stamp_as_read(t[0])) * ts;
     if window > span {
         return Some(Err(WindowTooLong { window, span }.into()));
     }

@@ -21,8 +21,8 @@ use algobs_io::identify::json::IdentifyJson;
 use algobs_io::identify::{check_gain, identify as identify_log, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::columns::run_columns;
 use algobs_io::pipeline::{self, Output, Pipeline, Prep};
-use algobs_io::read::columns::check_row;
-use algobs_io::read::{self, log_from_columns, BadSamples, Columns, Stamp};
+use algobs_io::read::columns::{check_row, stamp_as_read};
+use algobs_io::read::{self, log_from_columns, BadSamples, Columns};
 use algobs_io::run::{Estimator, EstimatorSpec};
 use algobs_io::sim::{open_loop, Plant, RunSpec, Signal};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
@@ -594,7 +594,7 @@ impl Streamer {
         let r = catch_unwind(AssertUnwindSafe(|| {
             check_row(ARRAYS, NAMES, line, row, self.last_t, self.prep.policy)
                 .map_err(|e| e.to_string())?;
-            pipe.push(line, Stamp::from_f64(t), position, input)
+            pipe.push(line, stamp_as_read(t), position, input)
                 .map_err(|e| e.to_string())
         }));
         let o = match r {

@@ -4,8 +4,8 @@
 
 use super::file::FileError;
 use super::{Output, Pipeline, Prep};
-use crate::read::columns::{check_lengths, check_row};
-use crate::read::{BadSamples, Stamp};
+use crate::read::columns::{check_lengths, check_row, stamp_as_read};
+use crate::read::BadSamples;
 use crate::run::{EstimateOptions, WindowTooLong};
 
 /// Run the pipeline over the columns `t`, `position`, `input` (named `names` in messages; row
@@ -15,7 +15,9 @@ use crate::run::{EstimateOptions, WindowTooLong};
 /// streaming a CSV file does): a bad row (NaN, a time that does not increase, a gap, a wrap
 /// jump) stops the run with the reader's or the pipeline's error. A finite `window` longer
 /// than the columns' time span (`--window`) is an error (checked first, as `estimate` does for
-/// a whole log). Time stamps are the `f64` values split exactly ([`Stamp::from_f64`]).
+/// a whole log). The time stamps are those the CSV reader makes of the numbers' shortest
+/// digits ([`stamp_as_read`]), so the results are `algobs estimate`'s on a CSV file of the same
+/// numbers (written as Python's `repr` writes them), bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub fn run_columns(
     t: &[f64],
@@ -34,8 +36,8 @@ pub fn run_columns(
         let (first, last) = (t[0], t[t.len() - 1]);
         // Only when both ends are finite: a bad time is the row check's error.
         if first.is_finite() && last.is_finite() {
-            let span = Stamp::from_f64(last).since(&Stamp::from_f64(first))
-                * prep.time_scale.unwrap_or(1.0);
+            let span =
+                stamp_as_read(last).since(&stamp_as_read(first)) * prep.time_scale.unwrap_or(1.0);
             if w > span {
                 return Err(WindowTooLong { window: w, span }.into());
             }
@@ -54,7 +56,7 @@ pub fn run_columns(
             (k > 0).then(|| t[k - 1]),
             policy,
         )?;
-        let o = pipe.push(line, Stamp::from_f64(row[0]), row[1], row[2])?;
+        let o = pipe.push(line, stamp_as_read(row[0]), row[1], row[2])?;
         each(&o);
     }
     Ok(pipe)

@@ -8,8 +8,8 @@ use super::{BadSamples, Log, LogError, Stamp};
 
 /// Check the columns `t`, `position`, `input` (named `names` in messages, e.g. the keyword
 /// arguments of a binding) and make them a [`Log`]; row `k` is line `first_line + k` in
-/// messages and in [`Log::line`] (so in the pipeline's errors too). The time stamps are the
-/// `f64` values split exactly ([`Stamp::from_f64`]).
+/// messages and in [`Log::line`] (so in the pipeline's errors too). The time stamps are those
+/// of a CSV file of the same numbers ([`stamp_as_read`]).
 pub fn log_from_columns(
     source_name: &str,
     t: Vec<f64>,
@@ -26,7 +26,7 @@ pub fn log_from_columns(
         check_row(source_name, names, first_line + k as u64, row, prev, policy)?;
     }
     let line = (0..t.len() as u64).map(|k| first_line + k).collect();
-    let stamp = t.iter().map(|&v| Stamp::from_f64(v)).collect();
+    let stamp = t.iter().map(|&v| stamp_as_read(v)).collect();
     Ok(Log {
         t,
         position,
@@ -34,6 +34,19 @@ pub fn log_from_columns(
         line,
         stamp,
     })
+}
+
+/// The stamp the CSV reader makes of `v` written in its shortest round-trip digits (as
+/// Python's `repr`, pandas' `to_csv` and `algobs estimate`'s output write it): the digits'
+/// integer part and fraction ([`Stamp::parse`]). Columns stamped so give the numbers of
+/// `algobs estimate` on such a CSV file bit for bit ([`Stamp::from_f64`] differs from it in
+/// the last bits of the fraction for `|v| >= 1`).
+pub fn stamp_as_read(v: f64) -> Stamp {
+    if !v.is_finite() {
+        return Stamp::from_f64(v);
+    }
+    let mut b = ryu::Buffer::new();
+    Stamp::parse(b.format_finite(v), v)
 }
 
 /// Check that the three columns (of lengths `lens`, named `names`) have one length, at least
@@ -119,6 +132,15 @@ mod tests {
         assert_eq!(log.line, vec![0, 1]);
         assert_eq!(log.position, vec![1.0, 2.0]);
         assert_eq!(log.stamp(1).since(&log.stamp(0)), 0.5);
+    }
+
+    #[test]
+    fn stamps_are_those_of_the_shortest_digits() {
+        let s = stamp_as_read(1000.1);
+        assert_eq!((s.int, s.frac), (1000, 0.1));
+        assert_ne!(Stamp::from_f64(1000.1).frac, 0.1);
+        assert_eq!(stamp_as_read(0.25), Stamp::from_f64(0.25));
+        assert_eq!(stamp_as_read(1e-7), Stamp::from_f64(1e-7));
     }
 
     #[test]

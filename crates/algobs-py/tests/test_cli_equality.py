@@ -1,0 +1,105 @@
+"""algobs.estimate and algobs.identify give the CLI's numbers."""
+
+import json
+
+import numpy as np
+import pytest
+
+import algobs
+from conftest import (EMPS, EMPS_GAIN, acc_scale, assert_close_to_cli, assert_same_numbers, read_cli_estimates,
+                      run_cli, write_csv)
+
+A, B = 61.14, 15.14
+
+CASES = [
+    ([], {}),
+    (["--input-model", "hold"], {"input_model": "hold"}),
+    (["--window", "0.05"], {"window": 0.05}),
+    (["--window", "inf"], {"window": float("inf")}),
+    (["--mu", "2", "--direction-threshold", "0.01"], {"mu": 2.0, "direction_threshold": 0.01}),
+    (["--estimator", "algebraic"], {"estimator": "algebraic"}),
+    (["--estimator", "backward-difference"], {"estimator": "backward-difference"}),
+    (["--position-scale", "0.5", "--input-scale", "2", "--time-scale", "1"],
+     {"position_scale": 0.5, "input_scale": 2.0, "time_scale": 1.0}),
+]
+
+
+@pytest.mark.parametrize("flags,kw", CASES, ids=[" ".join(c[0]) or "default" for c in CASES])
+def test_estimate_equals_the_cli(cli, noisy_log, tmp_path, flags, kw):
+    sim, path = noisy_log
+    out = tmp_path / "est.csv"
+    run_cli(cli, "estimate", "--input", path, "--a", A, "--b", B, *flags, "--output", out)
+    want = read_cli_estimates(out)
+    t, x, u = algobs.read_log(path)
+    exact = algobs.estimate(t, x, u, a=A, b=B, exact=True, **kw)
+    fast = algobs.estimate(sim.t, sim.measured, sim.input, a=A, b=B, **kw)
+    for r in (exact, fast):
+        np.testing.assert_array_equal(r.ready, want["ready"])
+        assert r.ready.sum() > 0.9 * len(r)
+    for name in ("velocity", "acceleration", "disturbance"):
+        # The CLI's own path: bit for bit.
+        np.testing.assert_array_equal(getattr(exact, name), want[name], err_msg=name)
+        # The default (batch form where the log allows it): to 1e-9.
+        assert_close_to_cli(getattr(fast, name), want[name], name, acc_scale(want, name))
+
+
+def test_estimate_on_a_jittered_log_equals_the_cli(cli, tmp_path):
+    rng = np.random.default_rng(3)
+    sim = algobs.simulate(duration=3.0, noise=1e-3, seed=2, sine_frequency=1.0, amplitude=2.0)
+    # Drop 5 % of the samples: uneven steps (the observer is exact on the rows' own times).
+    keep = np.ones(len(sim.t), bool)
+    keep[rng.choice(np.arange(1, len(sim.t)), size=len(sim.t) // 20, replace=False)] = False
+    keep[:3] = True
+    t, x, u = sim.t[keep], sim.measured[keep], sim.input[keep]
+    path = write_csv(tmp_path / "dropped.csv", t, x, u)
+    out = tmp_path / "est.csv"
+    run_cli(cli, "estimate", "--input", path, "--a", A, "--b", B, "--output", out)
+    want = read_cli_estimates(out)
+    r = algobs.estimate(t, x, u, a=A, b=B)
+    np.testing.assert_array_equal(r.ready, want["ready"])
+    for name in ("velocity", "acceleration", "disturbance"):
+        assert_close_to_cli(getattr(r, name), want[name], name, acc_scale(want, name))
+
+
+def test_restart_on_bad_samples_equals_the_cli(cli, noisy_log, tmp_path):
+    sim, _ = noisy_log
+    x = sim.measured.copy()
+    x[1500] = np.nan
+    t = sim.t.copy()
+    t[3000:] += 0.2  # a gap
+    path = tmp_path / "bad.csv"
+    with open(path, "w") as f:
+        f.write("t,position,input\n")
+        for row in zip(t.tolist(), x.tolist(), sim.input.tolist()):
+            f.write("%r,%s,%r\n" % (row[0], "NaN" if np.isnan(row[1]) else repr(row[1]), row[2]))
+    out = tmp_path / "est.csv"
+    run_cli(cli, "estimate", "--input", path, "--a", A, "--b", B, "--on-bad-sample", "restart", "--output", out)
+    want = read_cli_estimates(out)
+    with pytest.warns(algobs.AlgobsWarning, match="indices 1501, 3000"):
+        r = algobs.estimate(t, x, sim.input, a=A, b=B, on_bad_sample="restart")
+    np.testing.assert_array_equal(r.restarted, want["restarted"] == 1.0)
+    np.testing.assert_array_equal(r.ready, want["ready"])
+    np.testing.assert_array_equal(r.velocity, want["velocity"])
+
+
+def test_identify_equals_the_cli(cli, noisy_log):
+    sim, path = noisy_log
+    want = json.loads(run_cli(cli, "identify", "--input", path, "--gain", 2.5, "--json").stdout)
+    got = algobs.identify(sim.t, sim.measured, sim.input, gain=2.5)
+    assert got.to_dict() == want
+    assert abs(got.a / A - 1) < 0.02 and abs(got.b / B - 1) < 0.05
+    assert abs(got.coulomb - 2.0) < 0.1
+    assert got.physical["inertia"] == pytest.approx(2.5 / got.a)
+    assert set(got.per_direction) >= {"a", "b_forward", "b_backward", "coulomb_forward", "coulomb_backward", "std"}
+    assert got.a_std > 0 and got.std["b"] == got.b_std
+
+
+def test_identify_emps_inertia_within_5_percent(cli):
+    if not EMPS.exists():
+        pytest.skip(f"the EMPS data is absent ({EMPS})")
+    log = algobs.read_log(EMPS, time_col="t", position_col="qm", input_col="vir")
+    m = algobs.identify(log.t, log.position, log.input, input_model="hold", gain=EMPS_GAIN)
+    assert abs(m.physical["inertia"] / 95.11 - 1) < 0.05, m.physical
+    want = json.loads(run_cli(cli, "identify", "--input", EMPS, "--time-col", "t", "--position-col", "qm",
+                              "--input-col", "vir", "--input-model", "hold", "--gain", EMPS_GAIN, "--json").stdout)
+    assert_same_numbers(m.to_dict(), want)
