@@ -50,11 +50,13 @@
 //! at every frequency, the window's centre: it is the window's best constant).
 //!
 //! **`--bandwidth HZ`** names the window by its `f_3dB`: [`window_for_bandwidth`] inverts
-//! `f_3dB(T)` (decreasing in `T`; roughly `f_3dB T` constant for `B T` small) by bisection on
-//! the window, on the continuous-time limit of the kernels (the grid `h = T / 2000`), so the
-//! window a bandwidth gives does not depend on the log's rate; [`Response::bandwidth_hz`] gives
-//! the actual -3 dB frequency at a rate (within a few per cent of the continuous one for a
-//! window of 20 samples or more).
+//! `f_3dB(T)` (decreasing in `T`) by bisection on the window, on the continuous-time limit of
+//! the kernels (the grid `h = T / 2000`), so the window a bandwidth gives does not depend on
+//! the log's rate; [`Response::bandwidth_hz`] gives the actual -3 dB frequency at a rate. As
+//! measured (`algobs response`): `f_3dB T = 0.685` at 8 kHz for `T` = 0.02, 0.05, 0.1 s (34.16,
+//! 13.71, 6.85 Hz), nearly independent of `B` (13.490 Hz at `B = 0` against 13.483 Hz at
+//! `B = 15.14`, `T = 0.05` s, 1 kHz); at 1 kHz a window of 69 whole samples puts
+//! `--bandwidth 10` at 9.82 Hz, at 8 kHz at 9.99 Hz.
 
 use crate::plot::{Figure, Panel, Role, Scale, Series};
 use algobs::{FiniteMemoryConfig, FiniteMemoryKernels, MotorParams, ParamError};
@@ -255,7 +257,7 @@ pub fn window_for_bandwidth(b: f64, hz: f64) -> Option<f64> {
             .ok()
             .and_then(|k| bandwidth(&k))
     };
-    // f_3dB T is about 1 for B T small: start there and bracket by doubling.
+    // f_3dB T is about 0.69: start around it and bracket by halving and doubling.
     let (mut lo, mut hi) = (0.5 / hz, 2.0 / hz);
     for _ in 0..60 {
         match f3(lo) {
