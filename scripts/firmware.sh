@@ -48,7 +48,7 @@ run() {
   echo "== $v: build for thumbv7em-none-eabihf (Debian's rustc $(/usr/bin/rustc --version | cut -d' ' -f2), build-std core)"
   local b0; b0=$(date +%s)
   (cd "$fw" && ALGOBS_FW_LOG=$log RUSTC_BOOTSTRAP=1 RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc \
-    /usr/bin/cargo build --release -q "${features[@]}")
+    /usr/bin/cargo build --release -q -Z build-std=core "${features[@]}")
   local b1; b1=$(date +%s)
   build_s=$((build_s + b1 - b0))
   echo "$v: firmware build $((b1 - b0)) s"
