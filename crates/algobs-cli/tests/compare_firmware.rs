@@ -1,5 +1,5 @@
 //! `algobs compare --scenario firmware` end to end: the table on stdout and in its files, every
-//! estimator in it, and the standard scenarios not run.
+//! estimator in it, the figure, and the standard scenarios not run.
 
 use std::process::Command;
 
@@ -43,5 +43,7 @@ fn firmware_scenario_writes_its_table() {
         assert_eq!(rms.len(), 3);
         assert!(rms.iter().all(|x| x.as_f64().unwrap() > 0.0), "{r}");
     }
+    let svg = std::fs::read_to_string(out.join("compare_firmware.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("moteus PLL, default"));
     assert!(!out.join("compare.json").exists());
 }

@@ -6,7 +6,8 @@ use anyhow::Result;
 use std::path::Path;
 use std::time::Instant;
 
-/// Run the scenario: print the table, write `compare_firmware.md` and `.json` into `out`.
+/// Run the scenario: print the table, write `compare_firmware.md`, `.json` and the figure
+/// (`.svg`, `.png`) into `out`.
 pub fn run(out: &Path) -> Result<()> {
     use algobs_lab::compare::firmware;
     let start = Instant::now();
@@ -22,6 +23,7 @@ pub fn run(out: &Path) -> Result<()> {
         &out.join("compare_firmware.json"),
         serde_json::to_string_pretty(&rows)?.as_bytes(),
     )?;
+    firmware::figure().write(out, algobs_lab::plot::PNG)?;
     super::print(&format!(
         "{md}\nOutputs in {} ({:.1} s).\n",
         out.display(),

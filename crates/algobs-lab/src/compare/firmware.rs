@@ -30,6 +30,7 @@
 
 use crate::baselines::{MoteusPll, OdrivePll, SimpleFocVelocity};
 use crate::plant::Plant;
+use crate::plot::{Figure, Panel, Role, Series};
 use crate::simulate::{RunSpec, Trajectory};
 use algobs::{FiniteMemoryConfig, FiniteMemoryObserver, InputModel, MotorParams, StateEstimator};
 use algobs_io::sim::load::{open_loop_loaded, Load};
@@ -332,4 +333,91 @@ pub fn markdown(rows: &[FirmwareRow]) -> String {
         );
     }
     md
+}
+
+/// The figure's errors start here (s): the table's first phase, past every start-up.
+pub const FIGURE_FROM: f64 = 0.3;
+
+/// The figure `compare_firmware`: the true velocity, then the velocity error over time (from
+/// [`FIGURE_FROM`]) of
+/// algobs (0.05 and 0.1 s windows) and of each firmware estimator at its default, one scale
+/// for the error panels (firmware estimators in the colours of the Kalman filter, the Jacobi
+/// differentiator and the backward difference, named in each panel's title).
+pub fn figure() -> Figure {
+    let traj = log();
+    let error = |v: Vec<Option<f64>>| -> Vec<f64> {
+        v.iter()
+            .zip(&traj.omega)
+            .zip(&traj.t)
+            .map(|((e, w), &t)| match e {
+                Some(e) if t >= FIGURE_FROM => e - w,
+                _ => f64::NAN,
+            })
+            .collect()
+    };
+    let mut runs: Vec<(String, Role, Vec<f64>)> = Vec::new();
+    for w in [0.05, 0.1] {
+        runs.push((
+            format!("algobs finite-memory, window {w} s"),
+            Role::FiniteMemory,
+            error(run_estimator(&mut finite_memory(w), &traj)),
+        ));
+    }
+    for (which, role) in [
+        (0, Role::Kalman),
+        (1, Role::Jacobi),
+        (2, Role::BackwardDifference),
+    ] {
+        runs.push((
+            format!(
+                "{}, default ({})",
+                GRIDS[which].0,
+                setting(which, DEFAULTS[which])
+            ),
+            role,
+            error(run_estimator(
+                firmware(which, DEFAULTS[which]).as_mut(),
+                &traj,
+            )),
+        ));
+    }
+    let mut panels = vec![Panel::new(
+        "(a) true velocity (load torque 6 rad/s² on [2.5, 3.2) s)",
+        "θ̇ (rad/s)",
+        vec![Series::new(
+            Role::Truth,
+            "",
+            traj.t.clone(),
+            traj.omega.clone(),
+        )],
+    )];
+    let mut errors: Vec<Panel> = runs
+        .into_iter()
+        .enumerate()
+        .map(|(i, (name, role, e))| {
+            Panel::new(
+                format!("({}) {name}", (b'b' + i as u8) as char),
+                "velocity error θ̇ₑ − θ̇ (rad/s)",
+                vec![Series::new(role, "", traj.t.clone(), e)],
+            )
+        })
+        .collect();
+    let range = errors
+        .iter()
+        .flat_map(|p| p.series[0].y.iter().copied().filter(|y| y.is_finite()))
+        .fold(None, |r: Option<(f64, f64)>, y| {
+            Some(r.map_or((y, y), |(lo, hi)| (lo.min(y), hi.max(y))))
+        });
+    for p in &mut errors {
+        p.y_range = range;
+    }
+    panels.extend(errors);
+    Figure::new(
+        "compare_firmware",
+        format!(
+            "firmware scenario · the paper's motor (A = 61.14, B = 15.14, μ = 2) · {RATE} Hz · {COUNTS} counts/rev · from rest · errors from {FIGURE_FROM} s, one scale"
+        ),
+        panels,
+    )
+    .columns(2)
 }
