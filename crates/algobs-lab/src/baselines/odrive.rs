@@ -16,8 +16,9 @@
 //! and reports `vel / cpr` (turns/s; here `vel q` in rad/s with `q = 2 pi / cpr`). The firmware
 //! computes in `f32`; this is `f64` (the same arithmetic otherwise).
 //!
-//! [`OdrivePll::with_continuous_detector`] replaces `floor(pos)` by `pos` in the phase detector
-//! (the textbook PLL, not the firmware; the issue's first table was measured with it).
+//! [`OdrivePll::with_continuous_detector`] replaces `floor(pos)` by `pos` in the phase detector:
+//! the textbook PLL, not the firmware. It reproduces the ODrive row of issue 15's first table
+//! (to 2 %); the firmware's detector does not.
 
 use algobs::{Estimate, Sample, StateEstimator};
 

@@ -16,8 +16,8 @@
 //!
 //! The firmware rows follow each firmware's source (see [`crate::baselines`]); for ODrive and
 //! SimpleFOC a row "not the firmware" also gives the textbook variant at the default (a
-//! continuous phase detector; a difference every sample), with which the first table
-//! was measured.
+//! continuous phase detector; a difference every sample), which reproduces the first
+//! table (to 2 %) where the firmware's own logic does not.
 //!
 //! Rows: algobs' causal finite-memory observer as `algobs estimate --mu 2 --window W` runs it
 //! (smooth input, direction threshold 0, f64) for `W` = 0.02, 0.05, 0.1 s, and the same in
