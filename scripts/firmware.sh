@@ -6,7 +6,9 @@
 # arm-none-eabi-gcc with cortex-m-rt's link.x), runs it in QEMU, compares its estimates with
 # the host's, and prints flash and RAM use and the instructions per update: first the f32
 # observer (the FPU's precision, the firmware's default), then the f64 one (software double,
-# feature f64) for comparison.
+# feature f64) for comparison; then the C API on the target: libalgobs_c.a built for
+# thumbv7em-none-eabihf and linked by gcc into a bare-metal C program (examples/c/firmware)
+# that runs the f32 functions on the same log.
 # Exit non-zero on a mismatch or any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -71,4 +73,32 @@ run() {
 
 run f32
 run f64
+
+echo "== C on the target: libalgobs_c.a for thumbv7em-none-eabihf (no_std), examples/c/firmware with gcc alone"
+b0=$(date +%s)
+RUSTC_BOOTSTRAP=1 RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc CARGO_TARGET_DIR=$fw/target/c-lib \
+  /usr/bin/cargo build --release -q -p algobs-c --lib --no-default-features --features panic-handler \
+  --target thumbv7em-none-eabihf -Z build-std=core
+lib=$fw/target/c-lib/thumbv7em-none-eabihf/release/libalgobs_c.a
+celf=$fw/target/c-firmware.elf
+arm-none-eabi-gcc -std=c11 -O2 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
+  -mfpu=fpv4-sp-d16 -ffunction-sections -fdata-sections -nostdlib -nostartfiles \
+  -T examples/c/firmware/link.ld -Wl,--gc-sections -Wl,--no-warn-execstack \
+  -Icrates/algobs-c/include -DLOG_FILE="\"$fw/target/log32.bin\"" \
+  examples/c/firmware/main.c examples/c/firmware/log.S "$lib" -o "$celf"
+b1=$(date +%s)
+build_s=$((build_s + b1 - b0))
+echo "C: library and program build $((b1 - b0)) s"
+out=$fw/target/out-c.txt
+timeout 300 qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none \
+  -semihosting-config enable=on,target=native -icount shift=0 -kernel "$celf" > "$out"
+echo "C: QEMU $(( $(date +%s) - b1 )) s, $(grep -c '^E ' "$out") estimates"
+"$sim" check-firmware32 "$fw/target/log32.bin" "$out" --window 0.05
+arm-none-eabi-size "$celf"
+read -r text data bss _ < <(arm-none-eabi-size "$celf" | tail -1)
+echo "C: flash $((text + data)) bytes = program $((text + data - $(stat -c %s "$fw/target/log32.bin"))) + the recorded log; RAM $((data + bss)) bytes static (the state: $((512 + 24 * 411)), the output buffer 2048)"
+awk '$1 == "T" {
+  n = $2; total = $3; worst = $4; over = $5; per = $6 / $7
+  printf "C: %.0f instructions per algobs_fm32_update on average, %.0f at most, over %d updates\n", (total - n * over) / n / per, (worst - over) / per, n
+}' "$out"
 echo "firmware builds: $build_s s; firmware.sh: $(( $(date +%s) - t0 )) s in all"
