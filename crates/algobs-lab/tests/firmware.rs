@@ -48,6 +48,17 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
     assert!(w10[2] < w05[2] / 2.0 && w05[2] < w02[2] / 3.0);
     assert!(w10[1] > 2.0 * w05[1]);
     assert!(w02[0] > 3.0 * w05[0] && w05[0] > 2.0 * w10[0]);
+    // In the reversals the quantization acts as white noise of q / 12^(1/2) (q = 2 pi / 8192)
+    // and the observer sits at its bound for that noise (measured: 1.01, 0.89, 0.88).
+    let sigma = 2.0 * std::f64::consts::PI / firmware::COUNTS / 12f64.sqrt();
+    for (w, r) in [(0.02, w02), (0.05, w05), (0.1, w10)] {
+        let bound = firmware::finite_memory(w).kernels().bound(sigma).velocity;
+        assert!(
+            r[0] / bound > 0.7 && r[0] / bound < 1.3,
+            "{w}: {} against the bound {bound}",
+            r[0]
+        );
+    }
     // The f32 observer (as a controller computes it) within 1 % of f64 in every phase.
     for (w, f64_row) in [
         ("window 0.02", w02),
