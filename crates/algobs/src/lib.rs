@@ -86,7 +86,7 @@ pub use counter::WrappingCounter;
 pub use estimator::{Estimate, InputModel, PerOutput, Sample, StateEstimator};
 pub use finite_memory::{FiniteMemoryConfig, FiniteMemoryF32, SlotF32, WindowObserver, WindowSlot};
 #[cfg(feature = "alloc")]
-pub use finite_memory::{FiniteMemoryKernels, FiniteMemoryObserver};
+pub use finite_memory::{FiniteMemoryKernels, FiniteMemoryObserver, LoadStepObserver};
 pub use friction::{CoulombEstimate, CoulombEstimator};
 pub use growing_window::{GrowingWindowConfig, GrowingWindowObserver};
 pub use params::{MotorParams, ParamError};

@@ -84,6 +84,8 @@ mod kernels;
 mod observer;
 mod single;
 #[cfg(feature = "alloc")]
+mod steps;
+#[cfg(feature = "alloc")]
 pub(crate) mod sliding;
 mod sums;
 mod uniform;
@@ -95,5 +97,7 @@ pub use kernels::FiniteMemoryKernels;
 #[cfg(feature = "alloc")]
 pub use observer::FiniteMemoryObserver;
 pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
+#[cfg(feature = "alloc")]
+pub use steps::{LoadStepObserver, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 pub use window::WindowObserver;
