@@ -517,7 +517,8 @@ impl LoadStepObserver {
             rss += r * r;
         }
         let sigma2 = rss / (n as f64 - 3.0);
-        if (v_plain - velocity).powi(2) <= 2.0 * sigma2 * (var_step - var_plain) {
+        let diff = v_plain - velocity;
+        if diff * diff <= 2.0 * sigma2 * (var_step - var_plain) {
             return None;
         }
         let constant = -(b2 + self.b * b1) - b3;
