@@ -10,7 +10,7 @@
 //! with them there (readiness exactly, values to 1e-7 relative), else the per-sample path
 //! serves the whole log.
 
-use crate::{warnings_of, Results, ARRAYS, NAMES};
+use crate::{warnings_of, Out, ARRAYS, NAMES};
 use algobs::{FiniteMemoryConfig, FiniteMemoryObserver, InputModel};
 use algobs_io::pipeline::columns::run_columns;
 use algobs_io::pipeline::file::FileError;
@@ -30,7 +30,8 @@ pub(crate) fn estimate(
     u: &[f64],
     options: &EstimateOptions,
     prep: Prep,
-) -> Option<Result<(Results, Vec<String>), FileError>> {
+    r: &mut Out<'_>,
+) -> Option<Result<Vec<String>, FileError>> {
     let n = t.len();
     let EstimatorKind::FiniteMemory { window } = options.kind else {
         return None;
@@ -110,14 +111,10 @@ pub(crate) fn estimate(
             &shifted
         }
     };
-    let mut r = Results {
-        velocity: vec![0.0; n],
-        acceleration: vec![0.0; n],
-        disturbance: vec![0.0; n],
-        ready: Vec::new(),
-        restarted: vec![false; n],
-    };
-    let start = batch_in_two(&observer, y, held, &mut r)?;
+    if r.velocity.len() != n {
+        return None;
+    }
+    let start = batch_in_two(&observer, y, held, r)?;
     // The batch must agree with the pipeline on the first rows, else the per-sample path.
     let first_ready = first.iter().position(|o| o.estimate.ready);
     if first_ready != Some(start) {
@@ -135,11 +132,13 @@ pub(crate) fn estimate(
             return None;
         }
     }
-    r.ready = (0..n).map(|k| k >= start).collect();
-    for v in [&mut r.velocity, &mut r.acceleration, &mut r.disturbance] {
+    r.ready[..start].fill(false);
+    r.ready[start..].fill(true);
+    r.restarted.fill(false);
+    for v in [&mut *r.velocity, &mut *r.acceleration, &mut *r.disturbance] {
         v[..start].fill(f64::NAN);
     }
-    Some(Ok((r, warnings_of(&mut pipe))))
+    Some(Ok(warnings_of(&mut pipe)))
 }
 
 /// [`FiniteMemoryObserver::batch`] over the whole log, in two halves on two threads for a long
@@ -151,10 +150,10 @@ fn batch_in_two(
     observer: &FiniteMemoryObserver,
     y: &[f64],
     u: &[f64],
-    r: &mut Results,
+    r: &mut Out<'_>,
 ) -> Option<usize> {
     let n = y.len();
-    let (v, a, d) = (&mut r.velocity, &mut r.acceleration, &mut r.disturbance);
+    let (v, a, d) = (&mut *r.velocity, &mut *r.acceleration, &mut *r.disturbance);
     // The window in samples, from a short run (the observer's batch sets it).
     let probe = n.min(1 << 16);
     let start = observer.batch(

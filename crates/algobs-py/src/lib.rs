@@ -25,7 +25,7 @@ use algobs_io::read::columns::{check_row, stamp_as_read};
 use algobs_io::read::{self, log_from_columns, BadSamples, Columns};
 use algobs_io::run::{Estimator, EstimatorSpec};
 use algobs_io::sim::{open_loop, Plant, RunSpec, Signal};
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -211,47 +211,24 @@ type Columns5<'py> = (
     Bound<'py, PyArray1<bool>>,
 );
 
-/// The results of the rows as arrays (NaN where not ready).
-#[derive(Default)]
-pub(crate) struct Results {
-    pub(crate) velocity: Vec<f64>,
-    pub(crate) acceleration: Vec<f64>,
-    pub(crate) disturbance: Vec<f64>,
-    pub(crate) ready: Vec<bool>,
-    pub(crate) restarted: Vec<bool>,
+/// The results of the rows, written into the output arrays (NaN where not ready).
+pub(crate) struct Out<'a> {
+    pub(crate) velocity: &'a mut [f64],
+    pub(crate) acceleration: &'a mut [f64],
+    pub(crate) disturbance: &'a mut [f64],
+    pub(crate) ready: &'a mut [bool],
+    pub(crate) restarted: &'a mut [bool],
 }
 
-impl Results {
-    pub(crate) fn with_capacity(n: usize) -> Self {
-        Self {
-            velocity: Vec::with_capacity(n),
-            acceleration: Vec::with_capacity(n),
-            disturbance: Vec::with_capacity(n),
-            ready: Vec::with_capacity(n),
-            restarted: Vec::with_capacity(n),
-        }
-    }
-
-    pub(crate) fn push(&mut self, o: &Output) {
+impl Out<'_> {
+    pub(crate) fn set(&mut self, k: usize, o: &Output) {
         let e = &o.estimate;
         let nan = f64::NAN;
-        self.velocity.push(if e.ready { e.velocity } else { nan });
-        self.acceleration
-            .push(if e.ready { e.acceleration } else { nan });
-        self.disturbance
-            .push(e.disturbance.filter(|_| e.ready).unwrap_or(nan));
-        self.ready.push(e.ready);
-        self.restarted.push(o.restarted);
-    }
-
-    fn into_py<'py>(self, py: Python<'py>) -> Columns5<'py> {
-        (
-            self.velocity.into_pyarray(py),
-            self.acceleration.into_pyarray(py),
-            self.disturbance.into_pyarray(py),
-            self.ready.into_pyarray(py),
-            self.restarted.into_pyarray(py),
-        )
+        self.velocity[k] = if e.ready { e.velocity } else { nan };
+        self.acceleration[k] = if e.ready { e.acceleration } else { nan };
+        self.disturbance[k] = e.disturbance.filter(|_| e.ready).unwrap_or(nan);
+        self.ready[k] = e.ready;
+        self.restarted[k] = o.restarted;
     }
 }
 
@@ -311,20 +288,48 @@ fn estimate<'py>(
         .options(input_model(input_model_name)?, None)
         .map_err(|e| value_error(e, false))?;
     let (t, x, u) = (t.as_slice()?, position.as_slice()?, input.as_slice()?);
-    let (results, warnings) = detached(py, || {
-        if !exact {
-            if let Some(r) = batch::estimate(t, x, u, &options, prep) {
-                return r.map_err(|e| PyErrLater::new(e, true));
+    // The outputs are numpy's own arrays (numpy asks for huge pages for large ones: far fewer
+    // page faults than fresh vectors), written without the GIL.
+    let n = t.len();
+    let arrays: Columns5<'py> = (
+        PyArray1::zeros(py, n, false),
+        PyArray1::zeros(py, n, false),
+        PyArray1::zeros(py, n, false),
+        PyArray1::zeros(py, n, false),
+        PyArray1::zeros(py, n, false),
+    );
+    let warnings = {
+        let (mut v, mut a, mut d) = (
+            arrays.0.readwrite(),
+            arrays.1.readwrite(),
+            arrays.2.readwrite(),
+        );
+        let (mut ready, mut restarted) = (arrays.3.readwrite(), arrays.4.readwrite());
+        let mut out = Out {
+            velocity: v.as_slice_mut()?,
+            acceleration: a.as_slice_mut()?,
+            disturbance: d.as_slice_mut()?,
+            ready: ready.as_slice_mut()?,
+            restarted: restarted.as_slice_mut()?,
+        };
+        detached(py, move || {
+            if !exact {
+                if let Some(r) = batch::estimate(t, x, u, &options, prep, &mut out) {
+                    return r.map_err(|e| PyErrLater::new(e, true));
+                }
             }
-        }
-        let mut r = Results::with_capacity(t.len());
-        let window = spec.finite_memory_window();
-        let mut each = |o: &Output| r.push(o);
-        let mut pipe = run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
-            .map_err(|e| PyErrLater::new(e, true))?;
-        Ok((r, warnings_of(&mut pipe)))
-    })?;
-    Ok((results.into_py(py), warnings))
+            let window = spec.finite_memory_window();
+            let mut k = 0;
+            let mut each = |o: &Output| {
+                out.set(k, o);
+                k += 1;
+            };
+            let mut pipe = run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
+                .map_err(|e| PyErrLater::new(e, true))?;
+            Ok(warnings_of(&mut pipe))
+        })?
+    };
+    Ok((arrays, warnings))
 }
 
 /// `algobs identify` on arrays: the CLI's `--json` object as text, warnings.
