@@ -165,6 +165,19 @@ pub struct EstimatorArgs {
     /// steps and position increments, as a microcontroller computes it (finite --window only).
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: PrecisionArg,
+    /// Detect unmodelled load steps (a generalised likelihood ratio on the window's residuals,
+    /// while the motor moves one way) and model each until it has left the window: follows a
+    /// load step in a fraction of the window, at some cost in noise at low speed (finite-memory
+    /// observer, finite --window, f64; see algobs::LoadStepObserver).
+    #[arg(long)]
+    pub detect_steps: bool,
+    /// With --detect-steps: the likelihood-ratio threshold (>= 1; larger: fewer false alarms,
+    /// later detections).
+    #[arg(long, default_value_t = algobs::finite_memory::DEFAULT_STEP_THRESHOLD, requires = "detect_steps")]
+    pub step_threshold: f64,
+    /// With --detect-steps: the smallest load step to model (rad/s^2, >= 0).
+    #[arg(long, default_value_t = 0.0, requires = "detect_steps")]
+    pub min_step: f64,
 }
 
 /// `--precision`.
@@ -196,6 +209,30 @@ impl EstimatorArgs {
                 );
             }
             options.precision = algobs_io::run::Precision::F32;
+        }
+        if self.detect_steps {
+            let plain_window = matches!(
+                options.kind,
+                algobs_io::run::EstimatorKind::FiniteMemory { window } if window.is_finite()
+            );
+            if !plain_window || self.precision == PrecisionArg::F32 {
+                anyhow::bail!(
+                    "--detect-steps runs only the finite-memory observer with a finite --window in f64 (--estimator finite-memory --window SECONDS --precision f64)"
+                );
+            }
+            if !(self.step_threshold >= 1.0 && self.step_threshold.is_finite()) {
+                anyhow::bail!(
+                    "--step-threshold {} must be a number >= 1",
+                    self.step_threshold
+                );
+            }
+            if !(self.min_step >= 0.0 && self.min_step.is_finite()) {
+                anyhow::bail!(
+                    "--min-step {} must be a number of rad/s^2 >= 0",
+                    self.min_step
+                );
+            }
+            options.detect_steps = Some((self.step_threshold, self.min_step));
         }
         Ok(options)
     }

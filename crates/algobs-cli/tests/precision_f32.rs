@@ -2,7 +2,8 @@
 //! it, against `--precision f64` on the firmware scenario of `compare --scenario firmware`
 //! (8 kHz, 8192 counts per revolution, the paper's motor with `mu = 2`, reversals, a 6 rad/s^2
 //! load step on [2.5, 3.2) s that the model leaves out, a creep at ~0.1 rad/s), per phase,
-//! windows 0.02, 0.05 and 0.1 s. Run with `--nocapture` to see the numbers.
+//! windows 0.02, 0.05 and 0.1 s; and `--detect-steps` on the same log. Run with `--nocapture`
+//! to see the numbers.
 
 mod common;
 
@@ -77,4 +78,46 @@ fn f32_needs_a_finite_window_and_the_finite_memory_observer() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("B T"), "{err}");
+}
+
+#[test]
+fn detect_steps_follows_the_load_step_and_refuses_what_it_cannot_do() {
+    let traj = log();
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        csv((0..traj.t.len())
+            .map(|k| format!("{},{},{}", traj.t[k], traj.measured[k], traj.input[k])));
+    let path = write(dir.path(), "firmware.csv", &text);
+    let base = ["--mu", "2", "--window", "0.05"];
+    let plain = phase_rms(&traj, &velocities(&estimate(&path, &base)));
+    let mut args = base.to_vec();
+    args.push("--detect-steps");
+    let stepped = phase_rms(&traj, &velocities(&estimate(&path, &args)));
+    eprintln!(
+        "0.2 s after the load step: {:.3e} with --detect-steps, {:.3e} without",
+        stepped[1], plain[1]
+    );
+    // The lab's load_steps test measures the same observer: 1.13e-2 against 1.74e-2.
+    assert!(stepped[1] < 0.7 * plain[1], "{stepped:?} {plain:?}");
+    for (extra, says) in [
+        (
+            &["--detect-steps", "--precision", "f32"][..],
+            "--detect-steps runs only",
+        ),
+        (
+            &["--detect-steps", "--window", "inf"][..],
+            "--detect-steps runs only",
+        ),
+        (
+            &["--detect-steps", "--step-threshold", "0.5"][..],
+            "--step-threshold 0.5",
+        ),
+        (&["--detect-steps", "--min-step", "-1"][..], "--min-step -1"),
+        (&["--step-threshold", "30"][..], "--detect-steps"),
+    ] {
+        let out = estimate(&path, extra);
+        assert!(!out.status.success(), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{extra:?}: {err}");
+    }
 }

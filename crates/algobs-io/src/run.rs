@@ -60,6 +60,9 @@ pub struct EstimateOptions {
     /// The finite-memory observer's arithmetic: [`Precision::F32`] runs the single-precision
     /// core as a controller would ([`crate::single`]); only for a finite window.
     pub precision: Precision,
+    /// Load-step detection ([`algobs::LoadStepObserver`]): its likelihood-ratio threshold and
+    /// smallest step (rad/s^2); `None`: the plain window. Finite-memory, finite window, f64.
+    pub detect_steps: Option<(f64, f64)>,
 }
 
 /// The arithmetic of the finite-memory observer on a log.
@@ -84,11 +87,28 @@ impl EstimateOptions {
             direction_threshold: 0.0,
             step: 0.0,
             precision: Precision::F64,
+            detect_steps: None,
         }
     }
 
     /// The streaming estimator these options describe (`step` must be set for finite memory).
     pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+        if let Some((threshold, min_step)) = self.detect_steps {
+            return match self.kind {
+                EstimatorKind::FiniteMemory { window }
+                    if window.is_finite() && self.precision == Precision::F64 =>
+                {
+                    Ok(Box::new(algobs::LoadStepObserver::new(
+                        self.finite_memory_config(window),
+                        threshold,
+                        min_step,
+                    )?))
+                }
+                _ => Err(ParamError::Singular {
+                    what: "--detect-steps runs only --estimator finite-memory with a finite --window in f64",
+                }),
+            };
+        }
         if self.precision == Precision::F32 {
             return match self.kind {
                 EstimatorKind::FiniteMemory { window } if window.is_finite() => Ok(Box::new(

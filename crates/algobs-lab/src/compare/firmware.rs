@@ -263,6 +263,19 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
             rms: phase_rms(&traj, &v),
         });
     }
+    for w in WINDOWS {
+        progress("firmware: algobs --detect-steps");
+        let c = *finite_memory(w).kernels().config();
+        let mut e =
+            algobs::LoadStepObserver::new(c, algobs::finite_memory::DEFAULT_STEP_THRESHOLD, 0.0)
+                .expect("a valid configuration");
+        let v = run_estimator(&mut e, &traj);
+        rows.push(FirmwareRow {
+            estimator: "algobs finite-memory --detect-steps (--mu 2, f64)".into(),
+            setting: format!("window {w} s"),
+            rms: phase_rms(&traj, &v),
+        });
+    }
     for which in 0..3 {
         let name = GRIDS[which].0;
         progress(name);
