@@ -48,7 +48,9 @@ def run_serial(paths):
 def run_dask(paths, workers=2):
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+    # Loopback only; one thread per worker process (the GIL is released inside identify, so
+    # threads would do too).
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                       dashboard_address=None) as cluster, Client(cluster) as client:
         futures = client.map(identify_file, [str(p) for p in paths])
         return dict(client.gather(futures))
