@@ -197,9 +197,11 @@ def estimate(
     """Velocity, acceleration and disturbance of a motor from its log (``algobs estimate``).
 
     ``t`` (seconds, strictly increasing, any spacing), ``position`` and ``input`` are 1-D
-    array-likes of one length (numpy arrays, lists, pandas or polars Series). The rows go
-    through the same per-sample path as the CLI's, so the results equal ``algobs estimate``
-    on a log of the same numbers. The GIL is released while it runs.
+    array-likes of one length (numpy arrays, lists, pandas or polars Series). The numbers
+    are ``algobs estimate``'s on a log of the same numbers: with ``exact=True`` every row goes
+    through the CLI's per-sample path (bit for bit); by default the observer's batch form
+    serves where the log allows it (equal to 1e-9, about 5 times faster; see ``exact``). The
+    GIL is released while it runs.
 
     Returns an :class:`EstimateResult` (numpy arrays ``velocity``, ``acceleration``,
     ``disturbance``, ``ready``, ``restarted``).
