@@ -34,4 +34,5 @@ t0=$(date +%s)
 echo "built and installed the package in $(( $(date +%s) - t0 )) s"
 
 echo "== pytest crates/algobs-py/tests"
-"$venv/bin/python" -m pytest -q crates/algobs-py/tests
+# No __pycache__ or .pytest_cache left in the work tree.
+PYTHONDONTWRITEBYTECODE=1 "$venv/bin/python" -m pytest -q -p no:cacheprovider crates/algobs-py/tests
