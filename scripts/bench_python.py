@@ -4,7 +4,9 @@ the time on a jittered log, and PyNumDiff's fastest comparable method when it is
 
     target/py-venv/bin/python scripts/bench_python.py [--samples 1000000] [--repeats 5]
 
-Best of `--repeats` runs each (this 2-core machine is shared: compare within one run). One
+Best of `--repeats` runs (15) for the uniform log, of a third of them for the others (this
+2-core machine is shared with other jobs: the minimum is the run least disturbed; compare
+within one run). One
 BLAS thread (OPENBLAS_NUM_THREADS=1, set here before numpy loads) so that no idle BLAS thread
 spins beside the timed code; savgol_filter's convolution is single-threaded either way.
 """
@@ -34,7 +36,7 @@ def best(f, repeats):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--samples", type=int, default=1_000_000)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=15)
     args = p.parse_args()
     n, reps = args.samples, args.repeats
     rate = 1000.0
@@ -56,7 +58,7 @@ def main():
     rng = np.random.default_rng(2)
     tj = t + rng.uniform(-0.2 * h, 0.2 * h, n)
     tj[0] = 0.0
-    rows["algobs.estimate, +-20 % jittered steps"] = best(lambda: algobs.estimate(tj, y, u, **kw), max(1, reps // 2))
+    rows["algobs.estimate, +-20 % jittered steps"] = best(lambda: algobs.estimate(tj, y, u, **kw), max(1, reps // 3))
 
     pynumdiff_rows = {}
     try:
@@ -75,7 +77,7 @@ def main():
         }
         for name, f in cands.items():
             try:
-                pynumdiff_rows[name] = best(f, max(1, reps // 2))
+                pynumdiff_rows[name] = best(f, max(1, reps // 3))
             except Exception as e:  # an API change: report, go on
                 print(f"{name}: {type(e).__name__}: {e}")
     except ImportError:
@@ -83,7 +85,7 @@ def main():
 
     ours = rows["algobs.estimate (default: batch form)"]
     sg = rows["scipy savgol_filter(y, 101, 2, deriv=1)"]
-    print(f"{n} samples at 1 kHz, best of {reps} (jittered and PyNumDiff: best of {max(1, reps // 2)})")
+    print(f"{n} samples at 1 kHz, best of {reps} (jittered and PyNumDiff: best of {max(1, reps // 3)})")
     print(f"{'':<68} {'time (ms)':>10} {'samples/s':>10}")
     for name, s in {**rows, **pynumdiff_rows}.items():
         print(f"{name:<68} {1e3 * s:>10.2f} {n / s:>10.3g}")

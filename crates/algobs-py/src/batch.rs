@@ -114,10 +114,9 @@ pub(crate) fn estimate(
     if r.velocity.len() != n {
         return None;
     }
-    let start = batch_in_two(&observer, y, held, r)?;
-    // The batch must agree with the pipeline on the first rows, else the per-sample path.
-    let first_ready = first.iter().position(|o| o.estimate.ready);
-    if first_ready != Some(start) {
+    // The first estimate: the pipeline's on the first rows; the batch must agree.
+    let start = first.iter().position(|o| o.estimate.ready)?;
+    if batch_in_two(&observer, y, held, r, start)? != start {
         return None;
     }
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-7 * (1.0 + a.abs().max(b.abs()));
@@ -144,26 +143,19 @@ pub(crate) fn estimate(
 /// [`FiniteMemoryObserver::batch`] over the whole log, in two halves on two threads for a long
 /// log: the second half starts `start` rows (its window) early, so its first estimate is the
 /// first row after the first half; the rows its warm-up covers are estimated again from their
-/// own windows. Every estimate is the window's FIR either way (to rounding). Returns the first
-/// index with an estimate.
+/// own windows. Every estimate is the window's FIR either way (to rounding). `start`: the
+/// first index with an estimate (the pipeline's); returns the batch's own.
 fn batch_in_two(
     observer: &FiniteMemoryObserver,
     y: &[f64],
     u: &[f64],
     r: &mut Out<'_>,
+    start: usize,
 ) -> Option<usize> {
     let n = y.len();
     let (v, a, d) = (&mut *r.velocity, &mut *r.acceleration, &mut *r.disturbance);
-    // The window in samples, from a short run (the observer's batch sets it).
-    let probe = n.min(1 << 16);
-    let start = observer.batch(
-        &y[..probe],
-        &u[..probe],
-        [&mut v[..probe], &mut a[..probe], &mut d[..probe]],
-    )?;
     if n < 200_000 || 8 * start > n {
-        observer.batch(y, u, [v, a, d])?;
-        return Some(start);
+        return observer.batch(y, u, [v, a, d]);
     }
     let cut = n / 2;
     let (v1, v2) = v.split_at_mut(cut);
