@@ -88,6 +88,8 @@ mod steps;
 #[cfg(feature = "alloc")]
 pub(crate) mod sliding;
 mod sums;
+#[cfg(feature = "alloc")]
+mod two_sided;
 mod uniform;
 mod window;
 
@@ -100,4 +102,6 @@ pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
 #[cfg(feature = "alloc")]
 pub use steps::{LoadStepObserver, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
+#[cfg(feature = "alloc")]
+pub use two_sided::{two_sided, two_sided_refined, TwoSidedEstimate};
 pub use window::WindowObserver;

@@ -80,7 +80,7 @@
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 
-use super::sums::{PSI_SERIES, SERIES_TERMS, SPAN_SLACK};
+use super::sums::{psi_of, psi_prime_of, SPAN_SLACK};
 use super::window::direction_of;
 use super::{FiniteMemoryConfig, FiniteMemoryObserver};
 use crate::estimator::{Estimate, InputModel, Sample, StateEstimator};
@@ -246,28 +246,14 @@ impl LoadStepObserver {
         self.g1 = [ah * h * p3, ah * p2];
     }
 
-    /// `psi(tau)` (closed form, or its series for small `B tau`; `window.rs`).
+    /// `psi(tau)` (`sums.rs`).
     fn psi(&self, tau: f64) -> f64 {
-        let x = self.b * tau;
-        if x.abs() < 0.05 {
-            let mut p = PSI_SERIES[SERIES_TERMS - 1];
-            for c in PSI_SERIES[..SERIES_TERMS - 1].iter().rev() {
-                p = c - x * p;
-            }
-            tau * tau * p
-        } else {
-            (libm::expm1(-x) + x) / (self.b * self.b)
-        }
+        psi_of(self.b, tau)
     }
 
-    /// `psi'(tau) = (1 - e^(-B tau))/B`.
+    /// `psi'(tau)`.
     fn psi_prime(&self, tau: f64) -> f64 {
-        let x = self.b * tau;
-        if x.abs() < 1e-8 {
-            tau * (1.0 - 0.5 * x)
-        } else {
-            -libm::expm1(-x) / self.b
-        }
+        psi_prime_of(self.b, tau)
     }
 
     /// Record the sample (relative time `t`, position `y`, effective input `u_eff`) in the

@@ -167,3 +167,31 @@ pub struct WindowSlot {
 
 /// The three estimates at the newest sample: velocity, acceleration, constant disturbance.
 pub(crate) type Outputs = [f64; 3];
+
+/// `psi(tau) = (e^(-B tau) - 1 + B tau)/B^2` from `tau` alone (derivation in `window.rs`):
+/// its series `tau^2 sum_j (-B tau)^j/(j + 2)!` for `|B tau| < 0.05`, else `expm1`, so
+/// that neither form cancels (for the estimators that re-sum their window).
+#[inline]
+pub(super) fn psi_of(b: f64, tau: f64) -> f64 {
+    let x = b * tau;
+    if x.abs() < SERIES_BT {
+        let mut p = PSI_SERIES[SERIES_TERMS - 1];
+        for c in PSI_SERIES[..SERIES_TERMS - 1].iter().rev() {
+            p = c - x * p;
+        }
+        tau * tau * p
+    } else {
+        (libm::expm1(-x) + x) / (b * b)
+    }
+}
+
+/// `psi'(tau) = (1 - e^(-B tau))/B` from `tau` alone (`tau (1 - B tau/2)` below `1e-8`).
+#[inline]
+pub(super) fn psi_prime_of(b: f64, tau: f64) -> f64 {
+    let x = b * tau;
+    if x.abs() < 1e-8 {
+        tau * (1.0 - 0.5 * x)
+    } else {
+        -libm::expm1(-x) / b
+    }
+}

@@ -1,0 +1,240 @@
+//! The two-sided finite-memory estimate of a recorded log: the same exact regression as the
+//! causal window, on a window centred at the sample (feature `alloc`).
+//!
+//! ## Model and estimate
+//! For the sample at `t_k` the window holds the samples with `|t_i - t_k| <= T/2` (the same
+//! relative slack `1e-6` as `window.rs`; at a log's ends, the part of it that exists). As in
+//! `window.rs`, `z` is the zero-state response of `z'' + B z' = A u` from the window's first
+//! sample (the exact sampled model of each step), and `w_i = y_i - z(t_i)` is regressed on
+//! `(1, tau_i, psi(tau_i))`, now with `tau` anchored at the sample itself (`tau_i = t_i - t_k`,
+//! negative before it, positive after). Every trajectory with a constant disturbance is
+//! exactly `w = b0 + b1 tau + b2 psi(tau)`, `b2 = -(B b1 + Gamma)`, and since
+//! `psi(0) = psi'(0) = 0`:
+//!
+//! ```text
+//! theta'(t_k)  = z'(t_k) + b1
+//! Gamma        = -(b2 + B b1)
+//! theta''(t_k) = A u_k - B theta'(t_k) - Gamma          (u_k after the switch model's shift)
+//! ```
+//!
+//! Least squares is the Gauss-Markov estimate on the window: exact for every trajectory of the
+//! model and of minimum variance among such estimators for white position noise; for Gaussian
+//! noise its variance `sigma^2 g' V^-1 g` (`V` the centred Gram matrix of `(tau, psi)`,
+//! `g = (1, 0)` for the velocity, so `V_pp / det V`) is the Cramer-Rao bound of the window on
+//! its own time stamps, which [`TwoSidedEstimate::velocity_factor`] reports. Centring the
+//! window is what pays: on a uniform grid with `B T` small the velocity is the slope of a
+//! centred quadratic fit, whose variance is `12 sigma^2/(N T^2)` against `192 sigma^2/(N T^2)`
+//! at the window's end (the causal estimate): a quarter of its standard deviation for the
+//! same `T` (measured: 0.48 of it at `B T = 3`, where `psi` is far from a parabola).
+//!
+//! ## Friction switch
+//! The switch model moves `mu s_i` into each sample's input (`s_i` the direction of motion at
+//! sample `i`, as in the causal observer), which needs the directions over the whole window,
+//! past and future: [`two_sided`] takes them from the caller (a first pass: the causal
+//! estimate's), and [`two_sided_refined`] re-estimates with the directions of its own previous
+//! pass, so that a reversal falls on the sample where the two-sided velocity changes sign.
+//!
+//! ## Validity and cost
+//! One call is one segment: the caller splits a log at its restarts (gaps, bad samples). Any
+//! increasing times are exact. An estimate needs at least [`MIN_SAMPLES`] samples spanning
+//! half the window (so a log's first and last samples get one, from a one-sided half
+//! window, with the larger factor that says so). Each estimate re-sums its window: `O(N)` per
+//! sample with one `expm1` per sample of the window, offline.
+
+// `!(x > y)` is meant: it is true for NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use super::sums::{psi_of, Sums, MIN_SAMPLES, SPAN_SLACK};
+use super::window::direction_of;
+use super::FiniteMemoryConfig;
+use crate::estimator::{InputModel, Sample};
+use crate::params::ParamError;
+use crate::phi::phi_0123;
+
+/// The two-sided estimate at one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoSidedEstimate {
+    /// Velocity (rad/s).
+    pub velocity: f64,
+    /// Acceleration (rad/s^2).
+    pub acceleration: f64,
+    /// The total disturbance: the constant part plus the switch model's friction here.
+    pub disturbance: f64,
+    /// The velocity's standard deviation per unit of white position noise: the Cramer-Rao
+    /// bound of the window on its time stamps, which the estimate attains.
+    pub velocity_factor: f64,
+    /// The window's residual standard deviation, `sqrt(RSS/(n - 3))`: an estimate of the
+    /// position noise (with the model's errors in it).
+    pub residual: f64,
+    /// The direction of motion its switch model used at this sample.
+    pub direction: f64,
+}
+
+impl TwoSidedEstimate {
+    /// The velocity's standard deviation for position noise `sigma`.
+    pub fn velocity_std(&self, sigma: f64) -> f64 {
+        sigma * self.velocity_factor
+    }
+}
+
+/// The two-sided estimates of one segment of samples (increasing times; the inputs in the
+/// row convention of [`Sample`]) with the switch model's direction at each sample given by
+/// `directions` (`+1`, `-1`, `0`; ignored without a Coulomb coefficient in `config`).
+/// `None` where the window holds too little (see the module docs). `config`'s window is the
+/// whole two-sided span `T`; its step and lag are not used.
+pub fn two_sided(
+    config: &FiniteMemoryConfig,
+    samples: &[Sample],
+    directions: &[f64],
+) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
+    config.validate()?;
+    assert_eq!(samples.len(), directions.len(), "one direction per sample");
+    let p = config.params();
+    let (a, b) = (p.a(), p.b());
+    let coulomb = config.coulomb();
+    let n = samples.len();
+    let dir: Vec<f64> = if coulomb > 0.0 {
+        directions.iter().map(|d| d.clamp(-1.0, 1.0)).collect()
+    } else {
+        vec![0.0; n]
+    };
+    let u_eff: Vec<f64> = samples
+        .iter()
+        .zip(&dir)
+        .map(|(s, d)| s.input - coulomb / a * d)
+        .collect();
+    // The exact sampled model of each step into sample i (`StepModel` in `phi.rs`):
+    // `z_i = (zp + F01 zv + wp, F11 zv + wv)`.
+    let mut steps = vec![[0.0; 4]; n];
+    let mut last_h = f64::NAN;
+    let mut model = [0.0; 6];
+    for i in 1..n {
+        let h = samples[i].t - samples[i - 1].t;
+        if !(h > 0.0) {
+            return Err(ParamError::Singular {
+                what: "two-sided estimate: the times must increase",
+            });
+        }
+        if h != last_h {
+            let [e, p1, p2, p3] = phi_0123(b * h);
+            let ah = a * h;
+            model = [h * p1, e, ah * h * p2, ah * p1, ah * h * p3, ah * p2];
+            last_h = h;
+        }
+        let [f01, f11, g0p, g0v, g1p, g1v] = model;
+        let (wp, wv) = match config.input_model() {
+            InputModel::ZeroOrderHold => (g0p * u_eff[i], g0v * u_eff[i]),
+            InputModel::Smooth => (
+                (g0p - g1p) * u_eff[i - 1] + g1p * u_eff[i],
+                (g0v - g1v) * u_eff[i - 1] + g1v * u_eff[i],
+            ),
+        };
+        steps[i] = [f01, f11, wp, wv];
+    }
+    let half = 0.5 * config.window() * (1.0 + SPAN_SLACK);
+    let need = 0.5 * config.window() * (1.0 - SPAN_SLACK);
+    let (mut lo, mut hi) = (0usize, 0usize);
+    let mut out = Vec::with_capacity(n);
+    let mut w = Vec::new();
+    let mut taus = Vec::new();
+    let mut psis = Vec::new();
+    for k in 0..n {
+        let tk = samples[k].t;
+        while samples[lo].t < tk - half {
+            lo += 1;
+        }
+        while hi + 1 < n && samples[hi + 1].t <= tk + half {
+            hi += 1;
+        }
+        let count = hi - lo + 1;
+        if count < MIN_SAMPLES || !(samples[hi].t - samples[lo].t >= need) {
+            out.push(None);
+            continue;
+        }
+        // The window's w (positions relative to its first), tau, psi, and z' at t_k.
+        w.clear();
+        taus.clear();
+        psis.clear();
+        let (mut zp, mut zv, mut zv_k) = (0.0, 0.0, 0.0);
+        let y0 = samples[lo].position;
+        let mut sums = Sums::default();
+        for i in lo..=hi {
+            if i > lo {
+                let [f01, f11, wp, wv] = steps[i];
+                zp += f01 * zv + wp;
+                zv = f11 * zv + wv;
+            }
+            if i == k {
+                zv_k = zv;
+            }
+            let tau = samples[i].t - tk;
+            let psi = psi_of(b, tau);
+            let wi = samples[i].position - y0 - zp;
+            sums.add(tau, psi, wi);
+            w.push(wi);
+            taus.push(tau);
+            psis.push(psi);
+        }
+        let Some((b1, b2)) = sums.solve() else {
+            out.push(None);
+            continue;
+        };
+        let ([_, _, vpp], det) = sums.gram();
+        let b0 = (sums.sw - b1 * sums.st - b2 * sums.sp) / sums.n;
+        let rss: f64 = (0..count)
+            .map(|i| {
+                let r = w[i] - b0 - b1 * taus[i] - b2 * psis[i];
+                r * r
+            })
+            .sum();
+        let velocity = zv_k + b1;
+        let constant = -(b2 + b * b1);
+        let acceleration = a * u_eff[k] - b * velocity - constant;
+        out.push(Some(TwoSidedEstimate {
+            velocity,
+            acceleration,
+            disturbance: constant + coulomb * dir[k],
+            velocity_factor: libm::sqrt(vpp / det),
+            residual: if count > 3 {
+                libm::sqrt(rss / (count - 3) as f64)
+            } else {
+                f64::NAN
+            },
+            direction: dir[k],
+        }));
+    }
+    Ok(out)
+}
+
+/// [`two_sided`] from the directions `initial` (e.g. the causal estimate's), then `passes`
+/// more times with the directions of the previous pass's velocities (beyond the config's
+/// direction threshold; a sample without an estimate keeps its direction). Without a Coulomb
+/// coefficient the directions do not matter and one pass is made.
+pub fn two_sided_refined(
+    config: &FiniteMemoryConfig,
+    samples: &[Sample],
+    initial: &[f64],
+    passes: usize,
+) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
+    let mut dir = initial.to_vec();
+    let mut out = two_sided(config, samples, &dir)?;
+    if config.coulomb() == 0.0 {
+        return Ok(out);
+    }
+    for _ in 0..passes {
+        for (d, e) in dir.iter_mut().zip(&out) {
+            if let Some(e) = e {
+                *d = direction_of(e.velocity, config.direction_threshold());
+            }
+        }
+        out = two_sided(config, samples, &dir)?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+#[path = "two_sided_tests.rs"]
+mod tests;

@@ -1,0 +1,183 @@
+//! Tests of the two-sided estimate against an independent integrator and the causal window.
+
+extern crate std;
+use std::vec::Vec;
+
+use super::*;
+use crate::estimator::StateEstimator;
+use crate::finite_memory::FiniteMemoryObserver;
+use crate::params::MotorParams;
+
+const A: f64 = 61.14;
+const B: f64 = 15.14;
+
+/// `theta'' + B theta' + mu sign(theta') + gamma = A V` by RK4 with 16 sub-steps per sample
+/// (independent of the estimate's exact sampled model), from rest, `V = v0 + a1 sin(2 pi f t)`,
+/// times `t_k` given; white noise `sigma` (xorshift, Box-Muller). Samples and true velocity.
+fn run(times: &[f64], v0: f64, mu: f64, gamma: f64, sigma: f64) -> (Vec<Sample>, Vec<f64>) {
+    let input = |t: f64| v0 + 0.9 * (2.0 * core::f64::consts::PI * 0.5 * t).sin();
+    let f = |s: f64, x: [f64; 2]| {
+        [
+            x[1],
+            A * input(s) - B * x[1] - mu * x[1].signum() * (x[1] != 0.0) as u8 as f64 - gamma,
+        ]
+    };
+    let mut x = [0.0f64, 0.0];
+    let mut rng: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut uniform = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let (mut samples, mut truth) = (Vec::new(), Vec::new());
+    for (k, &t) in times.iter().enumerate() {
+        let noise = sigma
+            * (-2.0 * uniform().ln()).sqrt()
+            * (2.0 * core::f64::consts::PI * uniform()).cos();
+        samples.push(Sample::new(t, x[0] + noise, input(t)));
+        truth.push(x[1]);
+        if k + 1 < times.len() {
+            let sub = 16;
+            let dt = (times[k + 1] - t) / sub as f64;
+            for i in 0..sub {
+                let s = t + i as f64 * dt;
+                let k1 = f(s, x);
+                let k2 = f(
+                    s + dt / 2.0,
+                    [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]],
+                );
+                let k3 = f(
+                    s + dt / 2.0,
+                    [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]],
+                );
+                let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
+                for j in 0..2 {
+                    x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                }
+            }
+        }
+    }
+    (samples, truth)
+}
+
+fn config(window: f64, mu: f64) -> FiniteMemoryConfig {
+    FiniteMemoryConfig::new(MotorParams::new(A, B, 0.0).unwrap(), window, 1e-3).with_coulomb(mu)
+}
+
+fn uniform(n: usize, h: f64) -> Vec<f64> {
+    (0..n).map(|k| k as f64 * h).collect()
+}
+
+#[test]
+fn exact_on_a_model_trajectory_with_a_constant_disturbance() {
+    // One way (v0 = 1: no reversal), gamma = 1.5, noiseless, 1 kHz: velocity, acceleration
+    // and disturbance at every sample, the log's ends included.
+    let (samples, truth) = run(&uniform(3000, 1e-3), 1.0, 0.0, 1.5, 0.0);
+    let out = two_sided(&config(0.1, 0.0), &samples, &[0.0; 3000]).unwrap();
+    assert!(
+        out.iter().all(|e| e.is_some()),
+        "an estimate at every sample"
+    );
+    let mut worst = [0.0f64; 2];
+    for (k, e) in out.iter().enumerate() {
+        let e = e.unwrap();
+        worst[0] = worst[0].max((e.velocity - truth[k]).abs());
+        // +gamma (a sign error would give -1.5).
+        worst[1] = worst[1].max((e.disturbance - 1.5).abs());
+    }
+    assert!(worst[0] < 1e-6, "{worst:?}");
+    assert!(worst[1] < 1e-3, "{worst:?}");
+}
+
+#[test]
+fn exact_on_jittered_times() {
+    let mut t = 0.0;
+    let mut r: u64 = 0x9e37_79b9_7f4a_7c15;
+    let times: Vec<f64> = (0..2500)
+        .map(|_| {
+            let now = t;
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            t += 1e-3 * (0.6 + 0.8 * (r >> 11) as f64 / (1u64 << 53) as f64);
+            now
+        })
+        .collect();
+    let (samples, truth) = run(&times, 1.0, 0.0, 0.0, 0.0);
+    let out = two_sided(&config(0.1, 0.0), &samples, &[0.0; 2500]).unwrap();
+    // (At the log's ends a half window may not quite span T/2: no estimate there.)
+    assert!(out.iter().filter(|e| e.is_some()).count() >= 2490);
+    let worst = out
+        .iter()
+        .zip(&truth)
+        .filter_map(|(e, v)| e.map(|e| (e.velocity - v).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+}
+
+#[test]
+fn centring_halves_the_noise_and_the_factor_says_so() {
+    // Noise 1e-3 at 1 kHz, window 0.2 s: the two-sided velocity error against the causal
+    // one's at the same window, and the bound factor against the measured error.
+    let sigma = 1e-3;
+    let (samples, truth) = run(&uniform(6000, 1e-3), 1.0, 0.0, 0.0, sigma);
+    let out = two_sided(&config(0.2, 0.0), &samples, &[0.0; 6000]).unwrap();
+    let mut causal = FiniteMemoryObserver::new(config(0.2, 0.0)).unwrap();
+    let (mut e2, mut e1, mut bound, mut resid, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (k, s) in samples.iter().enumerate() {
+        let c = causal.update(*s);
+        if (300..5700).contains(&k) {
+            let e = out[k].unwrap();
+            e2 += (e.velocity - truth[k]).powi(2);
+            e1 += (c.velocity - truth[k]).powi(2);
+            bound += e.velocity_std(sigma).powi(2);
+            resid += e.residual;
+            n += 1.0;
+        }
+    }
+    let (two, one, bound) = ((e2 / n).sqrt(), (e1 / n).sqrt(), (bound / n).sqrt());
+    std::eprintln!(
+        "two-sided {two:.3e}, causal {one:.3e}, bound {bound:.3e}, residual {:.3e}",
+        resid / n
+    );
+    // (B T = 3 here: measured 0.48; a quarter only for small B T.)
+    assert!(two < 0.55 * one, "{two} vs {one}");
+    assert!((two / bound - 1.0).abs() < 0.1, "{two} vs bound {bound}");
+    assert!((resid / n / sigma - 1.0).abs() < 0.05, "{}", resid / n);
+}
+
+#[test]
+fn reversals_with_the_switch_model_refined_from_rough_directions() {
+    // mu = 2 with reversals every second; directions from nothing (all 0) refined twice: the
+    // velocity is exact but at the samples next to a reversal.
+    let (samples, truth) = run(&uniform(4000, 1e-3), 0.0, 2.0, 0.0, 0.0);
+    let out = two_sided_refined(&config(0.1, 2.0), &samples, &[0.0; 4000], 2).unwrap();
+    let mut errors: Vec<f64> = out
+        .iter()
+        .zip(&truth)
+        .skip(100)
+        .map(|(e, v)| (e.unwrap().velocity - v).abs())
+        .collect();
+    errors.sort_by(f64::total_cmp);
+    let median = errors[errors.len() / 2];
+    let p99 = errors[errors.len() * 99 / 100];
+    std::eprintln!("median {median:.2e}, 99th percentile {p99:.2e}");
+    assert!(median < 1e-6, "{median}");
+    assert!(p99 < 1e-2, "{p99}");
+    // Without the refinement (all directions 0) the switch is not modelled: the windows that
+    // hold a reversal are biased.
+    let rough = two_sided(&config(0.1, 2.0), &samples, &[0.0; 4000]).unwrap();
+    let rms = |out: &[Option<TwoSidedEstimate>]| {
+        let s: f64 = out
+            .iter()
+            .zip(&truth)
+            .skip(100)
+            .map(|(e, v)| (e.unwrap().velocity - v).powi(2))
+            .sum();
+        (s / 3900.0).sqrt()
+    };
+    let (refined, rough) = (rms(&out), rms(&rough));
+    std::eprintln!("velocity RMS: refined {refined:.2e}, directions all 0 {rough:.2e}");
+    assert!(rough > 10.0 * refined, "{rough} vs {refined}");
+}
