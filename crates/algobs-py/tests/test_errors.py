@@ -148,3 +148,22 @@ def test_streaming_errors_leave_the_state_unchanged(sim):
             assert tuple(a) == tuple(b)
     with pytest.raises(ValueError, match="A = -1"):
         algobs.FiniteMemoryObserver(a=-1, b=B, window=0.1)
+
+
+def test_an_observer_used_from_another_thread_raises():
+    import threading
+
+    obs = algobs.FiniteMemoryObserver(a=A, b=B, window=0.1)
+    errors = []
+
+    def use():
+        try:
+            obs.update(0.0, 0.0, 0.0)
+        except RuntimeError as e:
+            errors.append(str(e))
+
+    th = threading.Thread(target=use)
+    th.start()
+    th.join()
+    assert errors and "created in another thread" in errors[0]
+    assert obs.update(0.0, 0.0, 0.0) is None

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 import warnings
 from typing import Any, Dict, Optional
 
@@ -523,6 +524,15 @@ class _Streaming:
             _optional(position_scale, "position_scale"), _optional(input_scale, "input_scale"),
             _optional(wrap, "wrap"), _optional(max_gap, "max_gap"), str(on_bad_sample),
         )
+        self._thread = threading.get_ident()
+
+    def _check_thread(self) -> None:
+        # The native state is tied to its thread (a Rust panic otherwise): say so instead.
+        if threading.get_ident() != self._thread:
+            raise RuntimeError(
+                f"{type(self).__name__} was created in another thread: use it in the thread "
+                "that created it (one observer per thread or process)"
+            )
 
     def update(self, t: float, position: float, input: float) -> Optional[Estimate]:
         """Feed one row of the log (its time, position and input as the CLI reads a row;
@@ -531,6 +541,8 @@ class _Streaming:
         (and for a bad row under ``on_bad_sample="restart"``), then an :class:`Estimate`.
         Raises ValueError (the state unchanged) for a NaN, a time that does not increase, a
         gap, a wrap jump, with the row's 0-based index since the start or the last reset."""
+        if threading.get_ident() != self._thread:
+            self._check_thread()
         v, acc, d, ready, restarted = self._native.update(float(t), float(position), float(input))
         _warn(self._native.take_warnings())
         if not ready:
@@ -539,6 +551,7 @@ class _Streaming:
 
     def reset(self) -> None:
         """Forget every row: the next row starts afresh, as the first row of a log."""
+        self._check_thread()
         self._native.reset()
 
     @property
