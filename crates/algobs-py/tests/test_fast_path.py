@@ -46,6 +46,7 @@ def test_a_log_in_milliseconds(sim):
     np.testing.assert_allclose(fast.velocity, exact.velocity, rtol=0, atol=1e-9 * 10)
 
 
+@pytest.mark.filterwarnings("ignore::algobs.AlgobsWarning")
 @pytest.mark.parametrize("case", ["jitter", "counts", "mu", "long gap restart"])
 def test_other_logs_take_the_per_sample_path(sim, case):
     t, x, u, kw = sim.t.copy(), sim.measured.copy(), sim.input, {}
