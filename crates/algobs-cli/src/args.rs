@@ -270,6 +270,20 @@ pub struct EstimateArgs {
     /// prints the response, `crates/algobs-lab/src/response.rs` the mapping).
     #[arg(long, value_name = "HZ", conflicts_with = "window")]
     pub bandwidth: Option<f64>,
+    /// The two-sided (centred) estimate for a recorded log: each row's window reaches T/2
+    /// before and after it (--window is its whole span), exact for the model and of minimum
+    /// variance on that window; every row gets an estimate (half windows at the ends and at
+    /// restarts). Reads the whole log.
+    #[arg(long)]
+    pub two_sided: bool,
+    /// Add the column `velocity_std`: the velocity's standard deviation, the window's
+    /// Cramer-Rao bound times the position noise (--noise, or for --two-sided each window's
+    /// residual). Reads the whole log.
+    #[arg(long)]
+    pub std: bool,
+    /// The position noise's standard deviation (the position's unit) for --std.
+    #[arg(long, value_name = "SIGMA", requires = "std")]
+    pub noise: Option<f64>,
     /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed, and they are
     /// ignored if given); adds the column `friction` (the identified friction at the estimated
     /// direction) and uses the identified Coulomb coefficient for the switch model.

@@ -63,4 +63,5 @@ pub mod run;
 pub mod sim;
 pub mod single;
 pub mod stream;
+pub mod two_sided;
 pub mod write;

@@ -63,6 +63,9 @@ pub struct EstimateOptions {
     /// Load-step detection ([`algobs::LoadStepObserver`]): its likelihood-ratio threshold and
     /// smallest step (rad/s^2); `None`: the plain window. Finite-memory, finite window, f64.
     pub detect_steps: Option<(f64, f64)>,
+    /// Record each estimate's velocity bound factor ([`crate::pipeline::Output::velocity_factor`];
+    /// costs an `O(N)` re-sum per row on uniform windows).
+    pub bounds: bool,
 }
 
 /// The arithmetic of the finite-memory observer on a log.
@@ -88,6 +91,7 @@ impl EstimateOptions {
             step: 0.0,
             precision: Precision::F64,
             detect_steps: None,
+            bounds: false,
         }
     }
 

@@ -148,6 +148,13 @@ pub trait StateEstimator {
     /// Forget everything: the next sample starts a new estimation.
     fn reset(&mut self);
 
+    /// For the latest estimate, the standard deviations of velocity, acceleration and
+    /// disturbance per unit of white position noise (the Cramer-Rao bound it attains), where
+    /// the estimator knows them; `None` otherwise (the default).
+    fn bound_factors(&self) -> Option<PerOutput<f64>> {
+        None
+    }
+
     /// Run [`update`](StateEstimator::update) over a slice; `out` gets one estimate per sample
     /// (extra entries of `out` are left untouched; extra samples are not processed).
     fn block(&mut self, samples: &[Sample], out: &mut [Estimate]) {

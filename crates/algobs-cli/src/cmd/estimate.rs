@@ -8,6 +8,7 @@ use algobs_io::pipeline::file::{FileError, Progress};
 use algobs_io::pipeline::{self, Prep};
 use algobs_io::read::{self, LogRow};
 use algobs_io::run::{check_window, identified_friction};
+use algobs_io::two_sided;
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
 use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure};
 use anyhow::{bail, Context, Result};
@@ -42,7 +43,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     let prep = args.columns.prep()?;
     // Without --identify nothing needs the whole log: a CSV file streams through (a figure
     // from the rows a min/max decimation keeps).
-    if !args.identify && read::is_mat(&args.input).is_ok_and(|m| !m) {
+    // (--two-sided and --std need the whole log too.)
+    if !args.identify && !args.two_sided && !args.std && read::is_mat(&args.input).is_ok_and(|m| !m)
+    {
         return streamed(args, output, prep);
     }
     let data = read_log(&args.input, &args.columns)?;
@@ -79,11 +82,19 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
         _ => (estimator, window),
     };
-    let options = estimator.options(model, id.as_ref())?;
+    let mut options = estimator.options(model, id.as_ref())?;
+    options.bounds = args.std && !args.two_sided;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale)?;
-    let (outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
+    let (mut outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
+    // --two-sided: the second, centred pass over the rows the causal pass prepared.
+    let two_sided = if args.two_sided {
+        Some(two_sided::apply(&mut outputs, &options).map_err(|e| anyhow::anyhow!("{e}"))?)
+    } else {
+        None
+    };
+    let std_text = velocity_std_column(args, &outputs, two_sided.as_deref())?;
     let estimates: Vec<algobs::Estimate> = outputs.iter().map(|o| o.estimate).collect();
     // With an identification: the friction of the identified model at the estimated direction.
     let friction = id.as_ref().map(|id| identified_friction(id, &estimates));
@@ -93,7 +104,14 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
             .collect()
     });
     let write = |w: &mut dyn Write| {
-        pipeline::write_rows(w, &pipe, &data, &outputs, friction_text.as_deref())
+        pipeline::write_rows_with(
+            w,
+            &pipe,
+            &data,
+            &outputs,
+            friction_text.as_deref(),
+            std_text.as_deref().map(|c| ("velocity_std", c)),
+        )
     };
     if let Some(path) = &args.plot {
         // A long log is drawn through the min and max of each pixel column.
@@ -116,7 +134,18 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     }
     warn(pipe.take_warnings());
     warn(pipe.preprocessor().restart_summary());
-    warn(pipe.missing_summary());
+    if two_sided.is_some() {
+        // (The causal pass's start-up counts do not apply to the centred estimate.)
+        let missing = outputs.iter().filter(|o| !o.estimate.ready).count();
+        if missing > 0 {
+            warn(Some(format!(
+                "{missing} of {} rows have no two-sided estimate (bad rows, or a segment shorter than half the window)",
+                outputs.len()
+            )));
+        }
+    } else {
+        warn(pipe.missing_summary());
+    }
     if let Some(id) = &id {
         eprintln!(
             "identified: A = {:.6}, B = {:.6}, coulomb = {}, offset = {}",
@@ -127,6 +156,46 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The `velocity_std` column of `--std`: the velocity's bound factor (per unit of position
+/// noise) times the noise, `--noise` or, for `--two-sided`, each window's own residual.
+fn velocity_std_column(
+    args: &EstimateArgs,
+    outputs: &[pipeline::Output],
+    two_sided: Option<&[Option<algobs::finite_memory::TwoSidedEstimate>]>,
+) -> Result<Option<Vec<String>>> {
+    if !args.std {
+        return Ok(None);
+    }
+    if let Some(sigma) = args.noise {
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            bail!("--noise {sigma} must be a number of the position's unit >= 0");
+        }
+    }
+    let column = match two_sided {
+        Some(ts) => ts
+            .iter()
+            .map(|e| {
+                e.map(|e| number(e.velocity_std(args.noise.unwrap_or(e.residual))))
+                    .unwrap_or_default()
+            })
+            .collect(),
+        None => {
+            let Some(sigma) = args.noise else {
+                bail!("--std needs the position noise for the causal estimate: --noise SIGMA (or --two-sided, which takes it from each window's residuals)");
+            };
+            outputs
+                .iter()
+                .map(|o| {
+                    o.velocity_factor
+                        .map(|f| number(f * sigma))
+                        .unwrap_or_default()
+                })
+                .collect()
+        }
+    };
+    Ok(Some(column))
 }
 
 /// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure

@@ -55,6 +55,13 @@ pub struct Output {
     pub estimate: Estimate,
     /// The row is bad or the estimator restarted here.
     pub restarted: bool,
+    /// The sample the estimator got for this row (time, position and input after the
+    /// preprocessing and the held-input shift; `None` for a bad row): what a second,
+    /// non-causal pass over the log needs ([`crate::two_sided`]).
+    pub sample: Option<Sample>,
+    /// With [`EstimateOptions::bounds`]: the velocity's standard deviation per unit of white
+    /// position noise, where the estimator knows it.
+    pub velocity_factor: Option<f64>,
 }
 
 /// The per-sample path: [`Preprocessor`], held input, the estimator (built at the first row
@@ -240,8 +247,11 @@ impl Pipeline {
         };
         self.prev_input = (!p.bad).then_some(p.input);
         let mut e = Estimate::NOT_READY;
+        let mut given = None;
+        let mut velocity_factor = None;
         if !p.bad {
             let sample = Sample::new(p.t, p.position, held);
+            given = Some(sample);
             let needs_step = matches!(self.options.kind, EstimatorKind::FiniteMemory { .. });
             if self.estimator.is_none() {
                 match self.pre.step() {
@@ -260,6 +270,9 @@ impl Pipeline {
                         self.ready_since_start = false;
                     }
                     e = est.update(sample);
+                    if self.options.bounds && e.ready {
+                        velocity_factor = est.bound_factors().map(|b| b.velocity);
+                    }
                 }
                 None => {
                     // Before the nominal step is known (the first good row, or the good rows
@@ -288,6 +301,8 @@ impl Pipeline {
         Ok(Output {
             estimate: e,
             restarted: p.bad || p.restart,
+            sample: given,
+            velocity_factor,
         })
     }
 }
@@ -317,11 +332,36 @@ pub fn write_rows(
     outputs: &[Output],
     friction: Option<&[String]>,
 ) -> std::io::Result<()> {
-    writeln!(w, "{}", pipe.header(friction.is_some()))?;
+    write_rows_with(w, pipe, log, outputs, friction, None)
+}
+
+/// [`write_rows`] with one more column at the end of each line: its header and one text per
+/// row (`velocity_std`, say).
+pub fn write_rows_with(
+    w: &mut dyn std::io::Write,
+    pipe: &Pipeline,
+    log: &Log,
+    outputs: &[Output],
+    friction: Option<&[String]>,
+    extra: Option<(&str, &[String])>,
+) -> std::io::Result<()> {
+    let mut header = pipe.header(friction.is_some());
+    if let Some((name, _)) = extra {
+        header.push(',');
+        header.push_str(name);
+    }
+    writeln!(w, "{header}")?;
+    let mut line = String::with_capacity(128);
     for (k, o) in outputs.iter().enumerate() {
         let f = friction.map(|f| f[k].as_str());
         let (t, x, u) = (log.t[k], log.position[k], log.input[k]);
-        writeln!(w, "{}", pipe.line(t, x, u, o, f))?;
+        line.clear();
+        pipe.push_line(&mut line, t, x, u, o, f);
+        if let Some((_, column)) = extra {
+            line.push(',');
+            line.push_str(&column[k]);
+        }
+        writeln!(w, "{line}")?;
     }
     Ok(())
 }

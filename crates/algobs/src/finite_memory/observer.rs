@@ -179,6 +179,10 @@ impl StateEstimator for FiniteMemoryObserver {
     fn reset(&mut self) {
         self.restart();
     }
+
+    fn bound_factors(&self) -> Option<PerOutput<f64>> {
+        FiniteMemoryObserver::bound_factors(self)
+    }
 }
 
 impl FiniteMemoryObserver {

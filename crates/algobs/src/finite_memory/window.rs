@@ -270,6 +270,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> StateEstimator for WindowObse
         self.window.reset();
         self.direction = 0.0;
     }
+
+    fn bound_factors(&self) -> Option<PerOutput<f64>> {
+        WindowObserver::bound_factors(self)
+    }
 }
 
 /// The direction of motion for the switch model: the sign of `velocity` beyond `threshold`

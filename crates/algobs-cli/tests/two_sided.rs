@@ -1,0 +1,119 @@
+//! `estimate --two-sided` and `--std` end to end: the centred estimate on a noisy simulated
+//! log (ode5 with 20 sub-steps, independent of the estimate's sampled model) against the
+//! causal one, an estimate at every row, the `velocity_std` column against the measured error,
+//! and the errors that name the missing option. Run with `--nocapture` to see the numbers.
+
+mod common;
+
+use common::*;
+
+/// The motor of `common` at 1 kHz for 3 s with white position noise `sigma` (Box-Muller on
+/// SplitMix64): the truth and the CSV.
+fn noisy(sigma: f64) -> (Vec<[f64; 4]>, String) {
+    let truth = simulate(&uniform(1000.0, 3.0), 0.0);
+    let mut rng = Rng(7);
+    let text = csv(truth.iter().map(|r| {
+        let n = sigma
+            * (-2.0 * (1.0 - rng.next()).ln()).sqrt()
+            * (2.0 * std::f64::consts::PI * rng.next()).cos();
+        format!("{},{},{}", r[0], r[1] + n, r[2])
+    }));
+    (truth, text)
+}
+
+fn column(out: &std::process::Output, name: &str) -> Vec<String> {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("{name}"));
+    fields(&text).iter().map(|f| f[i].clone()).collect()
+}
+
+#[test]
+fn two_sided_beats_causal_and_its_std_is_honest() {
+    let sigma = 1e-3;
+    let (truth, text) = noisy(sigma);
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "noisy.csv", &text);
+    let causal = velocity_rms(&estimate(&path, &["--window", "0.1"]), &truth, 1.0, 0.3);
+    let out = estimate(&path, &["--window", "0.1", "--two-sided", "--std"]);
+    let two = velocity_rms(&out, &truth, 1.0, 0.3);
+    // Every row has an estimate, the first and the last included.
+    assert!(column(&out, "ready").iter().all(|r| r == "1"));
+    let std: Vec<f64> = column(&out, "velocity_std")
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let mean_var = std.iter().skip(300).map(|s| s * s).sum::<f64>() / (std.len() - 300) as f64;
+    eprintln!(
+        "noise {sigma}, window 0.1 s: velocity RMS two-sided {two:.3e}, causal {causal:.3e}; the std column's RMS {:.3e}",
+        mean_var.sqrt()
+    );
+    assert!(two < 0.55 * causal, "{two} vs {causal}");
+    assert!(
+        (mean_var.sqrt() / two - 1.0).abs() < 0.15,
+        "{} vs {two}",
+        mean_var.sqrt()
+    );
+    // With --noise the column is the bound for that noise (the residual-based one is close).
+    let given = estimate(
+        &path,
+        &["--window", "0.1", "--two-sided", "--std", "--noise", "1e-3"],
+    );
+    let g: Vec<f64> = column(&given, "velocity_std")
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    assert!(
+        (g[1500] / std[1500] - 1.0).abs() < 0.1,
+        "{} {}",
+        g[1500],
+        std[1500]
+    );
+}
+
+#[test]
+fn causal_std_needs_the_noise_and_two_sided_what_it_runs_on() {
+    let (truth, text) = noisy(1e-3);
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "noisy.csv", &text);
+    let out = estimate(&path, &["--window", "0.1", "--std"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--noise SIGMA") && err.contains("--two-sided"),
+        "{err}"
+    );
+    // The causal column with --noise: the causal window's bound, about its measured error.
+    let out = estimate(&path, &["--window", "0.1", "--std", "--noise", "1e-3"]);
+    let causal = velocity_rms(&out, &truth, 1.0, 0.3);
+    let std: Vec<f64> = column(&out, "velocity_std")
+        .iter()
+        .skip(300)
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let rms = (std.iter().map(|s| s * s).sum::<f64>() / std.len() as f64).sqrt();
+    eprintln!("causal: velocity RMS {causal:.3e}, the std column's RMS {rms:.3e}");
+    assert!((rms / causal - 1.0).abs() < 0.15, "{rms} vs {causal}");
+    for extra in [
+        &["--two-sided", "--window", "inf"][..],
+        &["--two-sided", "--estimator", "algebraic"][..],
+        &["--two-sided", "--precision", "f32"][..],
+        &["--two-sided", "--detect-steps"][..],
+    ] {
+        let out = estimate(&path, extra);
+        assert!(!out.status.success(), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--two-sided runs") || err.contains("runs only"),
+            "{extra:?}: {err}"
+        );
+    }
+}
