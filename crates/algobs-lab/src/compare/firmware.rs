@@ -48,6 +48,9 @@ pub const LOAD: Load = Load::Window {
     end: 3.2,
     value: 6.0,
 };
+/// The windows of the rows with `--detect-steps` (s): 0.08 s is the one setting that meets
+/// issue 15's target in every phase (`tests/load_steps.rs`).
+pub const DETECT_WINDOWS: [f64; 3] = [0.05, 0.08, 0.1];
 /// The finite-memory windows compared (s).
 pub const WINDOWS: [f64; 3] = [0.02, 0.05, 0.1];
 
@@ -263,7 +266,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
             rms: phase_rms(&traj, &v),
         });
     }
-    for w in WINDOWS {
+    for w in DETECT_WINDOWS {
         progress("firmware: algobs --detect-steps");
         let c = *finite_memory(w).kernels().config();
         let mut e =

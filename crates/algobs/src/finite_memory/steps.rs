@@ -43,29 +43,34 @@
 //!
 //! A step is declared at the `t_c` of the largest `Lambda` when
 //! - `Lambda` exceeds the threshold ([`DEFAULT_STEP_THRESHOLD`]), the step is at least the
-//!   smallest one asked for (`|d_hat| >= min_step`), and `t_c` is a fifth of the window old
+//!   smallest one asked for (`|d_hat| >= min_step`), and `t_c` is a tenth of the window old
 //!   (so that the window after it can tell `d`);
 //! - the same `t_c` (to 4.5 steps) has passed at [`CONFIRM`] consecutive samples: a real
 //!   step's evidence grows at a fixed time, an artefact's wanders;
 //! - the motor has moved one way over the whole window: a reversal or a standstill brings
 //!   the switch model's own errors (stiction, a late direction), which a step would only
-//!   mimic, and the test is not run there.
+//!   mimic, and the test is not run there;
+//! - the window moves by at least [`MIN_STEPS_MOVED`] steps of the position's resolution (the
+//!   smallest change between two samples seen): a quantized position that moves a few counts
+//!   per window is a staircase, which the test would take for steps.
 //!
-//! Once declared, the step is modelled while `Lambda(t_c)` stays above half the threshold
-//! (a false alarm fades) and `t_c` is in the window, and its estimate is served only where
-//! it has the smaller mean-square error: the plain and the stepped fits are nested, so
-//! `E (v_plain - v_step)^2 = bias^2 + var_step - var_plain`, and the stepped velocity wins
-//! when `(v_plain - v_step)^2 > 2 sigma^2 (g' M4^-1 g - g3' M3^-1 g3)`.
+//! Once declared, the step time is refined at every sample (the sample time within three
+//! samples of it with the largest `Lambda`), the step is modelled while `Lambda(t_c)` stays
+//! above half the threshold (a false alarm fades) and `t_c` is in the window, and its
+//! estimate is served only where it has the smaller mean-square error: the plain and the
+//! stepped fits are nested, so `E (v_plain - v_step)^2 = bias^2 + var_step - var_plain`, and
+//! the stepped velocity wins when `(v_plain - v_step)^2 > 2 sigma^2 (g' M4^-1 g - g3' M3^-1
+//! g3)`.
 //!
 //! A false alarm costs no bias (the extra regressor is exact for no step too), only variance.
 //! Measured on the firmware scenario of `compare --scenario firmware` (8 kHz, 8192 counts per
-//! revolution, `mu = 2`, a 6 rad/s^2 step on `[2.5, 3.2)` s, window 0.05 s; the lab's
-//! `tests/load_steps.rs`): both edges of the load found 16 and 12 ms after them (their times
-//! to 1.5 ms), the velocity RMS in the 0.2 s after the step 1.13e-2 rad/s instead of
-//! 1.74e-2; false alarms: 2 in the 3.7 s of reversals (2.8e-3 instead of 2.4e-3) and 6.8 per
-//! second in the quantized creep at 0.1 rad/s, where one count every 8 ms and stick-slip
-//! mimic steps (9.4e-3 instead of 5.1e-3). So it is an option (`--detect-steps`), off by
-//! default.
+//! revolution, `mu = 2`, a 6 rad/s^2 step on `[2.5, 3.2)` s; the lab's `tests/load_steps.rs`):
+//! with a 0.05 s window both edges of the load are found 16 and 12 ms after them (their times
+//! to 1.5 ms), the velocity RMS in the 0.2 s after the step is 1.13e-2 rad/s instead of
+//! 1.74e-2, one false alarm in the 3.7 s of reversals (2.9e-3 there instead of 2.4e-3), none
+//! in the creep (unchanged); with a 0.08 s window 1.12e-2 instead of 3.34e-2 after the step,
+//! the reversals and the creep unchanged. Each sample re-sums the window: so it is an option
+//! (`--detect-steps`), off by default.
 //!
 //! ## Cost
 //! The plain observer runs as always (its estimate is the output whenever no step is
@@ -91,6 +96,10 @@ use crate::phi::phi_0123;
 pub const DEFAULT_STEP_THRESHOLD: f64 = 25.0;
 /// Fewest samples after a candidate step time.
 pub const MIN_AFTER: usize = 8;
+/// How far (in samples) a modelled step's time is refined at each sample.
+const REFINE_SPREAD: usize = 3;
+/// Fewest steps of the position's resolution a window must move for the test to run.
+pub const MIN_STEPS_MOVED: f64 = 32.0;
 /// Consecutive samples a candidate step time must pass the test (see `update`).
 pub const CONFIRM: usize = 8;
 /// How far (in steps) a candidate may move between those samples and count as the same.
@@ -139,6 +148,8 @@ pub struct LoadStepObserver {
     /// The direction the base observer's switch model uses for the next sample, and since when.
     direction: f64,
     direction_since: f64,
+    /// The smallest nonzero change of the position between two samples seen.
+    resolution: f64,
     /// The modelled step's time (relative), if any.
     step: Option<f64>,
     /// A candidate step time and the consecutive samples it has passed the test.
@@ -197,6 +208,7 @@ impl LoadStepObserver {
             u_prev: 0.0,
             direction: 0.0,
             direction_since: 0.0,
+            resolution: f64::INFINITY,
             step: None,
             pending: None,
             confirm: CONFIRM,
@@ -207,10 +219,20 @@ impl LoadStepObserver {
         })
     }
 
+    /// Whether the window's motion spans at least [`MIN_STEPS_MOVED`] of the position's
+    /// resolution (the smallest change between two samples seen): with fewer, a quantized
+    /// position's staircase looks like a step to the test.
+    fn moves_enough(&self) -> bool {
+        match (self.ring.front(), self.ring.back()) {
+            (Some(a), Some(b)) => (b.y - a.y).abs() >= MIN_STEPS_MOVED * self.resolution,
+            _ => false,
+        }
+    }
+
     /// Fewest samples after a candidate step time: [`MIN_AFTER`], and a fifth of the window.
     fn min_after(&self) -> usize {
         let nominal = self.cap.saturating_sub(8) / 2;
-        MIN_AFTER.max(nominal / 5)
+        MIN_AFTER.max(nominal / 10)
     }
 
     /// With a candidate step time confirmed at `samples` consecutive samples (>= 1; default
@@ -292,6 +314,13 @@ impl LoadStepObserver {
                 wv,
             }
         };
+        if let Some(prev) = self.ring.back() {
+            // The position's resolution: the smallest change between samples seen.
+            let dy = (y - prev.y).abs();
+            if dy > 0.0 && dy < self.resolution {
+                self.resolution = dy;
+            }
+        }
         self.last_t = t;
         self.u_prev = u_eff;
         self.ring.push_back(slot);
@@ -552,17 +581,33 @@ impl StateEstimator for LoadStepObserver {
         // motor has moved one way over the whole window (a reversal or a standstill in it
         // brings the switch model's own errors, which a step would only mimic).
         if self.step.is_none()
-            && (self.direction == 0.0 || t - self.direction_since <= self.span_keep)
+            && (self.direction == 0.0
+                || t - self.direction_since <= self.span_keep
+                || !self.moves_enough())
         {
             self.pending = None;
             return est;
         }
         let zv = self.fill_window();
         if let Some(tc) = self.step {
-            // A step the window no longer supports (a false alarm fades): the plain window.
-            if !self.evidence(tc).is_some_and(|l| l > 0.5 * self.threshold) {
-                self.step = None;
-                return est;
+            // The step time refined as the evidence grows: the sample time within
+            // `REFINE_SPREAD` samples of it with the largest Lambda. A step the window no
+            // longer supports (a false alarm fades) leaves the plain window.
+            let i = self.ring.partition_point(|s| s.t < tc);
+            let lo = i.saturating_sub(REFINE_SPREAD);
+            let hi = (i + REFINE_SPREAD + 1).min(self.ring.len());
+            let best = (lo..hi)
+                .filter_map(|j| {
+                    let t = self.ring[j].t;
+                    self.evidence(t).map(|l| (t, l))
+                })
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match best {
+                Some((t, l)) if l > 0.5 * self.threshold => self.step = Some(t),
+                _ => {
+                    self.step = None;
+                    return est;
+                }
             }
         }
         if self.step.is_none() {
