@@ -84,9 +84,9 @@ mod kernels;
 mod observer;
 mod single;
 #[cfg(feature = "alloc")]
-mod steps;
-#[cfg(feature = "alloc")]
 pub(crate) mod sliding;
+#[cfg(feature = "alloc")]
+mod steps;
 mod sums;
 #[cfg(feature = "alloc")]
 mod two_sided;
