@@ -28,7 +28,7 @@
 //! While no step is modelled, every sample tests the hypothesis "a step at `t_c`" for every
 //! sample time `t_c` of the window's recent part (at least [`MIN_AFTER`] samples after it, at
 //! most 3/4 of the window before the newest). For white position noise of variance `sigma^2`
-//! the log-likelihood ratio of a step at `t_c` against none is
+//! twice the log-likelihood ratio of a step at `t_c` against none is
 //!
 //! ```text
 //! Lambda(t_c) = (q' r)^2 / (sigma^2 q_perp' q_perp),       d_hat = -(q' r)/(q_perp' q_perp)
