@@ -83,8 +83,67 @@ pub fn least_squares(x: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64
     Some((p, cov, (rss / rows as f64).sqrt()))
 }
 
+/// The inverse of a square matrix by Gauss-Jordan elimination with partial pivoting; `None`
+/// when a pivot is below `1e-13` times the largest entry of its column (numerically
+/// singular) or not a number. For the unsymmetric `Z'X` of instrumental variables.
+pub fn inverse(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+    let n = m.len();
+    let mut a: Vec<Vec<f64>> = m.to_vec();
+    let mut inv: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+        .collect();
+    for c in 0..n {
+        let scale = (c..n).map(|r| a[r][c].abs()).fold(0.0, f64::max);
+        let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        let big = m.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+        if scale.is_nan() || scale <= 1e-13 * big || scale == 0.0 {
+            return None;
+        }
+        a.swap(c, piv);
+        inv.swap(c, piv);
+        let d = a[c][c];
+        for j in 0..n {
+            a[c][j] /= d;
+            inv[c][j] /= d;
+        }
+        for r in 0..n {
+            if r != c {
+                let f = a[r][c];
+                if f != 0.0 {
+                    for j in 0..n {
+                        a[r][j] -= f * a[c][j];
+                        inv[r][j] -= f * inv[c][j];
+                    }
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn inverts_an_unsymmetric_matrix_and_detects_singularity() {
+        let m = vec![
+            vec![0.0, 2.0, 1.0],
+            vec![1.0, 0.0, 3.0],
+            vec![4.0, -1.0, 0.5],
+        ];
+        let inv = inverse(&m).unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                let p: f64 = (0..3).map(|k| m[i][k] * inv[k][j]).sum();
+                assert!(
+                    (p - if i == j { 1.0 } else { 0.0 }).abs() < 1e-13,
+                    "{i} {j} {p}"
+                );
+            }
+        }
+        let s = vec![vec![1.0, 2.0], vec![2.0, 4.0]];
+        assert!(inverse(&s).is_none());
+    }
+
     use super::*;
 
     #[test]

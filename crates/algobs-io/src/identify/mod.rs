@@ -30,6 +30,7 @@
 //! is integrated exactly per sample interval for a held input (`w` has a polynomial
 //! antiderivative), by trapezoid for a smooth one.
 
+pub mod iv;
 pub mod json;
 pub mod linalg;
 
@@ -198,6 +199,24 @@ impl Modulator {
         (w, d1, d2)
     }
 
+    /// `d3w/du3` at `u`: `sum_i C(3,i) (u^a)^(i) ((1-u)^b)^(3-i)` (Leibniz), with
+    /// `(u^a)^(i) = a!/(a-i)! u^(a-i)` and `((1-u)^b)^(k) = (-1)^k b!/(b-k)! (1-u)^(b-k)`.
+    pub fn third(&self, u: f64) -> f64 {
+        let falling = |n: u32, k: u32| (0..k).fold(1.0, |acc, i| acc * (n as f64 - i as f64));
+        let pw = |x: f64, n: u32, k: u32| if k > n { 0.0 } else { x.powi((n - k) as i32) };
+        (0..=3u32)
+            .map(|i| {
+                let k = 3 - i;
+                binomial(3, i)
+                    * falling(self.a, i)
+                    * pw(u, self.a, i)
+                    * if k % 2 == 0 { 1.0 } else { -1.0 }
+                    * falling(self.b, k)
+                    * pw(1.0 - u, self.b, k)
+            })
+            .sum()
+    }
+
     /// `int_0^u w`: `sum_i C(b,i) (-1)^i u^(a+i+1)/(a+i+1)`.
     pub fn antiderivative(&self, u: f64) -> f64 {
         (0..=self.b)
@@ -266,6 +285,82 @@ fn directions_at(log: &Log, window: f64, h: f64) -> Vec<f64> {
     }
     dir
 }
+
+/// The direction estimate's velocity `v = -int w' theta / int w` (the same centred window as
+/// [`directions`]) at each sample, and its standard deviation per unit of white position
+/// noise, `sqrt(sum_i c_i^2) / int w` with `c_i` the trapezoid weights of `w'` (NaN where the
+/// window does not fit).
+fn direction_velocity(log: &Log, window: f64, h: f64) -> Vec<(f64, f64)> {
+    let n = log.len();
+    let half = ((window / h / 2.0).round() as usize).max(2);
+    let md = Modulator { a: 2, b: 2 };
+    (0..n)
+        .map(|k| {
+            let (lo, hi) = (k.saturating_sub(half), (k + half).min(n - 1));
+            if hi - lo < 4 {
+                return (f64::NAN, f64::NAN);
+            }
+            let (t0, t1) = (log.t[lo], log.t[hi]);
+            let span = t1 - t0;
+            let mut c = vec![0.0; hi - lo + 1];
+            for j in lo..hi {
+                let dt = log.t[j + 1] - log.t[j];
+                c[j - lo] += 0.5 * md.eval((log.t[j] - t0) / span).1 / span * dt;
+                c[j + 1 - lo] += 0.5 * md.eval((log.t[j + 1] - t0) / span).1 / span * dt;
+            }
+            let s: f64 = c
+                .iter()
+                .enumerate()
+                .map(|(i, ci)| ci * (log.position[lo + i] - log.position[k]))
+                .sum();
+            let int_w = span * md.antiderivative(1.0);
+            (
+                -s / int_w,
+                c.iter().map(|x| x * x).sum::<f64>().sqrt() / int_w,
+            )
+        })
+        .collect()
+}
+
+/// The standard deviation of white position noise, from the fourth differences
+/// `d_k = theta_(k-2) - 4 theta_(k-1) + 6 theta_k - 4 theta_(k+1) + theta_(k+2)` (variance
+/// `70 sigma^2` for white noise; a smooth motion adds `h^4 theta''''`, nothing at these
+/// rates): `sigma = 1.4826 median|d| / sqrt(70)` (the median ignores the few differences a
+/// reversal or a stick disturbs). Non-finite differences are left out; 0 for fewer than 5
+/// samples.
+pub fn noise_level(position: &[f64]) -> f64 {
+    let mut d: Vec<f64> = position
+        .windows(5)
+        .map(|p| (p[0] - 4.0 * p[1] + 6.0 * p[2] - 4.0 * p[3] + p[4]).abs())
+        .filter(|v| v.is_finite())
+        .collect();
+    if d.is_empty() {
+        return 0.0;
+    }
+    let mid = d.len() / 2;
+    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    1.4826 * *m / 70f64.sqrt()
+}
+
+/// Where the data tells the direction: `sign(v)` where the direction estimate's velocity is
+/// more than [`RELIABLE`] of its standard deviations from zero, NaN elsewhere.
+fn reliable_directions(log: &Log, window: f64, h: f64) -> Vec<f64> {
+    let sigma = noise_level(&log.position);
+    direction_velocity(log, window, h)
+        .into_iter()
+        .map(|(v, g)| {
+            if v.abs() > RELIABLE * sigma * g {
+                v.signum()
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
+/// How many standard deviations of its noise the direction estimate's velocity must be from
+/// zero for its sign to be taken (a wrong sign then has probability 1.3e-3).
+const RELIABLE: f64 = 3.0;
 
 /// One equation: `y = A f_v + B f_w1 - mu f_sign - c f_one`, with the per-direction terms,
 /// and the samples of `w''` and `w'` (for the noise covariance).
@@ -342,6 +437,18 @@ fn equation(
         };
         prev = next;
     }
+    // Euler-Maclaurin's end correction of the trapezoid for `int w'' theta`:
+    // `- (h^2/12) [f'(t1) - f'(t0)]`, `f' = w''' (theta - mean)` at the ends, where `w''`
+    // vanishes (exponents >= 3; with an exponent 2, w'' theta' is left out). Without it, a
+    // modulator with an exponent 3 leaves an O(h^2) error of the order of 1e-3 of the
+    // equation at 1 kHz (the skewed members at the default order 4).
+    if hi > lo {
+        let (h0, h1) = (log.t[lo + 1] - log.t[lo], log.t[hi] - log.t[hi - 1]);
+        let d3 = |u: f64| md.third(u) / (span * span * span);
+        let f0 = d3(0.0) * (log.position[lo] - mean);
+        let f1 = d3(1.0) * (log.position[hi] - mean);
+        e.y -= (h1 * h1 * f1 - h0 * h0 * f0) / 12.0;
+    }
     e
 }
 
@@ -349,53 +456,168 @@ fn equation(
 /// residual ([`Identification::relative_residual`]).
 type Fit = (Vec<f64>, Vec<Vec<f64>>, f64, f64);
 
+/// The Cholesky factor of one window's noise covariance
+/// `S_pq = sum_k (w_p'' - B w_p')(w_q'' - B w_q') dt^2` (white position noise: the noise of
+/// `y - B f_w1`, the part of the residual that position noise puts there).
+fn window_factor(block: &[Equation], b: f64) -> Option<Vec<Vec<f64>>> {
+    let g: Vec<Vec<f64>> = block
+        .iter()
+        .map(|e| {
+            e.noise_w2
+                .iter()
+                .zip(&e.noise_w1)
+                .map(|(w2, w1)| w2 - b * w1)
+                .collect()
+        })
+        .collect();
+    let mut s = vec![vec![0.0; block.len()]; block.len()];
+    for p in 0..block.len() {
+        for q in 0..block.len() {
+            s[p][q] = g[p].iter().zip(&g[q]).map(|(a, c)| a * c).sum();
+        }
+    }
+    cholesky(&s)
+}
+
+/// Solve `L z = v` (forward substitution).
+fn forward(l: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
+    let mut z = vec![0.0; v.len()];
+    for i in 0..v.len() {
+        z[i] = (v[i] - (0..i).map(|j| l[i][j] * z[j]).sum::<f64>()) / l[i][i];
+    }
+    z
+}
+
+/// The whitened rows `L^-1 M` of a window's matrix `M` (one row per equation).
+fn whiten_rows(l: &[Vec<f64>], raw: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let cols = raw[0].len();
+    let wc: Vec<Vec<f64>> = (0..cols)
+        .map(|c| forward(l, &raw.iter().map(|r| r[c]).collect::<Vec<_>>()))
+        .collect();
+    (0..raw.len())
+        .map(|i| (0..cols).map(|c| wc[c][i]).collect())
+        .collect()
+}
+
 /// Generalised least squares over windows of `k` correlated equations each: every window's
-/// rows are whitened with the Cholesky factor of their noise covariance
-/// `S_pq = sum_k (w_p'' - B w_p')(w_q'' - B w_q') dt^2` (white position noise), then ordinary
-/// least squares; returns estimate, covariance, residual RMS and relative residual.
+/// rows are whitened with the Cholesky factor of their noise covariance ([`window_factor`]),
+/// then ordinary least squares; returns estimate, covariance, residual RMS and relative
+/// residual.
 fn gls(eqs: &[Equation], k: usize, rows: impl Fn(&Equation) -> Vec<f64>, b: f64) -> Option<Fit> {
     let mut x = Vec::with_capacity(eqs.len());
     let mut y = Vec::with_capacity(eqs.len());
     for block in eqs.chunks(k) {
-        let g: Vec<Vec<f64>> = block
-            .iter()
-            .map(|e| {
-                e.noise_w2
-                    .iter()
-                    .zip(&e.noise_w1)
-                    .map(|(w2, w1)| w2 - b * w1)
-                    .collect()
-            })
-            .collect();
-        let mut s = vec![vec![0.0; block.len()]; block.len()];
-        for p in 0..block.len() {
-            for q in 0..block.len() {
-                s[p][q] = g[p].iter().zip(&g[q]).map(|(a, c)| a * c).sum();
-            }
-        }
-        let l = cholesky(&s)?;
-        // Solve L z = v for the block's y and each regressor column.
+        let l = window_factor(block, b)?;
         let raw: Vec<Vec<f64>> = block.iter().map(&rows).collect();
         let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
-        let cols = raw[0].len();
-        let fw = |v: &[f64]| {
-            let mut z = vec![0.0; v.len()];
-            for i in 0..v.len() {
-                z[i] = (v[i] - (0..i).map(|j| l[i][j] * z[j]).sum::<f64>()) / l[i][i];
-            }
-            z
-        };
-        let yw = fw(&ys);
-        let xw: Vec<Vec<f64>> = (0..cols)
-            .map(|c| fw(&raw.iter().map(|r| r[c]).collect::<Vec<_>>()))
-            .collect();
-        for i in 0..block.len() {
-            y.push(yw[i]);
-            x.push((0..cols).map(|c| xw[c][i]).collect());
-        }
+        y.extend(forward(&l, &ys));
+        x.extend(whiten_rows(&l, &raw));
     }
     let y_rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
     least_squares(&x, &y).map(|(p, cov, rms)| (p, cov, rms, rms / y_rms))
+}
+
+/// Instrumental-variable passes after the least-squares start.
+const IV_PASSES: usize = 2;
+
+/// Within this many sample steps of a turn of the simulation, the simulation's direction is
+/// taken over the data's (the sub-sample time of the turn; [`mixed_sign`]).
+const TURN_STEPS: f64 = 1.5;
+
+/// Sub-steps per sample interval of the instruments' simulation.
+const IV_SUBSTEPS: usize = 8;
+
+/// `int w sigma` over samples `lo..=hi` for the friction direction that takes the data's
+/// sign where it is reliable ([`reliable_directions`]) and the simulation's `sigma`
+/// elsewhere: the simulation's exact integral plus the trapezoid of `w (sign - sigma_sim)` at
+/// the reliable samples (zero wherever the two agree, so exact there). Within `half` (half
+/// the direction window) of a turn of the simulation the simulation decides: there the
+/// data's centred estimate straddles the reversal or the stick, and its trapezoid would
+/// bring back the quadrature error the exact integral removes. Elsewhere a reliable data
+/// sign overrules the simulation (a model that drifts from the motor, as on a real rig).
+fn mixed_sign(
+    sim: &iv::Simulated,
+    md: Modulator,
+    log: &Log,
+    reliable: &[f64],
+    (lo, hi): (usize, usize),
+    half: f64,
+) -> f64 {
+    let (t0, t1) = (log.t[lo], log.t[hi]);
+    let span = t1 - t0;
+    let diff = |i: usize| {
+        let (d, t) = (reliable[i], log.t[i]);
+        let own = sim.sigma_at(t);
+        if d.is_nan() || own.abs() < 1.0 || sim.turns_within(t - half, t + half) {
+            0.0
+        } else {
+            md.eval(((t - t0) / span).clamp(0.0, 1.0)).0 * (d - own)
+        }
+    };
+    let corr: f64 = (lo..hi)
+        .map(|j| 0.5 * (diff(j) + diff(j + 1)) * (log.t[j + 1] - log.t[j]))
+        .sum();
+    sim.signed_integral(md, t0, t1) + corr
+}
+
+/// One instrumental-variable pass: simulate the model `p = [A, B, mu, c]` from the input
+/// ([`iv::simulate`]), build each window's equations from the simulated position and
+/// direction, and use their rows (whitened like the data's) as instruments; `None` when the
+/// model cannot be simulated or `Z'X` is singular (the caller keeps its estimate).
+fn iv_pass(
+    log: &Log,
+    eqs: &[Equation],
+    spans: &[(usize, usize)],
+    mods: &[Modulator],
+    rows: &dyn Fn(&Equation) -> Vec<f64>,
+    p: [f64; 4],
+    input_model: InputModel,
+    (reliable, half): (&[f64], f64),
+) -> Option<Fit> {
+    let simulated = iv::simulate(&log.t, &log.input, p, input_model, IV_SUBSTEPS)?;
+    let sim = Log::from_columns(log.t.clone(), simulated.theta.clone(), log.input.clone());
+    let dir: Vec<f64> = simulated
+        .omega
+        .iter()
+        .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
+        .collect();
+    let k = mods.len();
+    let mut blocks = Vec::with_capacity(spans.len());
+    for (block, &(lo, hi)) in eqs.chunks(k).zip(spans) {
+        let l = window_factor(block, p[1])?;
+        // The data's equations with the simulated friction direction (exact integrals).
+        let raw: Vec<Vec<f64>> = block
+            .iter()
+            .zip(mods)
+            .map(|(e, &md)| {
+                rows(&Equation {
+                    f_sign: mixed_sign(&simulated, md, log, reliable, (lo, hi), half),
+                    noise_w2: Vec::new(),
+                    noise_w1: Vec::new(),
+                    ..*e
+                })
+            })
+            .collect();
+        // The instruments: the same rows of the simulated trajectory.
+        let inst: Vec<Vec<f64>> = mods
+            .iter()
+            .map(|&md| {
+                let mut e = equation(&sim, &dir, lo, hi, md, input_model);
+                e.f_sign = simulated.signed_integral(md, log.t[lo], log.t[hi]);
+                rows(&e)
+            })
+            .collect();
+        let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
+        blocks.push(iv::Block {
+            x: whiten_rows(&l, &raw),
+            z: whiten_rows(&l, &inst),
+            y: forward(&l, &ys),
+        });
+    }
+    let (q, cov, rms, y_rms) = iv::iv_fit(&blocks)?;
+    q.iter()
+        .all(|v| v.is_finite())
+        .then_some((q, cov, rms, rms / y_rms))
 }
 
 /// Identify the model from a log; see the module documentation.
@@ -444,6 +666,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         });
     }
     let windows = usable.len();
+    let eqs_windows = usable.clone();
     let eqs: Vec<Equation> = usable
         .into_iter()
         .flat_map(|i| mods.iter().map(move |&md| (i, md)))
@@ -451,13 +674,43 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         .collect();
     let separable = fwd.min(bwd) >= 0.02;
     // Two passes: B from unit-weight least squares sets the noise covariance of the second.
-    let fit = |rows: &dyn Fn(&Equation) -> Vec<f64>| {
+    let gls_fit = |rows: &dyn Fn(&Equation) -> Vec<f64>| {
         let first = gls(&eqs, k, rows, 0.0)?;
         gls(&eqs, k, rows, first.0[1])
     };
+    // Then instrumental variables (module docs, "Noise"): the same rows of the simulated
+    // model's noise-free trajectory are the instruments; twice, each from the last estimate.
+    let reliable = reliable_directions(log, opts.direction_window, h);
+    let spans: Vec<(usize, usize)> = eqs_windows
+        .iter()
+        .map(|&i| (i * per, (i + 1) * per))
+        .collect();
+    let fit = |rows: &dyn Fn(&Equation) -> Vec<f64>, friction: &dyn Fn(&[f64]) -> [f64; 2]| {
+        let mut best = gls_fit(rows)?;
+        for _ in 0..IV_PASSES {
+            let [mu, c] = friction(&best.0);
+            let Some(next) = iv_pass(
+                log,
+                &eqs,
+                &spans,
+                &mods,
+                rows,
+                [best.0[0], best.0[1], mu, c],
+                opts.input_model,
+                (&reliable, TURN_STEPS * h),
+            ) else {
+                break;
+            };
+            best = next;
+        }
+        Some(best)
+    };
     if separable {
-        let (p, cov, rms, rel) = fit(&|e: &Equation| vec![e.f_v, e.f_w1, -e.f_sign, -e.f_one])
-            .ok_or(IdentifyError::Singular)?;
+        let (p, cov, rms, rel) = fit(
+            &|e: &Equation| vec![e.f_v, e.f_w1, -e.f_sign, -e.f_one],
+            &|p: &[f64]| [p[2], p[3]],
+        )
+        .ok_or(IdentifyError::Singular)?;
         // y = A f_v - B+ f_vel+ - B- f_vel- - mu+ f_dir+ + mu- f_dir-.
         let pd_rows = |e: &Equation| vec![e.f_v, -e.f_vel[0], -e.f_vel[1], -e.f_dir[0], e.f_dir[1]];
         let per_direction = gls(&eqs, k, pd_rows, p[1]).map(|(q, c, _, _)| PerDirection {
@@ -491,8 +744,11 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
     } else {
         // One direction only: the friction is one constant, mu s + c.
         let s = if fwd >= bwd { 1.0 } else { -1.0 };
-        let (p, cov, rms, rel) =
-            fit(&|e: &Equation| vec![e.f_v, e.f_w1, -e.f_one]).ok_or(IdentifyError::Singular)?;
+        let (p, cov, rms, rel) = fit(
+            &|e: &Equation| vec![e.f_v, e.f_w1, -e.f_one],
+            &|p: &[f64]| [0.0, p[2]],
+        )
+        .ok_or(IdentifyError::Singular)?;
         let sd = |i: usize| cov[i][i].max(0.0).sqrt();
         Ok(Identification {
             a: p[0],
@@ -514,6 +770,100 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             )),
             per_direction: None,
         })
+    }
+}
+
+/// Why an identification is physically impossible or not supported by the data
+/// ([`Identification::plausible`]). The messages say why and what data would help; the
+/// commands add their own options.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Implausible {
+    /// `A <= 0`.
+    #[error("A = {a:.6} +- {sd:.3} <= 0, but a motor's input gain is positive: the log does not excite the motor enough for the input to explain its motion (a longer log, a larger input amplitude, or less position noise would help)")]
+    NonPositiveGain {
+        /// The estimate.
+        a: f64,
+        /// Its standard deviation.
+        sd: f64,
+    },
+    /// The relative residual above [`MAX_RELATIVE_RESIDUAL`].
+    #[error("the model explains too little of the log: relative residual {relative_residual:.3} > {MAX_RELATIVE_RESIDUAL} (the equations are mostly position noise, and the estimates then carry a bias their standard deviations do not show; a longer log, a larger input amplitude, or less position noise would help)")]
+    UnsupportedFit {
+        /// [`Identification::relative_residual`].
+        relative_residual: f64,
+    },
+    /// `A` within [`GAIN_SIGMAS`] standard deviations of zero.
+    #[error("A = {a:.6} +- {sd:.3} is not determined by the data (less than {GAIN_SIGMAS} standard deviations from zero): the position noise swamps the motion the input causes (a longer log, a larger input amplitude, or less position noise would help)")]
+    UndeterminedGain {
+        /// The estimate.
+        a: f64,
+        /// Its standard deviation.
+        sd: f64,
+    },
+    /// `B` below zero by more than [`SIGN_SIGMAS`] standard deviations.
+    #[error("B = {b:.6} +- {sd:.3} < 0 (by more than {SIGN_SIGMAS} standard deviations): negative viscous friction, an unstable motor, is not physical (a longer log, a larger input amplitude, or less position noise would help)")]
+    NegativeViscous {
+        /// The estimate.
+        b: f64,
+        /// Its standard deviation.
+        sd: f64,
+    },
+    /// The Coulomb coefficient below zero by more than [`SIGN_SIGMAS`] standard deviations.
+    #[error("coulomb = {mu:.6} +- {sd:.3} < 0 (by more than {SIGN_SIGMAS} standard deviations): friction that drives the motion is not physical; the log does not resolve the direction of motion (more reversals, a longer log, a larger input amplitude or less position noise would help)")]
+    NegativeCoulomb {
+        /// The estimate.
+        mu: f64,
+        /// Its standard deviation.
+        sd: f64,
+    },
+}
+
+/// The largest relative residual ([`Identification::relative_residual`]) of a supported fit.
+/// Measured on issue 16's scenario: at most 0.002, 0.019, 0.097 at position noise 1e-3,
+/// 1e-2, 5e-2 (where the intervals hold), 0.83 at noise 1.0 (where A is 4.7 of its standard
+/// deviations off); 0.3 lies between. The residual of the whitened equations is noise and
+/// model error: when it is most of the equations, the least-squares start is far off
+/// (errors in variables) and the simulated instruments built from it are weak.
+pub const MAX_RELATIVE_RESIDUAL: f64 = 0.3;
+
+/// `A` must be at least this many standard deviations above zero.
+pub const GAIN_SIGMAS: f64 = 3.0;
+
+/// `B` and the Coulomb coefficient may be below zero by at most this many standard deviations
+/// (a motor without Coulomb friction gives estimates on both sides of 0).
+pub const SIGN_SIGMAS: f64 = 2.0;
+
+impl Identification {
+    /// `Ok` when the model is physically possible and supported by the data: the relative
+    /// residual at most [`MAX_RELATIVE_RESIDUAL`], `A > 0` and at
+    /// least [`GAIN_SIGMAS`] standard deviations from zero, `B` and the Coulomb coefficient
+    /// not below zero by more than [`SIGN_SIGMAS`] standard deviations (a small negative
+    /// value within the noise of a motor without that friction passes; the estimators use
+    /// `max(0, coulomb)`). The first failed rule is the error.
+    pub fn plausible(&self) -> Result<(), Implausible> {
+        let (a, sd) = (self.a, self.std.a);
+        if !(self.relative_residual <= MAX_RELATIVE_RESIDUAL) {
+            return Err(Implausible::UnsupportedFit {
+                relative_residual: self.relative_residual,
+            });
+        }
+        if !(a > 0.0) {
+            return Err(Implausible::NonPositiveGain { a, sd });
+        }
+        if !(a >= GAIN_SIGMAS * sd) {
+            return Err(Implausible::UndeterminedGain { a, sd });
+        }
+        let (b, sd) = (self.b, self.std.b);
+        if b + SIGN_SIGMAS * sd < 0.0 {
+            return Err(Implausible::NegativeViscous { b, sd });
+        }
+        if let Some(mu) = self.coulomb {
+            let sd = self.std.coulomb;
+            if mu + SIGN_SIGMAS * sd < 0.0 {
+                return Err(Implausible::NegativeCoulomb { mu, sd });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -606,7 +956,10 @@ mod tests {
 
     #[test]
     fn modulating_functions_vanish_with_their_slope_and_integrate_right() {
-        for md in modulators(4).into_iter().chain([Modulator { a: 2, b: 2 }]) {
+        for md in modulators(4)
+            .into_iter()
+            .chain([Modulator { a: 2, b: 2 }, Modulator { a: 3, b: 5 }])
+        {
             let (w0, d0, _) = md.eval(0.0);
             let (w1, d1, _) = md.eval(1.0);
             assert_eq!((w0, d0, w1, d1), (0.0, 0.0, 0.0, 0.0));
@@ -619,6 +972,11 @@ mod tests {
             let (u, e) = (0.3, 1e-6);
             let num1 = (md.eval(u + e).0 - md.eval(u - e).0) / (2.0 * e);
             let num2 = (md.eval(u + e).1 - md.eval(u - e).1) / (2.0 * e);
+            let num3 = (md.eval(u + e).2 - md.eval(u - e).2) / (2.0 * e);
+            assert!(
+                (num3 - md.third(u)).abs() < 1e-4 * (1.0 + num3.abs()),
+                "{md:?}"
+            );
             assert!(
                 (num1 - md.eval(u).1).abs() < 1e-6 && (num2 - md.eval(u).2).abs() < 1e-5,
                 "{md:?}"

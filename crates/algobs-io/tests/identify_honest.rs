@@ -1,0 +1,228 @@
+//! Identification under position noise (issue 16): the paper's motor (A 61.14, B 15.14,
+//! Coulomb mu 2, sign friction with Karnopp's stick band), 10 s at 1 kHz, input
+//! `0.9 sin(2 pi 0.5 t) + 0.3 sin(2 pi 3.1 t)` (reversals every second), integrated by
+//! Dormand-Prince with 20 sub-steps per sample (independent of identify's own quadrature),
+//! position noise 1e-3, 1e-2, 5e-2; seeds 1..=N (60 unless `ALGOBS_IDENTIFY_SEEDS` says).
+
+use algobs::{InputModel, MotorParams};
+use algobs_io::identify::{identify, IdentifyOptions};
+use algobs_io::read::Log;
+use algobs_io::sim::noise::GaussianNoise;
+use algobs_io::sim::ode::dormand_prince_step;
+use algobs_io::sim::Plant;
+use std::f64::consts::PI;
+
+const A: f64 = 61.14;
+const B: f64 = 15.14;
+const MU: f64 = 2.0;
+
+fn input(t: f64) -> f64 {
+    0.9 * (2.0 * PI * 0.5 * t).sin() + 0.3 * (2.0 * PI * 3.1 * t).sin()
+}
+
+/// The noisy log of the scenario.
+fn scenario(noise: f64, seed: u64) -> Log {
+    scenario_truth(noise, seed).0
+}
+
+/// The log and the true velocity.
+fn scenario_truth(noise: f64, seed: u64) -> (Log, Vec<f64>) {
+    let plant = Plant::new(MotorParams::new(A, B, MU).unwrap());
+    let (h, n, sub) = (1e-3, 10_001, 20);
+    let mut g = GaussianNoise::new(noise, seed);
+    let mut x = [0.0f64, 0.0];
+    let mut f = |t: f64, x: &[f64; 2]| [x[1], plant.acceleration(x[1], input(t))];
+    let (mut t, mut y, mut v, mut om) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for k in 0..n {
+        let tk = k as f64 * h;
+        t.push(tk);
+        y.push(x[0] + g.sample());
+        v.push(input(tk));
+        om.push(x[1]);
+        for j in 0..sub {
+            let hs = h / sub as f64;
+            x = dormand_prince_step(&mut f, tk + j as f64 * hs, &x, hs);
+        }
+    }
+    (Log::from_columns(t, y, v), om)
+}
+
+fn seeds() -> u64 {
+    std::env::var("ALGOBS_IDENTIFY_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(60)
+}
+
+fn opts() -> IdentifyOptions {
+    // The input is a continuous signal sampled at the log's times: the smooth input model.
+    IdentifyOptions {
+        input_model: InputModel::Smooth,
+        ..IdentifyOptions::default()
+    }
+}
+
+/// Per noise level: coverage of A, B, coulomb within 2 sd; mean relative bias of A and B and
+/// its standard error.
+#[derive(Debug)]
+struct Row {
+    /// The largest relative residual over the seeds.
+    rel_res: f64,
+    noise: f64,
+    cover: [f64; 3],
+    bias: [f64; 2],
+    se: [f64; 2],
+    sd_ratio: [f64; 3],
+}
+
+fn measure(noise: f64, opts: &IdentifyOptions) -> Row {
+    let n = seeds();
+    let mut inside = [0usize; 3];
+    let mut rel = [Vec::new(), Vec::new()];
+    let mut est = [Vec::new(), Vec::new(), Vec::new()];
+    let mut sds = [0.0f64; 3];
+    let mut rel_res = 0.0f64;
+    for seed in 1..=n {
+        let log = scenario(noise, seed);
+        let id = identify(&log, opts).unwrap();
+        rel_res = rel_res.max(id.relative_residual);
+        assert_eq!(id.plausible(), Ok(()), "noise {noise} seed {seed}: {id:?}");
+        let c = id.coulomb.unwrap();
+        let vals = [id.a, id.b, c];
+        let sd = [id.std.a, id.std.b, id.std.coulomb];
+        for (i, ((v, s), truth)) in vals.iter().zip(sd).zip([A, B, MU]).enumerate() {
+            if (v - truth).abs() <= 2.0 * s {
+                inside[i] += 1;
+            }
+            est[i].push(*v);
+            sds[i] += s / n as f64;
+        }
+        rel[0].push(id.a / A - 1.0);
+        rel[1].push(id.b / B - 1.0);
+    }
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let sdev = |x: &[f64]| {
+        let m = mean(x);
+        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt()
+    };
+    Row {
+        rel_res,
+        noise,
+        cover: inside.map(|k| k as f64 / n as f64),
+        bias: [mean(&rel[0]), mean(&rel[1])],
+        se: [
+            sdev(&rel[0]) / (n as f64).sqrt(),
+            sdev(&rel[1]) / (n as f64).sqrt(),
+        ],
+        // Reported sd over the seeds' scatter (1: honest).
+        sd_ratio: [0, 1, 2].map(|i| sds[i] / sdev(&est[i])),
+    }
+}
+
+fn print(rows: &[Row]) {
+    println!("| position noise | A within 2 sd | B within 2 sd | coulomb within 2 sd | mean bias A (se) | mean bias B (se) | reported sd / scatter (A, B, coulomb) |");
+    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    for r in rows {
+        println!(
+            "| {:.0e} | {:.0} % | {:.0} % | {:.0} % | {:+.3} % ({:.3}) | {:+.3} % ({:.3}) | {:.2}, {:.2}, {:.2} |",
+            r.noise,
+            100.0 * r.cover[0],
+            100.0 * r.cover[1],
+            100.0 * r.cover[2],
+            100.0 * r.bias[0],
+            100.0 * r.se[0],
+            100.0 * r.bias[1],
+            100.0 * r.se[1],
+            r.sd_ratio[0],
+            r.sd_ratio[1],
+            r.sd_ratio[2],
+        );
+        println!("  (largest relative residual {:.3})", r.rel_res);
+    }
+}
+
+/// Issue 16's Done-when: A, B and coulomb each within 2 sd in at least 85 % of the seeds,
+/// the mean bias of A and B within max(0.5 %, 2 standard errors of the mean), every result
+/// plausible. (Before the instrumental variables: B within 2 sd in 0 % of the seeds at
+/// 1e-3, bias of A -3.5 % at 5e-2.)
+#[test]
+fn identification_is_unbiased_and_its_intervals_hold_under_noise() {
+    let rows: Vec<Row> = [1e-3, 1e-2, 5e-2]
+        .iter()
+        .map(|&s| measure(s, &opts()))
+        .collect();
+    println!("{} seeds per noise level", seeds());
+    print(&rows);
+    for r in &rows {
+        for (i, c) in r.cover.iter().enumerate() {
+            assert!(*c >= 0.85, "noise {}: coverage {i} {c}: {r:?}", r.noise);
+        }
+        for i in 0..2 {
+            assert!(
+                r.bias[i].abs() <= (0.005f64).max(2.0 * r.se[i]),
+                "noise {}: bias {i}: {r:?}",
+                r.noise
+            );
+        }
+    }
+}
+
+/// Without noise the identification is the model's own to 1e-4 (the method's bias: the
+/// quadrature, the reversals, the stick near 4.1 s).
+#[test]
+fn a_noise_free_log_gives_the_model() {
+    let id = identify(&scenario(0.0, 1), &opts()).unwrap();
+    let c = id.coulomb.unwrap();
+    assert!(
+        (id.a / A - 1.0).abs() < 1e-4 && (id.b / B - 1.0).abs() < 1e-4 && (c - MU).abs() < 1e-3,
+        "{id:?}"
+    );
+}
+
+/// The instruments' simulation (exact per piece, Karnopp's stick) against the log's
+/// Dormand-Prince integration.
+#[test]
+fn the_instruments_simulation_matches_an_independent_integrator() {
+    let (log, om) = scenario_truth(0.0, 1);
+    let sim = algobs_io::identify::iv::simulate(
+        &log.t,
+        &log.input,
+        [A, B, MU, 0.0],
+        InputModel::Smooth,
+        8,
+    )
+    .unwrap();
+    let d = sim
+        .omega
+        .iter()
+        .zip(&om)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(d < 1e-3, "max velocity difference {d}");
+}
+
+/// The position noise level from the fourth differences, within 5 % (a wrong 70 or 1.4826
+/// would not be).
+#[test]
+fn the_noise_level_is_measured() {
+    for s in [1e-3, 1e-2, 5e-2] {
+        let got = algobs_io::identify::noise_level(&scenario(s, 3).position);
+        assert!((got / s - 1.0).abs() < 0.05, "{s}: {got}");
+    }
+}
+
+/// At noise 1.0 (twenty times the largest above) the data does not support a model: the
+/// identification fails or is refused, with its reason.
+#[test]
+fn noise_one_is_refused() {
+    for seed in 1..=5 {
+        let log = scenario(1.0, seed);
+        match identify(&log, &opts()) {
+            Ok(id) => {
+                let e = id.plausible().expect_err(&format!("{id:?}"));
+                println!("seed {seed}: {e}");
+            }
+            Err(e) => println!("seed {seed}: {e}"),
+        }
+    }
+}
