@@ -65,7 +65,12 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
             ..IdentifyOptions::default()
         };
         match identify(&prepared, &opts) {
-            Ok(id) => Some(id),
+            Ok(id) => match id.plausible() {
+                Ok(()) => Some(id),
+                Err(e) => bail!(
+                    "identifying the model (--identify): {e}; or give --a and --b (and --mu) instead of --identify"
+                ),
+            },
             Err(e @ IdentifyError::TooShort { .. }) => {
                 bail!("identifying the model (--identify): {e}; or give --a and --b instead of --identify")
             }

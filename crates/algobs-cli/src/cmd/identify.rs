@@ -30,6 +30,10 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
         }
         Err(e) => return Err(e.into()),
     };
+    // A physically impossible model, or one the data does not support, is an error.
+    if let Err(e) = id.plausible() {
+        bail!("{e}; or a longer --mf-window (fewer, less noisy equations)");
+    }
     if prep.policy == BadSamples::Restart {
         warn(left_out_warning(&data, max_gap, &name));
     }
