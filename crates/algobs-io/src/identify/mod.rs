@@ -15,8 +15,7 @@
 //! gives three linear equations in `(A, B, mu, c)`. The windows do not overlap, so only the
 //! three equations of one window share noise; their covariance under white position noise is
 //! known up to its level (`sum (w_p'' - B w_p')(w_q'' - B w_q') dt^2`), and generalised least
-//! squares whitens each window with it. The covariance `s^2 (Phi'Phi)^-1` of the whitened
-//! problem, with the residual variance `s^2`, is the uncertainty. With a known gain
+//! squares whitens each window with it: this is the start. With a known gain
 //! `G` (force or torque per unit input), `inertia = G/A`, `viscous = G B/A`,
 //! `coulomb = G mu/A`, `offset = G c/A` (uncertainties by the delta method).
 //!
@@ -25,10 +24,60 @@
 //! turns (almost) only one way, `int w sign(theta')` and `int w` are the same column: `mu` and
 //! `c` cannot be separated, and only their combination is reported.
 //!
+//! ## Noise: instrumental variables (issue 16)
+//! Least squares on these equations is biased under position noise, and its intervals are
+//! too narrow. Measured (60 seeds, the issue's scenario), the bias came almost all from the
+//! friction column: the direction estimate's velocity has a noise of `sigma sqrt(17.1 h /
+//! T^3)` (46 sigma for T = 0.02 s at 1 kHz: 2.3 rad/s at sigma = 5e-2), so `sign(theta')` is
+//! wrong near every reversal and often elsewhere; its mean `erf(v / (sqrt 2 s_v))` is a
+//! smoothed copy of the velocity that leaks into `B` and `A` (errors in variables: -3.5 % in
+//! `A` at 5e-2). With the true direction given, least squares was already unbiased to 0.2 %
+//! (the position noise in `int w' theta` matters far less). So the fix is in the direction
+//! and in the instruments, in two passes after the least-squares start:
+//!
+//! 1. **Simulate** the current model `omega' = A V - B omega - mu sign(omega) - c` from the
+//!    input alone (no measured position: [`iv::simulate`], exact per piece, Karnopp's stick).
+//! 2. **Friction column**: `int w sigma` with `sigma` the simulation's direction (and, at
+//!    rest, the fraction `(A V - c)/mu` of `mu` that holds the motor), integrated exactly
+//!    between its switches ([`iv::Simulated::signed_integral`]), except where the data tells
+//!    the direction reliably (the direction velocity more than 3 of its noise standard
+//!    deviations from zero, the noise level from fourth differences, [`noise_level`]) and the
+//!    simulation is not within 1.5 samples of a turn: there the data's sign overrules (a
+//!    model that drifts from a real motor, as on EMPS).
+//! 3. **Instruments** `Z`: the same rows built from the simulated trajectory (noise free, so
+//!    uncorrelated with the equation errors, yet correlated with the regressors),
+//!    whitened like the data's; the just-identified IV estimate `p = (Z'X)^-1 Z'y`
+//!    ([`iv::iv_fit`]). The instruments from a simulated model are the refined IV of Young
+//!    (Söderström and Stoica, *System Identification*, ch. 8): consistent for any instrument
+//!    model, efficient when it is the true one.
+//!
+//! Covariance: the delete-one-window jackknife
+//! `V = (G-1)/G sum_g (p_(g) - p_.)(p_(g) - p_.)'` ([`iv::iv_fit`]), a window-clustered
+//! estimate: the windows share no noise (white position noise, disjoint windows), the three
+//! equations of a window do, and the deterministic model errors (friction at reversals)
+//! enter as scatter over windows. Least squares' `s^2 (X'X)^-1` ignores both. With 20
+//! windows the jackknife is less optimistic than the clustered sandwich (measured over 300
+//! seeds at noise 1e-2: sd over scatter 1.03, 1.03, 0.96 for A, B, coulomb against 1.00,
+//! 0.95, 0.94).
+//!
+//! The Euler-Maclaurin end correction of the trapezoid (Quadrature below) removes the last
+//! deterministic bias (a noise-free log gives the model to 1e-4; before, B was off by 0.05 %,
+//! twice its standard deviation at noise 1e-3).
+//!
+//! [`Identification::plausible`] refuses a model that is physically impossible (`A <= 0`,
+//! `B` or Coulomb significantly negative) or that the log does not support (a relative
+//! residual above [`MAX_RELATIVE_RESIDUAL`], `A` within 3 standard deviations of zero).
+//!
+//! The per-direction model ([`PerDirection`]) is still least squares on the data's
+//! directions, with least squares' covariance.
+//!
 //! ## Quadrature
-//! Trapezoidal on the (possibly jittered) sample times for the position terms; the input term
-//! is integrated exactly per sample interval for a held input (`w` has a polynomial
-//! antiderivative), by trapezoid for a smooth one.
+//! Trapezoidal on the (possibly jittered) sample times for the position terms, with the
+//! Euler-Maclaurin end correction `-(h^2/12)[f'(t1) - f'(t0)]` for `int w'' theta`
+//! (`f' = w''' (theta - mean)` at the ends, where `w''` vanishes; it matters for the skewed
+//! members, whose exponent 3 leaves `w'''` non-zero there); the input term is integrated
+//! exactly per sample interval for a held input (`w` has a polynomial antiderivative), by
+//! trapezoid for a smooth one.
 
 pub mod iv;
 pub mod json;
@@ -953,6 +1002,86 @@ impl Identification {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The direction velocity's noise: `sqrt(17.1 h / T^3)` per unit of position noise for
+    /// `w = (u(1-u))^2`, and the scatter of the estimate on a log of pure noise.
+    #[test]
+    fn the_direction_velocity_noise_is_what_the_weights_say() {
+        let n = 20_000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        let mut g = crate::sim::noise::GaussianNoise::new(1.0, 9);
+        let y: Vec<f64> = (0..n).map(|_| g.sample()).collect();
+        let log = Log::from_columns(t, y, vec![0.0; n]);
+        let dv = direction_velocity(&log, 0.02, 1e-3);
+        let (v, gain): (Vec<f64>, Vec<f64>) = dv[100..n - 100].iter().copied().unzip();
+        let formula = (17.14 * 1e-3 / 0.02f64.powi(3)).sqrt();
+        assert!(
+            (gain[0] / formula - 1.0).abs() < 0.03,
+            "{} {formula}",
+            gain[0]
+        );
+        let sd = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        assert!((sd / gain[0] - 1.0).abs() < 0.05, "{sd} {}", gain[0]);
+        assert!((noise_level(&log.position) - 1.0).abs() < 0.03);
+    }
+
+    #[test]
+    fn implausible_models_are_named() {
+        let id = |a: f64, b: f64, mu: f64, rel: f64| Identification {
+            a,
+            b,
+            coulomb: Some(mu),
+            offset: Some(0.0),
+            coulomb_plus_offset: None,
+            std: Std::from_array([1.0, 1.0, 1.0, 1.0]),
+            covariance: vec![vec![0.0; 4]; 4],
+            windows: 20,
+            residual_rms: 0.0,
+            relative_residual: rel,
+            direction_fractions: [0.5, 0.5],
+            note: None,
+            per_direction: None,
+        };
+        assert_eq!(id(60.0, 15.0, 2.0, 0.01).plausible(), Ok(()));
+        // Within the noise of zero friction: passes.
+        assert_eq!(id(60.0, -1.9, -1.9, 0.01).plausible(), Ok(()));
+        let err = |x: Identification| x.plausible().unwrap_err();
+        assert!(matches!(
+            err(id(-60.0, 15.0, 2.0, 0.01)),
+            Implausible::NonPositiveGain { .. }
+        ));
+        assert!(matches!(
+            err(id(0.0, 15.0, 2.0, 0.01)),
+            Implausible::NonPositiveGain { .. }
+        ));
+        assert!(matches!(
+            err(id(2.9, 15.0, 2.0, 0.01)),
+            Implausible::UndeterminedGain { .. }
+        ));
+        assert_eq!(id(3.1, 15.0, 2.0, 0.01).plausible(), Ok(()));
+        assert!(matches!(
+            err(id(60.0, -2.1, 2.0, 0.01)),
+            Implausible::NegativeViscous { .. }
+        ));
+        assert!(matches!(
+            err(id(60.0, 15.0, -2.1, 0.01)),
+            Implausible::NegativeCoulomb { .. }
+        ));
+        assert!(matches!(
+            err(id(60.0, 15.0, 2.0, 0.31)),
+            Implausible::UnsupportedFit { .. }
+        ));
+        assert!(matches!(
+            err(id(60.0, 15.0, 2.0, f64::NAN)),
+            Implausible::UnsupportedFit { .. }
+        ));
+        assert_eq!(id(60.0, 15.0, 2.0, 0.29).plausible(), Ok(()));
+        let msg = err(id(-60.0, 15.0, 2.0, 0.01)).to_string();
+        assert!(
+            msg.contains("A = -60.") && msg.contains("<= 0") && msg.contains("longer log"),
+            "{msg}"
+        );
+    }
 
     #[test]
     fn modulating_functions_vanish_with_their_slope_and_integrate_right() {
