@@ -172,6 +172,9 @@ pub fn simulate(
         .then_some(out)
 }
 
+/// An IV fit: estimate, covariance, residual RMS, RMS of `y`.
+pub type IvFit = (Vec<f64>, Vec<Vec<f64>>, f64, f64);
+
 /// One window's whitened equations: regressor rows `x`, instrument rows `z`, left-hand sides
 /// `y`.
 pub struct Block {
@@ -196,7 +199,7 @@ pub struct Block {
 /// 10 s log) less optimistic than it. Columns are scaled to unit norm for conditioning.
 /// Returns the estimate, the covariance, the residual RMS and the RMS of `y`; `None` when
 /// a `Z'X` is singular or `N <= K`, `G < 2`.
-pub fn iv_fit(blocks: &[Block]) -> Option<(Vec<f64>, Vec<Vec<f64>>, f64, f64)> {
+pub fn iv_fit(blocks: &[Block]) -> Option<IvFit> {
     let k = blocks.first()?.x.first()?.len();
     let rows: usize = blocks.iter().map(|b| b.y.len()).sum();
     let g = blocks.len();

@@ -124,6 +124,7 @@ pub fn inverse(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
 #[cfg(test)]
 mod tests {
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn inverts_an_unsymmetric_matrix_and_detects_singularity() {
         let m = vec![
             vec![0.0, 2.0, 1.0],

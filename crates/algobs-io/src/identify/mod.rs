@@ -615,9 +615,7 @@ fn mixed_sign(
 /// model cannot be simulated or `Z'X` is singular (the caller keeps its estimate).
 fn iv_pass(
     log: &Log,
-    eqs: &[Equation],
-    spans: &[(usize, usize)],
-    mods: &[Modulator],
+    (eqs, spans, mods): (&[Equation], &[(usize, usize)], &[Modulator]),
     rows: &dyn Fn(&Equation) -> Vec<f64>,
     p: [f64; 4],
     input_model: InputModel,
@@ -740,9 +738,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
             let [mu, c] = friction(&best.0);
             let Some(next) = iv_pass(
                 log,
-                &eqs,
-                &spans,
-                &mods,
+                (&eqs, &spans, &mods),
                 rows,
                 [best.0[0], best.0[1], mu, c],
                 opts.input_model,
@@ -891,15 +887,16 @@ impl Identification {
     /// `max(0, coulomb)`). The first failed rule is the error.
     pub fn plausible(&self) -> Result<(), Implausible> {
         let (a, sd) = (self.a, self.std.a);
-        if !(self.relative_residual <= MAX_RELATIVE_RESIDUAL) {
+        let r = self.relative_residual;
+        if r.is_nan() || r > MAX_RELATIVE_RESIDUAL {
             return Err(Implausible::UnsupportedFit {
                 relative_residual: self.relative_residual,
             });
         }
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             return Err(Implausible::NonPositiveGain { a, sd });
         }
-        if !(a >= GAIN_SIGMAS * sd) {
+        if sd.is_nan() || a < GAIN_SIGMAS * sd {
             return Err(Implausible::UndeterminedGain { a, sd });
         }
         let (b, sd) = (self.b, self.std.b);
