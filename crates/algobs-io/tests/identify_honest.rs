@@ -47,6 +47,29 @@ fn scenario_truth(noise: f64, seed: u64) -> (Log, Vec<f64>) {
     (Log::from_columns(t, y, v), om)
 }
 
+/// The scenario with the input held over each sample interval (a controller's output, as
+/// on EMPS): `V[k] = input(t_k)` acts on `[t_k, t_k+1)`.
+fn held_scenario(noise: f64, seed: u64) -> Log {
+    let plant = Plant::new(MotorParams::new(A, B, MU).unwrap());
+    let (h, n, sub) = (1e-3, 10_001, 20);
+    let mut g = GaussianNoise::new(noise, seed);
+    let mut x = [0.0f64, 0.0];
+    let (mut t, mut y, mut v) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..n {
+        let tk = k as f64 * h;
+        let u = input(tk);
+        t.push(tk);
+        y.push(x[0] + g.sample());
+        v.push(u);
+        let mut f = |_t: f64, x: &[f64; 2]| [x[1], plant.acceleration(x[1], u)];
+        for j in 0..sub {
+            let hs = h / sub as f64;
+            x = dormand_prince_step(&mut f, tk + j as f64 * hs, &x, hs);
+        }
+    }
+    Log::from_columns(t, y, v)
+}
+
 fn seeds() -> u64 {
     std::env::var("ALGOBS_IDENTIFY_SEEDS")
         .ok()
@@ -76,14 +99,17 @@ struct Row {
 }
 
 fn measure(noise: f64, opts: &IdentifyOptions) -> Row {
-    let n = seeds();
+    measure_on(noise, opts, seeds(), scenario)
+}
+
+fn measure_on(noise: f64, opts: &IdentifyOptions, n: u64, make: fn(f64, u64) -> Log) -> Row {
     let mut inside = [0usize; 3];
     let mut rel = [Vec::new(), Vec::new()];
     let mut est = [Vec::new(), Vec::new(), Vec::new()];
     let mut sds = [0.0f64; 3];
     let mut rel_res = 0.0f64;
     for seed in 1..=n {
-        let log = scenario(noise, seed);
+        let log = make(noise, seed);
         let id = identify(&log, opts).unwrap();
         rel_res = rel_res.max(id.relative_residual);
         assert_eq!(id.plausible(), Ok(()), "noise {noise} seed {seed}: {id:?}");
@@ -167,16 +193,54 @@ fn identification_is_unbiased_and_its_intervals_hold_under_noise() {
     }
 }
 
+/// The check can fail: least squares alone (the method before, `instruments: false`)
+/// reproduces the table (B within 2 sd in 0 % of the seeds at 1e-3, A biased -3.5 %
+/// at 5e-2) and fails it.
+#[test]
+fn least_squares_alone_fails_the_check() {
+    let o = IdentifyOptions {
+        instruments: false,
+        ..opts()
+    };
+    let rows: Vec<Row> = [1e-3, 1e-2, 5e-2].iter().map(|&s| measure(s, &o)).collect();
+    println!("least squares alone:");
+    print(&rows);
+    assert!(rows[0].cover[1] < 0.5, "{:?}", rows[0]);
+    assert!(rows[2].bias[0] < -0.02, "{:?}", rows[2]);
+}
+
+/// The same with a held input and the held input model (the library's default, EMPS's):
+/// 20 seeds at noise 1e-2.
+#[test]
+fn a_held_input_is_identified_as_honestly() {
+    let r = measure_on(1e-2, &IdentifyOptions::default(), 20, held_scenario);
+    print(std::slice::from_ref(&r));
+    for (i, c) in r.cover.iter().enumerate() {
+        assert!(*c >= 0.8, "coverage {i} {c}: {r:?}");
+    }
+    for i in 0..2 {
+        assert!(
+            r.bias[i].abs() <= (0.005f64).max(2.0 * r.se[i]),
+            "bias {i}: {r:?}"
+        );
+    }
+}
+
 /// Without noise the identification is the model's own to 1e-4 (the method's bias: the
 /// quadrature, the reversals, the stick near 4.1 s).
 #[test]
 fn a_noise_free_log_gives_the_model() {
-    let id = identify(&scenario(0.0, 1), &opts()).unwrap();
-    let c = id.coulomb.unwrap();
-    assert!(
-        (id.a / A - 1.0).abs() < 1e-4 && (id.b / B - 1.0).abs() < 1e-4 && (c - MU).abs() < 1e-3,
-        "{id:?}"
-    );
+    for (log, o) in [
+        (scenario(0.0, 1), opts()),
+        (held_scenario(0.0, 1), IdentifyOptions::default()),
+    ] {
+        let id = identify(&log, &o).unwrap();
+        let c = id.coulomb.unwrap();
+        assert!(
+            (id.a / A - 1.0).abs() < 1e-4 && (id.b / B - 1.0).abs() < 1e-4 && (c - MU).abs() < 1e-3,
+            "{id:?}"
+        );
+    }
 }
 
 /// The instruments' simulation (exact per piece, Karnopp's stick) against the log's

@@ -102,6 +102,9 @@ pub struct IdentifyOptions {
     /// A step longer than this (s) is a gap: the windows that contain one are left out
     /// (infinite: none).
     pub max_gap: f64,
+    /// The instrumental-variable passes after least squares (module docs, "Noise"); `false`
+    /// stops at the least-squares start, the method before issue 16 (for comparison).
+    pub instruments: bool,
 }
 
 impl Default for IdentifyOptions {
@@ -112,6 +115,7 @@ impl Default for IdentifyOptions {
             direction_window: 0.02,
             input_model: InputModel::ZeroOrderHold,
             max_gap: f64::INFINITY,
+            instruments: true,
         }
     }
 }
@@ -734,7 +738,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         .collect();
     let fit = |rows: &dyn Fn(&Equation) -> Vec<f64>, friction: &dyn Fn(&[f64]) -> [f64; 2]| {
         let mut best = gls_fit(rows)?;
-        for _ in 0..IV_PASSES {
+        for _ in 0..if opts.instruments { IV_PASSES } else { 0 } {
             let [mu, c] = friction(&best.0);
             let Some(next) = iv_pass(
                 log,
