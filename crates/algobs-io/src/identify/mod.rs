@@ -41,9 +41,11 @@
 //!    rest, the fraction `(A V - c)/mu` of `mu` that holds the motor), integrated exactly
 //!    between its switches ([`iv::Simulated::signed_integral`]), except where the data tells
 //!    the direction reliably (the direction velocity more than 3 of its noise standard
-//!    deviations from zero, the noise level from fourth differences, [`noise_level`]) and the
-//!    simulation is not within 1.5 samples of a turn: there the data's sign overrules (a
-//!    model that drifts from a real motor, as on EMPS).
+//!    deviations from zero, the noise level from fourth differences, [`noise_level`]), the
+//!    simulation is moving and not within 1.5 samples of a turn: there the data's sign
+//!    overrules (a model that drifts from a real motor, as on EMPS, where the simulated
+//!    turns are a few ms off and the simulation's direction alone gave Fv 193 instead of
+//!    200).
 //! 3. **Instruments** `Z`: the same rows built from the simulated trajectory (noise free, so
 //!    uncorrelated with the equation errors, yet correlated with the regressors),
 //!    whitened like the data's; the just-identified IV estimate `p = (Z'X)^-1 Z'y`
@@ -583,11 +585,13 @@ const IV_SUBSTEPS: usize = 8;
 /// `int w sigma` over samples `lo..=hi` for the friction direction that takes the data's
 /// sign where it is reliable ([`reliable_directions`]) and the simulation's `sigma`
 /// elsewhere: the simulation's exact integral plus the trapezoid of `w (sign - sigma_sim)` at
-/// the reliable samples (zero wherever the two agree, so exact there). Within `half` (half
-/// the direction window) of a turn of the simulation the simulation decides: there the
-/// data's centred estimate straddles the reversal or the stick, and its trapezoid would
-/// bring back the quadrature error the exact integral removes. Elsewhere a reliable data
-/// sign overrules the simulation (a model that drifts from the motor, as on a real rig).
+/// the reliable samples (zero wherever the two agree, so exact there). Within `half`
+/// ([`TURN_STEPS`] sample steps) of a turn of the simulation, and while the simulation is at
+/// rest, the simulation decides: the data's sign cannot place a turn within a sample nor
+/// tell the friction that holds a motor at rest, and its trapezoid would bring back the
+/// quadrature error the exact integral removes. Elsewhere a reliable data sign overrules the
+/// simulation (a model that drifts from the motor, as on a real rig: on EMPS the two disagree
+/// on about 6 samples around each of the 32 simulated turns, all within 10 ms of one).
 fn mixed_sign(
     sim: &iv::Simulated,
     md: Modulator,
