@@ -13,7 +13,7 @@
 
 use crate::pipeline::Output;
 use crate::run::{EstimateOptions, EstimatorKind, Precision};
-use algobs::finite_memory::{two_sided_refined, TwoSidedEstimate};
+use algobs::finite_memory::{direction_of, two_sided_refined, TwoSidedEstimate};
 use algobs::{Estimate, FiniteMemoryConfig, ParamError};
 
 /// Passes that refine the switch model's directions after the first.
@@ -65,7 +65,7 @@ pub fn apply(
             .iter()
             .map(|o| {
                 if o.estimate.ready {
-                    direction(o.estimate.velocity, options.direction_threshold)
+                    direction_of(o.estimate.velocity, options.direction_threshold)
                 } else {
                     0.0
                 }
@@ -84,17 +84,6 @@ pub fn apply(
         start = end;
     }
     Ok(result)
-}
-
-/// The switch model's direction of a velocity (as the core's observers take it).
-fn direction(velocity: f64, threshold: f64) -> f64 {
-    if velocity > threshold && velocity > 0.0 {
-        1.0
-    } else if velocity < -threshold && velocity < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
 }
 
 #[cfg(test)]

@@ -104,4 +104,4 @@ pub use steps::{LoadStepObserver, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 #[cfg(feature = "alloc")]
 pub use two_sided::{two_sided, two_sided_refined, TwoSidedEstimate};
-pub use window::WindowObserver;
+pub use window::{direction_of, WindowObserver};

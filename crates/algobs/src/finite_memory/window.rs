@@ -278,7 +278,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> StateEstimator for WindowObse
 
 /// The direction of motion for the switch model: the sign of `velocity` beyond `threshold`
 /// (`>= 0`), else 0 (standstill, or not sure).
-pub(crate) fn direction_of(velocity: f64, threshold: f64) -> f64 {
+pub fn direction_of(velocity: f64, threshold: f64) -> f64 {
     if velocity > threshold && velocity > 0.0 {
         1.0
     } else if velocity < -threshold && velocity < 0.0 {
