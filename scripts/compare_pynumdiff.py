@@ -25,7 +25,10 @@ monotone function of the reported one, sqrt(n_eval/n) times it.) scipy.signal.sa
 (deriv=1) is tuned on a grid of odd windows and orders 2-5. algobs is not tuned on the truth:
 its window is the one that minimises the mean of its own `velocity_std` column (the window's
 Cramer-Rao bound times each window's residual noise estimate), from a grid; the table also
-shows the truth-optimal grid window for reference.
+shows the truth-optimal grid window for reference. algobs is given the true model (A, B, and
+mu for (b)), PyNumDiff none: the exact model is what algobs is for, and the table says what it
+is worth with two more rows: the same rule with A and B both 1 % high, and `--identify` (the
+model from the log itself; the 2 s logs are too short for `identify`, which says so).
 
 Usage: compare_pynumdiff.py [--algobs target/release/algobs] [--out target/compare_pynumdiff.md]
        [--quick] (fewer PyNumDiff methods, for a smoke test) [--only abc] [--fresh]
@@ -151,9 +154,12 @@ def write_csv(path, t, y, u):
             f.write(f"{float(a)!r},{float(b)!r},{float(c)!r}\n")
 
 
-def algobs_two_sided(exe, csv, sc, window, extra=()):
-    cmd = [exe, "estimate", "--input", csv, "--a", repr(float(sc["a"])), "--b", repr(float(sc["b"])),
-           "--two-sided", "--std", "--window", (window if isinstance(window, str) else repr(float(window)))]
+def algobs_two_sided(exe, csv, sc, window, extra=(), model=True):
+    cmd = [exe, "estimate", "--input", csv]
+    if model:
+        cmd += ["--a", repr(float(sc["a"])), "--b", repr(float(sc["b"]))]
+    cmd += ["--two-sided", "--std", "--window",
+            window if isinstance(window, str) else repr(float(window))]
     if sc["algobs_mu"]:
         cmd += ["--mu", repr(float(sc["algobs_mu"]))]
     cmd += list(extra)
@@ -284,7 +290,8 @@ def main():
              f"against PyNumDiff {pynumdiff.__version__} (each method tuned on the truth by "
              f"`pynumdiff.optimize` on this metric) and `scipy.signal.savgol_filter` (grid-tuned "
              f"on the truth). algobs' window: the grid window with the smallest mean of its own "
-             f"`velocity_std` column (no truth). Ratio: the method's RMS over the best PyNumDiff "
+             f"`velocity_std` column (no truth); algobs is given the true model, except in the rows "
+             f"that say otherwise. Ratio: the method's RMS over the best PyNumDiff "
              f"method's.\n\n")
     all_hold = True
     for sc in scenarios():
@@ -313,6 +320,43 @@ def main():
         oracle = min(grid, key=lambda g: g["rms"])
         print("  algobs grid: " + "; ".join(f"{g['window']}: rms {g['rms']:.3e} std "
                                            f"{g['std_mean']:.3e}" for g in grid), file=sys.stderr)
+        # The same rule with the model 1 % off (A and B both high), and with the model
+        # identified from the log (`--identify`, where the log is long enough for it): the
+        # rows that say what the exact model is worth.
+        extra_rows = []
+        sc_off = dict(sc, a=sc["a"] * 1.01, b=sc["b"] * 1.01)
+        g_off = []
+        for w in windows:
+            d, _ = algobs_two_sided(args.algobs, csv, sc_off, w)
+            g_off.append((float(np.nanmean(d["velocity_std"])), w,
+                          rms_from(log["t"], d["velocity"], log["omega"])))
+        s_off = min(g_off)
+        best_off = min(g_off, key=lambda g: g[2])
+        extra_rows.append(dict(method="algobs --two-sided, A and B 1 % high",
+                               params=f"window {s_off[1]} s by the same rule (truth-best grid "
+                                      f"window {best_off[1]} s: {best_off[2]:.2e})",
+                               rms=s_off[2]))
+        sc_id = dict(sc, algobs_mu=0.0)
+        g_id = []
+        for w in windows:
+            try:
+                d, _ = algobs_two_sided(args.algobs, csv, sc_id, w, extra=["--identify"],
+                                        model=False)
+            except RuntimeError as ex:
+                msg = str(ex).split("error: ")[-1]
+                msg = msg.split("(--identify): ")[-1].split("; or give")[0]
+                g_id = msg.split(": a shorter")[0]
+                break
+            g_id.append((float(np.nanmean(d["velocity_std"])), w,
+                         rms_from(log["t"], d["velocity"], log["omega"])))
+        if isinstance(g_id, str):
+            extra_rows.append(dict(method="algobs --two-sided --identify (no model given)",
+                                   params=f"refused: {g_id}", rms=np.nan))
+        else:
+            s_id = min(g_id)
+            extra_rows.append(dict(method="algobs --two-sided --identify (no model given)",
+                                   params=f"window {s_id[1]} s by the same rule",
+                                   rms=s_id[2]))
         cmd_shown = (f"algobs estimate --two-sided --std --a {sc['a']} --b {sc['b']}"
                      + (f" --mu {sc['algobs_mu']}" if sc["algobs_mu"] else "")
                      + f" --window {pick['window']}")
@@ -350,6 +394,7 @@ def main():
                                 f"{pick['std_mean']:.2e})", rms=pick["rms"]))
         rows.append(dict(method="algobs --two-sided, truth-best grid window",
                          params=f"window {oracle['window']} s", rms=oracle["rms"]))
+        rows += extra_rows
         rows += sorted(pnd_rows, key=lambda r: (not np.isfinite(r["rms"]), r["rms"]))
         rows.append(dict(method="scipy.signal.savgol_filter", params=fmt_params(sp), rms=se))
         md.write(f"### {sc['name']}\n\n`{cmd_shown}`: **{fmt(pick['rms'])}**, "
@@ -359,7 +404,9 @@ def main():
                  f"|---|---|---|---|\n")
         for r in rows:
             rr = r["rms"] / best_pnd["rms"] if np.isfinite(r["rms"]) else np.nan
-            md.write(f"| {r['method']} | {r['params']} | {fmt(r['rms'])} | {rr:.3f} |\n")
+            md.write(f"| {r['method']} | {r['params']} | "
+                     f"{fmt(r['rms']) if np.isfinite(r['rms']) else '-'} | "
+                     f"{f'{rr:.3f}' if np.isfinite(rr) else '-'} |\n")
         md.write("\nalgobs' window grid (s: velocity RMS, mean velocity_std): "
                  + "; ".join(f"{g['window']}: {g['rms']:.2e}, {g['std_mean']:.2e}"
                              for g in grid) + "\n\n")
