@@ -199,40 +199,14 @@ impl EstimatorArgs {
     ) -> anyhow::Result<algobs_io::run::EstimateOptions> {
         let mut options = self.spec().options(input_model, id)?;
         if self.precision == PrecisionArg::F32 {
-            let finite = matches!(
-                options.kind,
-                algobs_io::run::EstimatorKind::FiniteMemory { window } if window.is_finite()
-            );
-            if !finite {
-                anyhow::bail!(
-                    "--precision f32 runs only the finite-memory observer with a finite --window (--estimator finite-memory --window SECONDS)"
-                );
-            }
-            options.precision = algobs_io::run::Precision::F32;
+            options
+                .set_precision(algobs_io::run::Precision::F32)
+                .map_err(anyhow::Error::msg)?;
         }
         if self.detect_steps {
-            let plain_window = matches!(
-                options.kind,
-                algobs_io::run::EstimatorKind::FiniteMemory { window } if window.is_finite()
-            );
-            if !plain_window || self.precision == PrecisionArg::F32 {
-                anyhow::bail!(
-                    "--detect-steps runs only the finite-memory observer with a finite --window in f64 (--estimator finite-memory --window SECONDS --precision f64)"
-                );
-            }
-            if !(self.step_threshold >= 1.0 && self.step_threshold.is_finite()) {
-                anyhow::bail!(
-                    "--step-threshold {} must be a number >= 1",
-                    self.step_threshold
-                );
-            }
-            if !(self.min_step >= 0.0 && self.min_step.is_finite()) {
-                anyhow::bail!(
-                    "--min-step {} must be a number of rad/s^2 >= 0",
-                    self.min_step
-                );
-            }
-            options.detect_steps = Some((self.step_threshold, self.min_step));
+            options
+                .set_detect_steps(self.step_threshold, self.min_step)
+                .map_err(anyhow::Error::msg)?;
         }
         Ok(options)
     }

@@ -146,6 +146,42 @@ impl EstimateOptions {
 }
 
 impl EstimateOptions {
+    /// Whether the estimator is the finite-memory observer with a finite window.
+    fn finite_window(&self) -> bool {
+        matches!(self.kind, EstimatorKind::FiniteMemory { window } if window.is_finite())
+    }
+
+    /// Set `--precision` (refused, with the reason naming the options, for an estimator other
+    /// than the finite-memory one with a finite window).
+    pub fn set_precision(&mut self, precision: Precision) -> Result<(), String> {
+        if precision == Precision::F32 && !self.finite_window() {
+            return Err("--precision f32 runs only the finite-memory observer with a finite --window (--estimator finite-memory --window SECONDS)".into());
+        }
+        self.precision = precision;
+        Ok(())
+    }
+
+    /// Set `--detect-steps` with its `--step-threshold` and `--min-step` (refused, with the
+    /// reason, outside the finite-memory observer with a finite window in f64, and for values
+    /// out of range). Call after [`EstimateOptions::set_precision`].
+    pub fn set_detect_steps(&mut self, threshold: f64, min_step: f64) -> Result<(), String> {
+        if !self.finite_window() || self.precision == Precision::F32 {
+            return Err("--detect-steps runs only the finite-memory observer with a finite --window in f64 (--estimator finite-memory --window SECONDS --precision f64)".into());
+        }
+        if !(threshold >= 1.0 && threshold.is_finite()) {
+            return Err(format!(
+                "--step-threshold {threshold} must be a number >= 1"
+            ));
+        }
+        if !(min_step >= 0.0 && min_step.is_finite()) {
+            return Err(format!(
+                "--min-step {min_step} must be a number of rad/s^2 >= 0"
+            ));
+        }
+        self.detect_steps = Some((threshold, min_step));
+        Ok(())
+    }
+
     fn finite_memory_config(&self, window: f64) -> FiniteMemoryConfig {
         FiniteMemoryConfig::new(self.params, window, self.step)
             .with_input_model(self.input_model)

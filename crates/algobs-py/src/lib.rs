@@ -265,6 +265,11 @@ fn estimate<'py>(
     max_gap: Option<f64>,
     on_bad_sample: &str,
     exact: bool,
+    precision: &str,
+    detect_steps: bool,
+    step_threshold: Option<f64>,
+    min_step: f64,
+    two_sided: bool,
 ) -> PyResult<(Columns5<'py>, Vec<String>)> {
     let prep = prep(
         time_scale,
@@ -284,9 +289,40 @@ fn estimate<'py>(
         direction_threshold,
         startup,
     )?;
-    let options = spec
+    let mut options = spec
         .options(input_model(input_model_name)?, None)
         .map_err(|e| value_error(e, false))?;
+    // The CLI's --precision, --detect-steps and --two-sided (their checks are the CLI's).
+    match precision {
+        "f64" => {}
+        "f32" => options
+            .set_precision(algobs_io::run::Precision::F32)
+            .map_err(|e| value_error(e, false))?,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "precision={other:?}: it is \"f64\" or \"f32\""
+            )))
+        }
+    }
+    if detect_steps {
+        let threshold = step_threshold.unwrap_or(algobs::finite_memory::DEFAULT_STEP_THRESHOLD);
+        options
+            .set_detect_steps(threshold, min_step)
+            .map_err(|e| value_error(e, false))?;
+    } else if step_threshold.is_some() || min_step != 0.0 {
+        return Err(PyValueError::new_err(
+            "step_threshold and min_step go with detect_steps=True",
+        ));
+    }
+    if two_sided {
+        // (Refused as by the CLI: run it on no rows.)
+        algobs_io::two_sided::apply(&mut [], &options).map_err(|e| value_error(e, false))?;
+    }
+    // The batch form is the plain f64 observer's: anything else takes the per-sample path.
+    let exact = exact
+        || options.precision != algobs_io::run::Precision::F64
+        || options.detect_steps.is_some()
+        || two_sided;
     let (t, x, u) = (t.as_slice()?, position.as_slice()?, input.as_slice()?);
     // The outputs are numpy's own arrays (numpy asks for huge pages for large ones: far fewer
     // page faults than fresh vectors), written without the GIL.
@@ -319,6 +355,20 @@ fn estimate<'py>(
                 }
             }
             let window = spec.finite_memory_window();
+            if two_sided {
+                // The causal pass, then the centred one over the rows it prepared.
+                let mut rows = Vec::with_capacity(t.len());
+                let mut each = |o: &Output| rows.push(*o);
+                let mut pipe =
+                    run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
+                        .map_err(|e| PyErrLater::new(e, true))?;
+                algobs_io::two_sided::apply(&mut rows, &options)
+                    .map_err(|e| PyErrLater::new(e, false))?;
+                for (k, o) in rows.iter().enumerate() {
+                    out.set(k, o);
+                }
+                return Ok(warnings_of(&mut pipe));
+            }
             let mut k = 0;
             let mut each = |o: &Output| {
                 out.set(k, o);

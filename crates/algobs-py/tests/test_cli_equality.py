@@ -21,7 +21,23 @@ CASES = [
     (["--estimator", "backward-difference"], {"estimator": "backward-difference"}),
     (["--position-scale", "0.5", "--input-scale", "2", "--time-scale", "1"],
      {"position_scale": 0.5, "input_scale": 2.0, "time_scale": 1.0}),
+    (["--precision", "f32", "--window", "0.05"], {"precision": "f32", "window": 0.05}),
+    (["--mu", "2", "--detect-steps", "--window", "0.05"], {"mu": 2.0, "detect_steps": True, "window": 0.05}),
+    (["--two-sided", "--mu", "2"], {"two_sided": True, "mu": 2.0}),
 ]
+
+
+@pytest.mark.parametrize("kw,says", [
+    ({"precision": "f32", "window": float("inf")}, "precision f32 runs only"),
+    ({"detect_steps": True, "estimator": "algebraic"}, "detect_steps runs only"),
+    ({"two_sided": True, "window": float("inf")}, "two_sided runs"),
+    ({"precision": "f16"}, 'precision="f16"'),
+    ({"step_threshold": 30.0}, "detect_steps=True"),
+])
+def test_the_cli_options_refused_as_by_the_cli(noisy_log, kw, says):
+    sim, _ = noisy_log
+    with pytest.raises(ValueError, match=says):
+        algobs.estimate(sim.t, sim.measured, sim.input, a=A, b=B, **kw)
 
 
 @pytest.mark.parametrize("flags,kw", CASES, ids=[" ".join(c[0]) or "default" for c in CASES])

@@ -194,6 +194,11 @@ def estimate(
     max_gap: Optional[float] = None,
     on_bad_sample: str = "error",
     exact: bool = False,
+    precision: str = "f64",
+    detect_steps: bool = False,
+    step_threshold: Optional[float] = None,
+    min_step: float = 0.0,
+    two_sided: bool = False,
 ) -> EstimateResult:
     """Velocity, acceleration and disturbance of a motor from its log (``algobs estimate``).
 
@@ -206,6 +211,11 @@ def estimate(
 
     Returns an :class:`EstimateResult` (numpy arrays ``velocity``, ``acceleration``,
     ``disturbance``, ``ready``, ``restarted``).
+
+    ``precision="f32"`` runs the single-precision core on the rows' steps and increments (what
+    a microcontroller computes); ``detect_steps=True`` follows unmodelled load steps
+    (``step_threshold``, ``min_step``); ``two_sided=True`` is the centred estimate of a
+    recorded log (every row gets one). These take the CLI's per-sample path.
 
     Raises ValueError with the CLI's explanation (a 0-based index for the row, the keyword
     for the flag): a model out of range (``a=-1``), a NaN or infinite value, a time that does
@@ -230,6 +240,11 @@ def estimate(
         _optional(max_gap, "max_gap"),
         str(on_bad_sample),
         bool(exact),
+        str(precision),
+        bool(detect_steps),
+        _optional(step_threshold, "step_threshold"),
+        _number(min_step, "min_step"),
+        bool(two_sided),
     )
     (v, acc, d, ready, restarted), warns = _algobs.estimate(*args)
     _warn(warns)

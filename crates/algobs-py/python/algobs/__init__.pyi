@@ -48,6 +48,11 @@ def estimate(
     max_gap: Optional[float] = ...,
     on_bad_sample: BadSampleName = ...,
     exact: bool = ...,
+    precision: Literal["f64", "f32"] = ...,
+    detect_steps: bool = ...,
+    step_threshold: Optional[float] = ...,
+    min_step: float = ...,
+    two_sided: bool = ...,
 ) -> EstimateResult: ...
 def estimate_frame(df: Any, *, time: str = ..., position: str = ..., input: str = ..., **options: Any) -> Any: ...
 

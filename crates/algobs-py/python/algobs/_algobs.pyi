@@ -12,6 +12,8 @@ def estimate(
     mu: Optional[float], input_model_name: str, direction_threshold: float, startup: Optional[float],
     time_scale: Optional[float], position_scale: Optional[float], input_scale: Optional[float],
     wrap: Optional[float], max_gap: Optional[float], on_bad_sample: str, exact: bool,
+    precision: str, detect_steps: bool, step_threshold: Optional[float], min_step: float,
+    two_sided: bool,
 ) -> Tuple[Tuple[F64, F64, F64, B, B], List[str]]: ...
 def identify(
     t: F64, position: F64, input: F64, gain: Optional[float], mf_window: float, input_model_name: str,
