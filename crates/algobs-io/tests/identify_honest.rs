@@ -202,8 +202,11 @@ fn least_squares_alone_fails_the_check() {
         instruments: false,
         ..opts()
     };
-    let rows: Vec<Row> = [1e-3, 1e-2, 5e-2].iter().map(|&s| measure(s, &o)).collect();
-    println!("least squares alone:");
+    let rows: Vec<Row> = [1e-3, 1e-2, 5e-2]
+        .iter()
+        .map(|&s| measure_on(s, &o, 20, scenario))
+        .collect();
+    println!("least squares alone (20 seeds):");
     print(&rows);
     assert!(rows[0].cover[1] < 0.5, "{:?}", rows[0]);
     assert!(rows[2].bias[0] < -0.02, "{:?}", rows[2]);
@@ -287,6 +290,50 @@ fn noise_one_is_refused() {
                 println!("seed {seed}: {e}");
             }
             Err(e) => println!("seed {seed}: {e}"),
+        }
+    }
+}
+
+/// The per-direction model (also by instrumental variables): A, B+-, coulomb+- within 2 sd in
+/// at least 85 % of 20 seeds at each noise level, the mean bias of A and B+- within
+/// max(0.5 %, 2 standard errors). (Before: B+- -93 %, coulomb+- +2200 % at 5e-2.)
+#[test]
+fn the_per_direction_model_is_honest_too() {
+    let n = 20u64;
+    for noise in [1e-3, 1e-2, 5e-2] {
+        let mut inside = [0u64; 5];
+        let mut rel: [Vec<f64>; 3] = Default::default();
+        for seed in 1..=n {
+            let id = identify(&scenario(noise, seed), &opts()).unwrap();
+            let pd = id.per_direction.unwrap();
+            let v = [pd.a, pd.b[0], pd.b[1], pd.coulomb[0], pd.coulomb[1]];
+            let s = [
+                pd.std.a,
+                pd.std.b[0],
+                pd.std.b[1],
+                pd.std.coulomb[0],
+                pd.std.coulomb[1],
+            ];
+            let truth = [A, B, B, MU, MU];
+            for i in 0..5 {
+                if (v[i] - truth[i]).abs() <= 2.0 * s[i] {
+                    inside[i] += 1;
+                }
+                if i < 3 {
+                    rel[i].push(v[i] / truth[i] - 1.0);
+                }
+            }
+        }
+        let cover = inside.map(|k| k as f64 / n as f64);
+        let stats = rel.each_ref().map(|x| {
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            let sd = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt();
+            (m, sd / (x.len() as f64).sqrt())
+        });
+        println!("per direction, noise {noise:.0e}: within 2 sd (A, B+, B-, coulomb+, coulomb-) {cover:?}; bias (se) of A, B+, B- {stats:?}");
+        assert!(cover.iter().all(|&c| c >= 0.85), "{noise}: {cover:?}");
+        for (m, se) in stats {
+            assert!(m.abs() <= (0.005f64).max(2.0 * se), "{noise}: {stats:?}");
         }
     }
 }

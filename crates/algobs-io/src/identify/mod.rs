@@ -70,8 +70,11 @@
 //! `B` or Coulomb significantly negative) or that the log does not support (a relative
 //! residual above [`MAX_RELATIVE_RESIDUAL`], `A` within 3 standard deviations of zero).
 //!
-//! The per-direction model ([`PerDirection`]) is still least squares on the data's
-//! directions, with least squares' covariance.
+//! The per-direction model ([`PerDirection`]) is identified the same way (one IV pass from
+//! the single-friction model's simulation, the jackknife covariance; least squares on the
+//! data's directions gave B per direction -93 % and coulomb per direction +2200 % at noise
+//! 5e-2, since the noisy direction selects the very increments `int w 1{+-} dtheta` it is
+//! computed from).
 //!
 //! ## Quadrature
 //! Trapezoidal on the (possibly jittered) sample times for the position terms, with the
@@ -675,6 +678,63 @@ fn iv_pass(
         .then_some((q, cov, rms, rms / y_rms))
 }
 
+/// The per-direction model by instrumental variables: one pass with the single-friction model
+/// `p` as the instruments' simulation (any instrument model keeps IV consistent). The
+/// direction of the data's rows is the simulation's, overruled by a reliable data sign as in
+/// [`mixed_sign`] (per sample: the forward/backward shares of `int w 1{+-} dtheta` and
+/// `int w 1{+-}` need one); the instruments' rows use the simulation's own direction and
+/// trajectory. Without it the shares come from the noisy direction estimate, whose errors
+/// correlate with the very increments they select (B per direction -93 % at noise 5e-2).
+fn per_direction_iv(
+    log: &Log,
+    (eqs, spans, mods): (&[Equation], &[(usize, usize)], &[Modulator]),
+    rows: &dyn Fn(&Equation) -> Vec<f64>,
+    p: [f64; 4],
+    input_model: InputModel,
+    (reliable, half): (&[f64], f64),
+) -> Option<Fit> {
+    let simulated = iv::simulate(&log.t, &log.input, p, input_model, IV_SUBSTEPS)?;
+    let own: Vec<f64> = simulated
+        .omega
+        .iter()
+        .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
+        .collect();
+    let mixed: Vec<f64> = (0..log.len())
+        .map(|i| {
+            let (d, t) = (reliable[i], log.t[i]);
+            if d.is_nan() || own[i] == 0.0 || simulated.turns_within(t - half, t + half) {
+                own[i]
+            } else {
+                d
+            }
+        })
+        .collect();
+    let sim = Log::from_columns(log.t.clone(), simulated.theta.clone(), log.input.clone());
+    let k = mods.len();
+    let mut blocks = Vec::with_capacity(spans.len());
+    for (block, &(lo, hi)) in eqs.chunks(k).zip(spans) {
+        let l = window_factor(block, p[1])?;
+        let raw: Vec<Vec<f64>> = mods
+            .iter()
+            .map(|&md| rows(&equation(log, &mixed, lo, hi, md, input_model)))
+            .collect();
+        let inst: Vec<Vec<f64>> = mods
+            .iter()
+            .map(|&md| rows(&equation(&sim, &own, lo, hi, md, input_model)))
+            .collect();
+        let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
+        blocks.push(iv::Block {
+            x: whiten_rows(&l, &raw),
+            z: whiten_rows(&l, &inst),
+            y: forward(&l, &ys),
+        });
+    }
+    let (q, cov, rms, y_rms) = iv::iv_fit(&blocks)?;
+    q.iter()
+        .all(|v| v.is_finite())
+        .then_some((q, cov, rms, rms / y_rms))
+}
+
 /// Identify the model from a log; see the module documentation.
 pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, IdentifyError> {
     if !(opts.window.is_finite() && opts.window > 0.0)
@@ -766,19 +826,34 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         .ok_or(IdentifyError::Singular)?;
         // y = A f_v - B+ f_vel+ - B- f_vel- - mu+ f_dir+ + mu- f_dir-.
         let pd_rows = |e: &Equation| vec![e.f_v, -e.f_vel[0], -e.f_vel[1], -e.f_dir[0], e.f_dir[1]];
-        let per_direction = gls(&eqs, k, pd_rows, p[1]).map(|(q, c, _, _)| PerDirection {
-            a: q[0],
-            b: [q[1], q[2]],
-            coulomb: [q[3], q[4]],
-            std: {
-                let [a, b0, b1, c0, c1] = [0, 1, 2, 3, 4].map(|i| c[i][i].max(0.0).sqrt());
-                PerDirectionStd {
-                    a,
-                    b: [b0, b1],
-                    coulomb: [c0, c1],
-                }
-            },
-        });
+        let iv_pd = opts
+            .instruments
+            .then(|| {
+                per_direction_iv(
+                    log,
+                    (&eqs, &spans, &mods),
+                    &pd_rows,
+                    [p[0], p[1], p[2], p[3]],
+                    opts.input_model,
+                    (&reliable, TURN_STEPS * h),
+                )
+            })
+            .flatten();
+        let per_direction = iv_pd
+            .or_else(|| gls(&eqs, k, pd_rows, p[1]))
+            .map(|(q, c, _, _)| PerDirection {
+                a: q[0],
+                b: [q[1], q[2]],
+                coulomb: [q[3], q[4]],
+                std: {
+                    let [a, b0, b1, c0, c1] = [0, 1, 2, 3, 4].map(|i| c[i][i].max(0.0).sqrt());
+                    PerDirectionStd {
+                        a,
+                        b: [b0, b1],
+                        coulomb: [c0, c1],
+                    }
+                },
+            });
         Ok(Identification {
             per_direction,
             a: p[0],
