@@ -437,6 +437,13 @@ fn identify<'py>(
             }
             Err(e) => return Err(later(&e)),
         };
+        // A physically impossible fit, or one the data does not support, is refused as by
+        // the CLI (a ValueError saying why and what data would help).
+        if let Err(e) = id.plausible() {
+            return Err(later(&format!(
+                "{e}; or a longer --mf-window (fewer, less noisy equations)"
+            )));
+        }
         if prep.policy == BadSamples::Restart {
             warnings.extend(algobs_io::identify::left_out_warning(
                 &data, max_gap, ARRAYS,

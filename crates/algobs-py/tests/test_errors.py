@@ -167,3 +167,11 @@ def test_an_observer_used_from_another_thread_raises():
     th.join()
     assert errors and "created in another thread" in errors[0]
     assert obs.update(0.0, 0.0, 0.0) is None
+
+
+def test_identify_refuses_what_the_data_does_not_support():
+    # Noise 1.0 rad on the paper's motor: the CLI's identify exits non-zero; here a ValueError
+    # that says why and what would help (the keyword, not the flag).
+    noisy = algobs.simulate(duration=10.0, noise=1.0, seed=4, sine_frequency=0.5, amplitude=0.9)
+    with pytest.raises(ValueError, match="explains too little of the log.*mf_window"):
+        algobs.identify(noisy.t, noisy.measured, noisy.input)
