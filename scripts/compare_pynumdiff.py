@@ -183,23 +183,26 @@ def pynumdiff_methods(quick):
     """(name, function, search_space_updates): PyNumDiff's default search space, except where
     a method is too slow for it (seconds per call); those keep the optimizer but fewer restarts."""
     import pynumdiff as pnd
-    ms = [("savgoldiff", pnd.savgoldiff, {}), ("butterdiff", pnd.butterdiff, {}),
-          ("tvrdiff", pnd.tvrdiff, {}), ("smooth_acceleration", pnd.smooth_acceleration, {})]
-    if not quick:
-        ms += [("polydiff", pnd.polydiff, {}), ("splinediff", pnd.splinediff, {}),
-               ("kerneldiff", pnd.kerneldiff, {}), ("spectraldiff", pnd.spectraldiff, {}),
-               ("rtsdiff", pnd.rtsdiff, {}), ("finitediff", pnd.finitediff, {}),
-               ("waveletdiff", pnd.waveletdiff, {}),
-               # slow ones (cvxpy per sample or per window, CG iterations): reduced restarts,
-               # the optimizer otherwise as is. Not run: rbfdiff (3 s per call at 2000
-               # samples, a dense system; the optimizer needs hundreds of calls).
-               ("robustdiff", pnd.robustdiff, {"order": {2, 3}, "log_q": [4., 10.],
-                                               "proc_huberM": [6.], "meas_huberM": [6.]}),
-               ("lineardiff", pnd.lineardiff, {"kernel": {"friedrichs"}, "order": {2},
-                                               "gamma": [1e-2], "window_size": [81, 161]}),
-               ("iterative_velocity", pnd.iterative_velocity, {"num_iterations": [1],
-                                                               "gamma": [1e-1, 10., 1e3]}),
-               ]
+    quick_set = [("savgoldiff", pnd.savgoldiff, {}), ("butterdiff", pnd.butterdiff, {}),
+                 ("tvrdiff", pnd.tvrdiff, {}), ("smooth_acceleration", pnd.smooth_acceleration, {})]
+    if quick:
+        return quick_set
+    # the fast ones first, the cvxpy TV methods (minutes each at 4000 samples) last
+    ms = quick_set[:2] + [
+        ("rtsdiff", pnd.rtsdiff, {}), ("waveletdiff", pnd.waveletdiff, {}),
+        ("splinediff", pnd.splinediff, {}), ("spectraldiff", pnd.spectraldiff, {}),
+        ("kerneldiff", pnd.kerneldiff, {}), ("finitediff", pnd.finitediff, {}),
+        ("polydiff", pnd.polydiff, {}),
+        # slow ones (cvxpy per sample or per window, CG iterations): reduced restarts,
+        # the optimizer otherwise as is. Not run: rbfdiff (3 s per call at 2000
+        # samples, a dense system; the optimizer needs hundreds of calls).
+        ("robustdiff", pnd.robustdiff, {"order": {2, 3}, "log_q": [4., 10.],
+                                        "proc_huberM": [6.], "meas_huberM": [6.]}),
+        ("lineardiff", pnd.lineardiff, {"kernel": {"friedrichs"}, "order": {2},
+                                        "gamma": [1e-2], "window_size": [81, 161]}),
+        ("iterative_velocity", pnd.iterative_velocity, {"num_iterations": [1],
+                                                        "gamma": [1e-1, 10., 1e3]}),
+    ] + quick_set[2:]
     return ms
 
 
@@ -275,6 +278,8 @@ def main():
                     help="tuned PyNumDiff results by scenario and method, reused on a rerun "
                          "(the logs are deterministic); --fresh ignores it")
     ap.add_argument("--fresh", action="store_true")
+    ap.add_argument("--cached-only", action="store_true",
+                    help="tune nothing: only the cached PyNumDiff results (a table from a cut-short run)")
     ap.add_argument("--only", default="abc", help="scenario keys to run, e.g. ab")
     args = ap.parse_args()
     import pynumdiff
@@ -368,6 +373,10 @@ def main():
                 r = cache[key]
                 print(f"  {name}: {r['rms']:.3e} ({r['params']}) from the cache", file=sys.stderr)
                 pnd_rows.append(r)
+                continue
+            if args.cached_only:
+                pnd_rows.append(dict(method=f"pynumdiff.{name}", params="not run (--cached-only)",
+                                     rms=np.nan))
                 continue
             t1 = time.time()
             try:
