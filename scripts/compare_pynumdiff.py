@@ -240,7 +240,7 @@ def tune_pynumdiff(func, update, log, dt, n0):
 
 def tune_savgol(log, dt):
     best = (np.inf, None)
-    windows = sorted(set([int(w) | 1 for w in np.unique(np.round(np.geomspace(7, 801, 60)))]))
+    windows = sorted(set([int(w) | 1 for w in np.unique(np.round(np.geomspace(7, 2001, 80)))]))
     for order in (2, 3, 4, 5):
         for w in windows:
             if w <= order + 1 or w > log["y"].size:
@@ -375,7 +375,7 @@ def main():
                 pnd_rows.append(r)
                 continue
             if args.cached_only:
-                pnd_rows.append(dict(method=f"pynumdiff.{name}", params="not run (--cached-only)",
+                pnd_rows.append(dict(method=f"pynumdiff.{name}", params="not tuned: the run was cut short (rerun without --cached-only)",
                                      rms=np.nan))
                 continue
             t1 = time.time()
