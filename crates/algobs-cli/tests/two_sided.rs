@@ -115,5 +115,6 @@ fn causal_std_needs_the_noise_and_two_sided_what_it_runs_on() {
             err.contains("--two-sided runs") || err.contains("runs only"),
             "{extra:?}: {err}"
         );
+        assert!(!err.contains("singular"), "{extra:?}: {err}");
     }
 }

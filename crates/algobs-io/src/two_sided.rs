@@ -19,26 +19,28 @@ use algobs::{Estimate, FiniteMemoryConfig, ParamError};
 /// Passes that refine the switch model's directions after the first.
 pub const REFINE_PASSES: usize = 2;
 
+/// The window of the two-sided estimate these options describe, or why they cannot have one
+/// (the message names the options).
+pub fn check(options: &EstimateOptions) -> Result<f64, &'static str> {
+    match options.kind {
+        EstimatorKind::FiniteMemory { window }
+            if window.is_finite()
+                && options.precision == Precision::F64
+                && options.detect_steps.is_none() =>
+        {
+            Ok(window)
+        }
+        _ => Err("--two-sided runs the finite-memory observer with a finite --window in f64 (without --detect-steps)"),
+    }
+}
+
 /// Replace the causal estimates in `outputs` by the two-sided ones (see the module docs);
 /// returns each row's two-sided estimate (`None`: no estimate at that row).
 pub fn apply(
     outputs: &mut [Output],
     options: &EstimateOptions,
 ) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
-    let window = match options.kind {
-        EstimatorKind::FiniteMemory { window }
-            if window.is_finite()
-                && options.precision == Precision::F64
-                && options.detect_steps.is_none() =>
-        {
-            window
-        }
-        _ => {
-            return Err(ParamError::Singular {
-                what: "--two-sided runs the finite-memory observer with a finite --window in f64 (without --detect-steps)",
-            })
-        }
-    };
+    let window = check(options).map_err(|what| ParamError::Singular { what })?;
     // (The step is only the causal observer's buffer size: any valid one.)
     let config = FiniteMemoryConfig::new(options.params, window, window / 4.0)
         .with_input_model(options.input_model)

@@ -315,8 +315,7 @@ fn estimate<'py>(
         ));
     }
     if two_sided {
-        // (Refused as by the CLI: run it on no rows.)
-        algobs_io::two_sided::apply(&mut [], &options).map_err(|e| value_error(e, false))?;
+        algobs_io::two_sided::check(&options).map_err(|e| value_error(e, false))?;
     }
     // The batch form is the plain f64 observer's: anything else takes the per-sample path.
     let exact = exact

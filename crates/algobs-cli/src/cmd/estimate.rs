@@ -88,6 +88,9 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         _ => (estimator, window),
     };
     let mut options = estimator.options(model, id.as_ref())?;
+    if args.two_sided {
+        two_sided::check(&options).map_err(anyhow::Error::msg)?;
+    }
     options.bounds = args.std && !args.two_sided;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
