@@ -119,6 +119,14 @@ struct Slot {
     wv: f64,
 }
 
+/// The plain window's fit on the current window (see `LoadStepObserver::plain_fit`).
+#[derive(Clone, Copy, Debug)]
+struct PlainFit {
+    l: [[f64; 3]; 3],
+    beta: [f64; 3],
+    sigma2: f64,
+}
+
 /// The finite-memory observer with load-step detection (see the module docs).
 #[derive(Clone, Debug)]
 pub struct LoadStepObserver {
@@ -364,12 +372,11 @@ impl LoadStepObserver {
 
     /// The likelihood-ratio test of the module docs on the current window: the best candidate
     /// step time and its ratio.
-    fn test(&self) -> Option<(f64, f64)> {
+    /// The plain window's fit (`(1, tau/T, psi/T^2)`, scaled): the Cholesky factor of its
+    /// normal matrix, its coefficients and its residual variance `RSS/(n - 3)`; computed once
+    /// per sample and shared by the test, the evidence and the stepped estimate.
+    fn plain_fit(&self) -> Option<PlainFit> {
         let n = self.tau.len();
-        if n < 2 * MIN_AFTER + 4 {
-            return None;
-        }
-        // The plain fit: X'X, X'w.
         let mut m = [[0.0; 3]; 3];
         let mut c = [0.0; 3];
         for i in 0..n {
@@ -383,9 +390,30 @@ impl LoadStepObserver {
         }
         let l = cholesky(m)?;
         let beta = solve(&l, c);
-        // Residuals, their variance, and the suffix sums of (x x', x r) from the newest back.
+        let rss: f64 = (0..n)
+            .map(|i| {
+                let r = self.residual(&beta, i);
+                r * r
+            })
+            .sum();
+        let sigma2 = rss / (n as f64 - 3.0);
+        (sigma2 > 0.0).then_some(PlainFit { l, beta, sigma2 })
+    }
+
+    /// Sample `i`'s residual from the plain fit `beta`.
+    fn residual(&self, beta: &[f64; 3], i: usize) -> f64 {
+        let x = self.x(i);
+        self.w[i] - (0..3).map(|k| beta[k] * x[k]).sum::<f64>()
+    }
+
+    fn test(&self, fit: &PlainFit) -> Option<(f64, f64)> {
+        let n = self.tau.len();
+        if n < 2 * MIN_AFTER + 4 {
+            return None;
+        }
+        let PlainFit { l, beta, sigma2 } = *fit;
+        // The suffix sums of (x x', x r) from the newest back.
         let t = self.span;
-        let mut rss = 0.0;
         let mut sxx = [[0.0; 3]; 3];
         let mut sxr = [0.0; 3];
         let mut best: Option<(f64, f64, f64, usize)> = None;
@@ -418,18 +446,13 @@ impl LoadStepObserver {
                 }
             }
             let x = self.x(i);
-            let r = self.w[i] - (0..3).map(|k| beta[k] * x[k]).sum::<f64>();
-            rss += r * r;
+            let r = self.residual(&beta, i);
             for a in 0..3 {
                 for b in 0..3 {
                     sxx[a][b] += x[a] * x[b];
                 }
                 sxr[a] += x[a] * r;
             }
-        }
-        let sigma2 = rss / (n - 3) as f64;
-        if !(sigma2 > 0.0) {
-            return None;
         }
         // Declared only once the most likely step time is old enough and the step big enough
         // (until then the next sample tests again).
@@ -439,47 +462,29 @@ impl LoadStepObserver {
 
     /// `Lambda` of a step at `tc` on the current window (the evidence for a modelled step, as
     /// the window moves on).
-    fn evidence(&self, tc: f64) -> Option<f64> {
-        let n = self.tau.len();
+    fn evidence(&self, fit: &PlainFit, tc: f64) -> Option<f64> {
         let t = self.span;
-        let mut m = [[0.0; 3]; 3];
-        let mut c = [0.0; 3];
-        for i in 0..n {
-            let x = self.x(i);
-            for r in 0..3 {
-                for s in 0..3 {
-                    m[r][s] += x[r] * x[s];
-                }
-                c[r] += x[r] * self.w[i];
-            }
-        }
-        let l = cholesky(m)?;
-        let beta = solve(&l, c);
-        let (mut rss, mut qq, mut qr) = (0.0, 0.0, 0.0);
+        let (mut qq, mut qr) = (0.0, 0.0);
         let mut xq = [0.0; 3];
-        for i in 0..n {
+        // (Only the samples after `tc` carry `q`.)
+        let from = self.ring.partition_point(|s| s.t <= tc);
+        for i in from..self.tau.len() {
             let x = self.x(i);
-            let r = self.w[i] - (0..3).map(|k| beta[k] * x[k]).sum::<f64>();
-            rss += r * r;
-            let dt = self.ring[i].t - tc;
-            if dt > 0.0 {
-                let q = self.psi(dt) / (t * t);
-                qq += q * q;
-                qr += q * r;
-                for k in 0..3 {
-                    xq[k] += x[k] * q;
-                }
+            let q = self.psi(self.ring[i].t - tc) / (t * t);
+            qq += q * q;
+            qr += q * self.residual(&fit.beta, i);
+            for k in 0..3 {
+                xq[k] += x[k] * q;
             }
         }
-        let v = forward(&l, xq);
+        let v = forward(&fit.l, xq);
         let perp = qq - v.iter().map(|x| x * x).sum::<f64>();
-        let sigma2 = rss / (n as f64 - 3.0);
-        (perp > 1e-12 * qq && sigma2 > 0.0).then(|| qr * qr / perp / sigma2)
+        (perp > 1e-12 * qq).then(|| qr * qr / perp / fit.sigma2)
     }
 
     /// The estimate with a step at `tc` (the module docs): velocity, acceleration, the
     /// disturbance's constant part after the step.
-    fn stepped(&self, tc: f64, zv: f64, u_eff: f64) -> Option<(f64, f64, f64)> {
+    fn stepped(&self, fit: &PlainFit, tc: f64, zv: f64, u_eff: f64) -> Option<(f64, f64, f64)> {
         let n = self.tau.len();
         let t = self.span;
         let t_k = self.ring.back()?.t;
@@ -510,30 +515,18 @@ impl LoadStepObserver {
         // coefficients, the stepped velocity's variance is `sigma^2 |L^-1 g|^2`, the plain
         // one's `sigma^2 |L3^-1 g3|^2` (`L3`: the leading 3 x 3 block of `L`, the plain
         // fit's factor), and `E (v_plain - v_step)^2 = bias^2 + var_step - var_plain` (nested
-        // fits). The stepped estimate has the smaller mean-square error when
+        // fits; `L3` is the plain fit's own factor). The stepped estimate has the smaller
+        // mean-square error when
         // `bias^2 > var_step - var_plain`, i.e. `E diff^2 > 2 (var_step - var_plain)`.
         let g = [0.0, 1.0 / t, 0.0, p1 / (t * t)];
         let var_step: f64 = forward(&l, g).iter().map(|x| x * x).sum();
-        let l3 = [
-            [l[0][0], 0.0, 0.0],
-            [l[1][0], l[1][1], 0.0],
-            [l[2][0], l[2][1], l[2][2]],
-        ];
-        let var_plain: f64 = forward(&l3, [0.0, 1.0 / t, 0.0])
+        let var_plain: f64 = forward(&fit.l, [0.0, 1.0 / t, 0.0])
             .iter()
             .map(|x| x * x)
             .sum();
-        let plain = solve(&l3, [c[0], c[1], c[2]]);
-        let v_plain = zv + plain[1] / t;
-        let mut rss = 0.0;
-        for i in 0..n {
-            let x = self.x(i);
-            let r = self.w[i] - (0..3).map(|k| plain[k] * x[k]).sum::<f64>();
-            rss += r * r;
-        }
-        let sigma2 = rss / (n as f64 - 3.0);
+        let v_plain = zv + fit.beta[1] / t;
         let diff = v_plain - velocity;
-        if diff * diff <= 2.0 * sigma2 * (var_step - var_plain) {
+        if diff * diff <= 2.0 * fit.sigma2 * (var_step - var_plain) {
             return None;
         }
         let constant = -(b2 + self.b * b1) - b3;
@@ -589,6 +582,10 @@ impl StateEstimator for LoadStepObserver {
             return est;
         }
         let zv = self.fill_window();
+        let Some(fit) = self.plain_fit() else {
+            self.pending = None;
+            return est;
+        };
         if let Some(tc) = self.step {
             // The step time refined as the evidence grows: the sample time within
             // `REFINE_SPREAD` samples of it with the largest Lambda. A step the window no
@@ -599,7 +596,7 @@ impl StateEstimator for LoadStepObserver {
             let best = (lo..hi)
                 .filter_map(|j| {
                     let t = self.ring[j].t;
-                    self.evidence(t).map(|l| (t, l))
+                    self.evidence(&fit, t).map(|l| (t, l))
                 })
                 .max_by(|a, b| a.1.total_cmp(&b.1));
             match best {
@@ -614,7 +611,7 @@ impl StateEstimator for LoadStepObserver {
             // A step is declared when the same step time (to a few samples) passes the test at
             // CONFIRM consecutive samples: a real step's evidence grows at a fixed time, an
             // artefact's (quantization, a reversal) wanders.
-            match self.test() {
+            match self.test(&fit) {
                 Some((tc, lambda)) if lambda > self.threshold => {
                     let same = self
                         .pending
@@ -639,7 +636,7 @@ impl StateEstimator for LoadStepObserver {
             }
         }
         let tc = self.step.expect("set above");
-        match self.stepped(tc, zv, u_eff) {
+        match self.stepped(&fit, tc, zv, u_eff) {
             Some((velocity, acceleration, constant)) => Estimate::ready(velocity, acceleration)
                 .with_disturbance(constant + self.coulomb * dir),
             None => est,
