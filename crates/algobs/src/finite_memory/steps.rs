@@ -90,7 +90,7 @@ use super::window::direction_of;
 use super::{FiniteMemoryConfig, FiniteMemoryObserver};
 use crate::estimator::{Estimate, InputModel, Sample, StateEstimator};
 use crate::params::{in_range, ParamError};
-use crate::phi::phi_0123;
+use crate::phi::StepModel;
 
 /// The default threshold of the likelihood ratio (see the module docs).
 pub const DEFAULT_STEP_THRESHOLD: f64 = 25.0;
@@ -143,12 +143,9 @@ pub struct LoadStepObserver {
     threshold: f64,
     min_step: f64,
     ring: VecDeque<Slot>,
-    /// Step model in use: its step, `F_01`, `F_11`, `G0`, `G1`.
+    /// The step model in use and its step (`NaN`: none yet).
     h: f64,
-    f01: f64,
-    f11: f64,
-    g0: [f64; 2],
-    g1: [f64; 2],
+    step_model: StepModel,
     t0: f64,
     y0: f64,
     last_t: f64,
@@ -206,10 +203,7 @@ impl LoadStepObserver {
             min_step,
             ring: VecDeque::with_capacity(cap + 1),
             h: f64::NAN,
-            f01: 0.0,
-            f11: 1.0,
-            g0: [0.0; 2],
-            g1: [0.0; 2],
+            step_model: StepModel::new(p.a(), p.b(), config.step()),
             t0: 0.0,
             y0: 0.0,
             last_t: 0.0,
@@ -265,17 +259,6 @@ impl LoadStepObserver {
         &self.base
     }
 
-    /// The step model over `h` (`StepModel` in `phi.rs`).
-    fn set_step(&mut self, h: f64) {
-        let [e, p1, p2, p3] = phi_0123(self.b * h);
-        let ah = self.a * h;
-        self.h = h;
-        self.f01 = h * p1;
-        self.f11 = e;
-        self.g0 = [ah * h * p2, ah * p1];
-        self.g1 = [ah * h * p3, ah * p2];
-    }
-
     /// `psi(tau)` (`sums.rs`).
     fn psi(&self, tau: f64) -> f64 {
         psi_of(self.b, tau)
@@ -304,20 +287,16 @@ impl LoadStepObserver {
                 return false;
             }
             if h != self.h {
-                self.set_step(h);
+                self.h = h;
+                self.step_model = StepModel::new(self.a, self.b, h);
             }
-            let (wp, wv) = match self.model {
-                InputModel::ZeroOrderHold => (self.g0[0] * u_eff, self.g0[1] * u_eff),
-                InputModel::Smooth => (
-                    (self.g0[0] - self.g1[0]) * self.u_prev + self.g1[0] * u_eff,
-                    (self.g0[1] - self.g1[1]) * self.u_prev + self.g1[1] * u_eff,
-                ),
-            };
+            let [wp, wv, _] = self.step_model.input_effect(self.model, self.u_prev, u_eff);
+            let f = self.step_model.transition();
             Slot {
                 t,
                 y,
-                f01: self.f01,
-                f11: self.f11,
+                f01: f[0][1],
+                f11: f[1][1],
                 wp,
                 wv,
             }

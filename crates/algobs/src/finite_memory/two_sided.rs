@@ -50,9 +50,9 @@ use alloc::vec::Vec;
 use super::sums::{psi_of, Sums, MIN_SAMPLES, SPAN_SLACK};
 use super::window::direction_of;
 use super::FiniteMemoryConfig;
-use crate::estimator::{InputModel, Sample};
+use crate::estimator::Sample;
 use crate::params::ParamError;
-use crate::phi::phi_0123;
+use crate::phi::StepModel;
 
 /// The two-sided estimate at one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,11 +106,11 @@ pub fn two_sided(
         .zip(&dir)
         .map(|(s, d)| s.input - coulomb / a * d)
         .collect();
-    // The exact sampled model of each step into sample i (`StepModel` in `phi.rs`):
+    // The exact sampled model of each step into sample i ([`StepModel`]):
     // `z_i = (zp + F01 zv + wp, F11 zv + wv)`.
     let mut steps = vec![[0.0; 4]; n];
     let mut last_h = f64::NAN;
-    let mut model = [0.0; 6];
+    let mut model = StepModel::new(a, b, config.step());
     for i in 1..n {
         let h = samples[i].t - samples[i - 1].t;
         if !(h > 0.0) {
@@ -119,20 +119,12 @@ pub fn two_sided(
             });
         }
         if h != last_h {
-            let [e, p1, p2, p3] = phi_0123(b * h);
-            let ah = a * h;
-            model = [h * p1, e, ah * h * p2, ah * p1, ah * h * p3, ah * p2];
+            model = StepModel::new(a, b, h);
             last_h = h;
         }
-        let [f01, f11, g0p, g0v, g1p, g1v] = model;
-        let (wp, wv) = match config.input_model() {
-            InputModel::ZeroOrderHold => (g0p * u_eff[i], g0v * u_eff[i]),
-            InputModel::Smooth => (
-                (g0p - g1p) * u_eff[i - 1] + g1p * u_eff[i],
-                (g0v - g1v) * u_eff[i - 1] + g1v * u_eff[i],
-            ),
-        };
-        steps[i] = [f01, f11, wp, wv];
+        let f = model.transition();
+        let [wp, wv, _] = model.input_effect(config.input_model(), u_eff[i - 1], u_eff[i]);
+        steps[i] = [f[0][1], f[1][1], wp, wv];
     }
     let half = 0.5 * config.window() * (1.0 + SPAN_SLACK);
     let need = 0.5 * config.window() * (1.0 - SPAN_SLACK);
