@@ -88,6 +88,8 @@ pub(crate) mod sliding;
 #[cfg(feature = "alloc")]
 mod steps;
 mod sums;
+#[cfg(test)]
+mod test_motor;
 #[cfg(feature = "alloc")]
 mod two_sided;
 mod uniform;

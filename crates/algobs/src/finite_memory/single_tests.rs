@@ -6,6 +6,7 @@ use std::vec::Vec;
 
 use super::*;
 use crate::estimator::{Sample, StateEstimator};
+use crate::finite_memory::test_motor::rk4;
 use crate::finite_memory::{WindowObserver, WindowSlot};
 use crate::params::MotorParams;
 use crate::WrappingCounter;
@@ -269,30 +270,13 @@ fn friction_switch_through_reversals_matches_the_f64_observer() {
     let input = |t: f64| 0.9 * (2.0 * core::f64::consts::PI * 0.5 * t).sin();
     let f = |t: f64, x: [f64; 2]| [x[1], A * input(t) - B * x[1] - mu * x[1].signum()];
     let mut x = [0.0, 0.0];
-    let sub = 8;
-    let dt = h / sub as f64;
     let mut samples = Vec::new();
     let mut truth = Vec::new();
     for k in 0..24_000 {
         let t = k as f64 * h;
         samples.push((t, x[0], input(t)));
         truth.push(x[1]);
-        for i in 0..sub {
-            let s = t + i as f64 * dt;
-            let k1 = f(s, x);
-            let k2 = f(
-                s + dt / 2.0,
-                [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]],
-            );
-            let k3 = f(
-                s + dt / 2.0,
-                [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]],
-            );
-            let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
-            for j in 0..2 {
-                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        x = rk4(f, x, t, h, 8);
     }
     let cfg = config(0.05, h).with_coulomb(mu);
     let single = run_f32(cfg, 410, &samples);

@@ -4,56 +4,30 @@ extern crate std;
 use std::vec::Vec;
 
 use super::*;
+use crate::finite_memory::test_motor::{rk4, Gaussian};
 use crate::params::MotorParams;
 
 const A: f64 = 61.14;
 const B: f64 = 15.14;
 
 /// Samples `(t, theta, V)` and the true velocity of `theta'' + B theta' + gamma(t) = A V`
-/// with `V = 0.5 + 0.3 sin(2 pi 1.3 t)` (one way: 0.8 to 3.1 rad/s), `gamma = 1` plus `d` from `tc` on, by RK4 with 16
+/// with `V = 0.5 + 0.3 sin(2 pi 1.3 t)` (one way: 0.8 to 3.1 rad/s), `gamma = 1` plus `d` from `tc` on, by RK4 (`test_motor.rs`) with 16
 /// sub-steps per sample (independent of the observer's exact sampled model), from rest, with
 /// white position noise `sigma` (a fixed xorshift generator, Box-Muller).
 fn run(rate: f64, duration: f64, d: f64, tc: f64, sigma: f64) -> (Vec<Sample>, Vec<f64>) {
     let h = 1.0 / rate;
     let input = |t: f64| 0.5 + 0.3 * (2.0 * core::f64::consts::PI * 1.3 * t).sin();
     let n = (duration * rate) as usize;
-    let sub = 16;
-    let dt = h / sub as f64;
     let mut x = [0.0f64, 0.0];
-    let mut rng: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut uniform = || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
+    let mut noise = Gaussian(0x9e37_79b9_7f4a_7c15);
     let (mut samples, mut truth) = (Vec::new(), Vec::new());
     for k in 0..n {
         let t = k as f64 * h;
-        let noise = sigma
-            * (-2.0 * uniform().ln()).sqrt()
-            * (2.0 * core::f64::consts::PI * uniform()).cos();
-        samples.push(Sample::new(t, x[0] + noise, input(t)));
+        samples.push(Sample::new(t, x[0] + noise.sample(sigma), input(t)));
         truth.push(x[1]);
         // The load of the whole interval is that at its start (the step lies on the grid).
         let g = 1.0 + if t >= tc - 1e-12 { d } else { 0.0 };
-        let f = |s: f64, x: [f64; 2]| [x[1], A * input(s) - B * x[1] - g];
-        for i in 0..sub {
-            let s = t + i as f64 * dt;
-            let k1 = f(s, x);
-            let k2 = f(
-                s + dt / 2.0,
-                [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]],
-            );
-            let k3 = f(
-                s + dt / 2.0,
-                [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]],
-            );
-            let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
-            for j in 0..2 {
-                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        x = rk4(|s, x| [x[1], A * input(s) - B * x[1] - g], x, t, h, 16);
     }
     (samples, truth)
 }

@@ -5,13 +5,14 @@ use std::vec::Vec;
 
 use super::*;
 use crate::estimator::StateEstimator;
+use crate::finite_memory::test_motor::{rk4, Gaussian};
 use crate::finite_memory::FiniteMemoryObserver;
 use crate::params::MotorParams;
 
 const A: f64 = 61.14;
 const B: f64 = 15.14;
 
-/// `theta'' + B theta' + mu sign(theta') + gamma = A V` by RK4 with 16 sub-steps per sample
+/// `theta'' + B theta' + mu sign(theta') + gamma = A V` by RK4 (`test_motor.rs`), 16 sub-steps per sample
 /// (independent of the estimate's exact sampled model), from rest, `V = v0 + a1 sin(2 pi f t)`,
 /// times `t_k` given; white noise `sigma` (xorshift, Box-Muller). Samples and true velocity.
 fn run(times: &[f64], v0: f64, mu: f64, gamma: f64, sigma: f64) -> (Vec<Sample>, Vec<f64>) {
@@ -23,39 +24,13 @@ fn run(times: &[f64], v0: f64, mu: f64, gamma: f64, sigma: f64) -> (Vec<Sample>,
         ]
     };
     let mut x = [0.0f64, 0.0];
-    let mut rng: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut uniform = || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
+    let mut noise = Gaussian(0x2545_f491_4f6c_dd1d);
     let (mut samples, mut truth) = (Vec::new(), Vec::new());
     for (k, &t) in times.iter().enumerate() {
-        let noise = sigma
-            * (-2.0 * uniform().ln()).sqrt()
-            * (2.0 * core::f64::consts::PI * uniform()).cos();
-        samples.push(Sample::new(t, x[0] + noise, input(t)));
+        samples.push(Sample::new(t, x[0] + noise.sample(sigma), input(t)));
         truth.push(x[1]);
         if k + 1 < times.len() {
-            let sub = 16;
-            let dt = (times[k + 1] - t) / sub as f64;
-            for i in 0..sub {
-                let s = t + i as f64 * dt;
-                let k1 = f(s, x);
-                let k2 = f(
-                    s + dt / 2.0,
-                    [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]],
-                );
-                let k3 = f(
-                    s + dt / 2.0,
-                    [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]],
-                );
-                let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
-                for j in 0..2 {
-                    x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-                }
-            }
+            x = rk4(f, x, t, times[k + 1] - t, 16);
         }
     }
     (samples, truth)
