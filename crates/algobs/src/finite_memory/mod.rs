@@ -92,6 +92,8 @@ mod sums;
 mod test_motor;
 #[cfg(feature = "alloc")]
 mod two_sided;
+#[cfg(feature = "alloc")]
+mod two_sided_lag;
 mod uniform;
 mod window;
 
@@ -106,4 +108,6 @@ pub use steps::{LoadStepObserver, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 #[cfg(feature = "alloc")]
 pub use two_sided::{two_sided, two_sided_refined, TwoSidedEstimate};
+#[cfg(feature = "alloc")]
+pub use two_sided_lag::TwoSidedLag;
 pub use window::{direction_of, WindowObserver};

@@ -1,6 +1,12 @@
 //! Test support for the estimators of this folder: an integrator independent of their exact
 //! sampled model (the classical fourth-order Runge-Kutta method, in sub-steps) and a fixed
-//! Gaussian generator (xorshift64, Box-Muller), so that the logs are the same on every machine.
+//! Gaussian generator (xorshift64, Box-Muller), so that the logs are the same on every machine;
+//! and a motor's log made with them.
+
+extern crate std;
+use std::vec::Vec;
+
+use crate::estimator::Sample;
 
 /// `x` advanced over `[t, t + h]` by `sub` RK4 steps of `x' = f(t, x)`.
 pub(super) fn rk4(
@@ -47,4 +53,37 @@ impl Gaussian {
             * libm::sqrt(-2.0 * libm::log(self.uniform()))
             * libm::cos(2.0 * core::f64::consts::PI * self.uniform())
     }
+}
+
+/// `theta'' + b theta' + mu sign(theta') + gamma = a V` by [`rk4`], 16 sub-steps per sample
+/// (independent of the estimators' exact sampled model), from rest,
+/// `V = v0 + 0.9 sin(2 pi 0.5 t)`, at the times given; white position noise `sigma`
+/// ([`Gaussian`], a fixed seed). The samples and the true velocities.
+pub(super) fn sine_log(
+    a: f64,
+    b: f64,
+    times: &[f64],
+    v0: f64,
+    mu: f64,
+    gamma: f64,
+    sigma: f64,
+) -> (Vec<Sample>, Vec<f64>) {
+    let input = |t: f64| v0 + 0.9 * (2.0 * core::f64::consts::PI * 0.5 * t).sin();
+    let f = |s: f64, x: [f64; 2]| {
+        [
+            x[1],
+            a * input(s) - b * x[1] - mu * x[1].signum() * (x[1] != 0.0) as u8 as f64 - gamma,
+        ]
+    };
+    let mut x = [0.0f64, 0.0];
+    let mut noise = Gaussian(0x2545_f491_4f6c_dd1d);
+    let (mut samples, mut truth) = (Vec::new(), Vec::new());
+    for (k, &t) in times.iter().enumerate() {
+        samples.push(Sample::new(t, x[0] + noise.sample(sigma), input(t)));
+        truth.push(x[1]);
+        if k + 1 < times.len() {
+            x = rk4(f, x, t, times[k + 1] - t, 16);
+        }
+    }
+    (samples, truth)
 }

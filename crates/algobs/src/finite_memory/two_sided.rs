@@ -44,7 +44,6 @@
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use super::sums::{psi_of, Sums, MIN_SAMPLES, SPAN_SLACK};
@@ -80,6 +79,157 @@ impl TwoSidedEstimate {
     }
 }
 
+/// One sample as the two-sided fit uses it: the sample, the switch model's direction there,
+/// the input with the switch model's friction moved into it, and the exact sampled model of
+/// the step into it (`z_i = (zp + f01 zv + wp, f11 zv + wv)`; zeros at a segment's first).
+/// Shared by [`two_sided`] and the fixed-lag form ([`super::TwoSidedLag`]), so that both
+/// compute the same numbers.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Slot {
+    pub(super) sample: Sample,
+    pub(super) dir: f64,
+    pub(super) u_eff: f64,
+    pub(super) step: [f64; 4],
+}
+
+/// The constants of a two-sided fit and the step model last used: builds the [`Slot`]s of a
+/// segment one sample at a time and fits a window of them.
+#[derive(Clone, Debug)]
+pub(super) struct Fitter {
+    a: f64,
+    b: f64,
+    coulomb: f64,
+    input_model: crate::estimator::InputModel,
+    /// Half the window with the span slack, and the least half span an estimate needs.
+    pub(super) half: f64,
+    pub(super) need: f64,
+    last_h: f64,
+    model: StepModel,
+    // Scratch for the residuals of one window.
+    w: Vec<f64>,
+    taus: Vec<f64>,
+    psis: Vec<f64>,
+}
+
+impl Fitter {
+    pub(super) fn new(config: &FiniteMemoryConfig) -> Result<Self, ParamError> {
+        config.validate()?;
+        let p = config.params();
+        Ok(Self {
+            a: p.a(),
+            b: p.b(),
+            coulomb: config.coulomb(),
+            input_model: config.input_model(),
+            half: 0.5 * config.window() * (1.0 + SPAN_SLACK),
+            need: 0.5 * config.window() * (1.0 - SPAN_SLACK),
+            last_h: f64::NAN,
+            model: StepModel::new(p.a(), p.b(), config.step()),
+            w: Vec::new(),
+            taus: Vec::new(),
+            psis: Vec::new(),
+        })
+    }
+
+    /// The slot of `sample` with the switch model's `direction` (`+1`, `-1`, `0`; ignored
+    /// without a Coulomb coefficient), after `prev` in its segment (`None`: the first).
+    pub(super) fn slot(
+        &mut self,
+        prev: Option<&Slot>,
+        sample: Sample,
+        direction: f64,
+    ) -> Result<Slot, ParamError> {
+        let dir = if self.coulomb > 0.0 {
+            direction.clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        let u_eff = sample.input - self.coulomb / self.a * dir;
+        let mut step = [0.0; 4];
+        if let Some(prev) = prev {
+            let h = sample.t - prev.sample.t;
+            if !(h > 0.0) {
+                return Err(ParamError::Singular {
+                    what: "two-sided estimate: the times must increase",
+                });
+            }
+            if h != self.last_h {
+                self.model = StepModel::new(self.a, self.b, h);
+                self.last_h = h;
+            }
+            let f = self.model.transition();
+            let [wp, wv, _] = self.model.input_effect(self.input_model, prev.u_eff, u_eff);
+            step = [f[0][1], f[1][1], wp, wv];
+        }
+        Ok(Slot {
+            sample,
+            dir,
+            u_eff,
+            step,
+        })
+    }
+
+    /// The estimate at `window[k]` from the samples of `window` (its whole two-sided window:
+    /// consecutive slots of one segment, those within `half` of it); `None` where they are too
+    /// few or span too little (see the module docs).
+    pub(super) fn fit(&mut self, window: &[Slot], k: usize) -> Option<TwoSidedEstimate> {
+        let (a, b) = (self.a, self.b);
+        let count = window.len();
+        let span = window[count - 1].sample.t - window[0].sample.t;
+        if count < MIN_SAMPLES || !(span >= self.need) {
+            return None;
+        }
+        let tk = window[k].sample.t;
+        // The window's w (positions relative to its first), tau, psi, and z' at t_k.
+        self.w.clear();
+        self.taus.clear();
+        self.psis.clear();
+        let (mut zp, mut zv, mut zv_k) = (0.0, 0.0, 0.0);
+        let y0 = window[0].sample.position;
+        let mut sums = Sums::default();
+        for (i, slot) in window.iter().enumerate() {
+            if i > 0 {
+                let [f01, f11, wp, wv] = slot.step;
+                zp += f01 * zv + wp;
+                zv = f11 * zv + wv;
+            }
+            if i == k {
+                zv_k = zv;
+            }
+            let tau = slot.sample.t - tk;
+            let psi = psi_of(b, tau);
+            let wi = slot.sample.position - y0 - zp;
+            sums.add(tau, psi, wi);
+            self.w.push(wi);
+            self.taus.push(tau);
+            self.psis.push(psi);
+        }
+        let (b1, b2) = sums.solve()?;
+        let ([_, _, vpp], det) = sums.gram();
+        let b0 = (sums.sw - b1 * sums.st - b2 * sums.sp) / sums.n;
+        let rss: f64 = (0..count)
+            .map(|i| {
+                let r = self.w[i] - b0 - b1 * self.taus[i] - b2 * self.psis[i];
+                r * r
+            })
+            .sum();
+        let velocity = zv_k + b1;
+        let constant = -(b2 + b * b1);
+        let acceleration = a * window[k].u_eff - b * velocity - constant;
+        Some(TwoSidedEstimate {
+            velocity,
+            acceleration,
+            disturbance: constant + self.coulomb * window[k].dir,
+            velocity_factor: libm::sqrt(vpp / det),
+            residual: if count > 3 {
+                libm::sqrt(rss / (count - 3) as f64)
+            } else {
+                f64::NAN
+            },
+            direction: window[k].dir,
+        })
+    }
+}
+
 /// The two-sided estimates of one segment of samples (increasing times; the inputs in the
 /// row convention of [`Sample`]) with the switch model's direction at each sample given by
 /// `directions` (`+1`, `-1`, `0`; ignored without a Coulomb coefficient in `config`).
@@ -90,113 +240,25 @@ pub fn two_sided(
     samples: &[Sample],
     directions: &[f64],
 ) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
-    config.validate()?;
     assert_eq!(samples.len(), directions.len(), "one direction per sample");
-    let p = config.params();
-    let (a, b) = (p.a(), p.b());
-    let coulomb = config.coulomb();
-    let n = samples.len();
-    let dir: Vec<f64> = if coulomb > 0.0 {
-        directions.iter().map(|d| d.clamp(-1.0, 1.0)).collect()
-    } else {
-        vec![0.0; n]
-    };
-    let u_eff: Vec<f64> = samples
-        .iter()
-        .zip(&dir)
-        .map(|(s, d)| s.input - coulomb / a * d)
-        .collect();
-    // The exact sampled model of each step into sample i ([`StepModel`]):
-    // `z_i = (zp + F01 zv + wp, F11 zv + wv)`.
-    let mut steps = vec![[0.0; 4]; n];
-    let mut last_h = f64::NAN;
-    let mut model = StepModel::new(a, b, config.step());
-    for i in 1..n {
-        let h = samples[i].t - samples[i - 1].t;
-        if !(h > 0.0) {
-            return Err(ParamError::Singular {
-                what: "two-sided estimate: the times must increase",
-            });
-        }
-        if h != last_h {
-            model = StepModel::new(a, b, h);
-            last_h = h;
-        }
-        let f = model.transition();
-        let [wp, wv, _] = model.input_effect(config.input_model(), u_eff[i - 1], u_eff[i]);
-        steps[i] = [f[0][1], f[1][1], wp, wv];
+    let mut fitter = Fitter::new(config)?;
+    let mut slots: Vec<Slot> = Vec::with_capacity(samples.len());
+    for (s, d) in samples.iter().zip(directions) {
+        let slot = fitter.slot(slots.last(), *s, *d)?;
+        slots.push(slot);
     }
-    let half = 0.5 * config.window() * (1.0 + SPAN_SLACK);
-    let need = 0.5 * config.window() * (1.0 - SPAN_SLACK);
+    let n = slots.len();
     let (mut lo, mut hi) = (0usize, 0usize);
     let mut out = Vec::with_capacity(n);
-    let mut w = Vec::new();
-    let mut taus = Vec::new();
-    let mut psis = Vec::new();
     for k in 0..n {
-        let tk = samples[k].t;
-        while samples[lo].t < tk - half {
+        let tk = slots[k].sample.t;
+        while slots[lo].sample.t < tk - fitter.half {
             lo += 1;
         }
-        while hi + 1 < n && samples[hi + 1].t <= tk + half {
+        while hi + 1 < n && slots[hi + 1].sample.t <= tk + fitter.half {
             hi += 1;
         }
-        let count = hi - lo + 1;
-        if count < MIN_SAMPLES || !(samples[hi].t - samples[lo].t >= need) {
-            out.push(None);
-            continue;
-        }
-        // The window's w (positions relative to its first), tau, psi, and z' at t_k.
-        w.clear();
-        taus.clear();
-        psis.clear();
-        let (mut zp, mut zv, mut zv_k) = (0.0, 0.0, 0.0);
-        let y0 = samples[lo].position;
-        let mut sums = Sums::default();
-        for i in lo..=hi {
-            if i > lo {
-                let [f01, f11, wp, wv] = steps[i];
-                zp += f01 * zv + wp;
-                zv = f11 * zv + wv;
-            }
-            if i == k {
-                zv_k = zv;
-            }
-            let tau = samples[i].t - tk;
-            let psi = psi_of(b, tau);
-            let wi = samples[i].position - y0 - zp;
-            sums.add(tau, psi, wi);
-            w.push(wi);
-            taus.push(tau);
-            psis.push(psi);
-        }
-        let Some((b1, b2)) = sums.solve() else {
-            out.push(None);
-            continue;
-        };
-        let ([_, _, vpp], det) = sums.gram();
-        let b0 = (sums.sw - b1 * sums.st - b2 * sums.sp) / sums.n;
-        let rss: f64 = (0..count)
-            .map(|i| {
-                let r = w[i] - b0 - b1 * taus[i] - b2 * psis[i];
-                r * r
-            })
-            .sum();
-        let velocity = zv_k + b1;
-        let constant = -(b2 + b * b1);
-        let acceleration = a * u_eff[k] - b * velocity - constant;
-        out.push(Some(TwoSidedEstimate {
-            velocity,
-            acceleration,
-            disturbance: constant + coulomb * dir[k],
-            velocity_factor: libm::sqrt(vpp / det),
-            residual: if count > 3 {
-                libm::sqrt(rss / (count - 3) as f64)
-            } else {
-                f64::NAN
-            },
-            direction: dir[k],
-        }));
+        out.push(fitter.fit(&slots[lo..=hi], k - lo));
     }
     Ok(out)
 }

@@ -5,35 +5,16 @@ use std::vec::Vec;
 
 use super::*;
 use crate::estimator::StateEstimator;
-use crate::finite_memory::test_motor::{rk4, Gaussian};
+use crate::finite_memory::test_motor::sine_log;
 use crate::finite_memory::FiniteMemoryObserver;
 use crate::params::MotorParams;
 
 const A: f64 = 61.14;
 const B: f64 = 15.14;
 
-/// `theta'' + B theta' + mu sign(theta') + gamma = A V` by RK4 (`test_motor.rs`), 16 sub-steps per sample
-/// (independent of the estimate's exact sampled model), from rest, `V = v0 + a1 sin(2 pi f t)`,
-/// times `t_k` given; white noise `sigma` (xorshift, Box-Muller). Samples and true velocity.
+/// The test motor's log (`test_motor::sine_log`) for this file's motor.
 fn run(times: &[f64], v0: f64, mu: f64, gamma: f64, sigma: f64) -> (Vec<Sample>, Vec<f64>) {
-    let input = |t: f64| v0 + 0.9 * (2.0 * core::f64::consts::PI * 0.5 * t).sin();
-    let f = |s: f64, x: [f64; 2]| {
-        [
-            x[1],
-            A * input(s) - B * x[1] - mu * x[1].signum() * (x[1] != 0.0) as u8 as f64 - gamma,
-        ]
-    };
-    let mut x = [0.0f64, 0.0];
-    let mut noise = Gaussian(0x2545_f491_4f6c_dd1d);
-    let (mut samples, mut truth) = (Vec::new(), Vec::new());
-    for (k, &t) in times.iter().enumerate() {
-        samples.push(Sample::new(t, x[0] + noise.sample(sigma), input(t)));
-        truth.push(x[1]);
-        if k + 1 < times.len() {
-            x = rk4(f, x, t, times[k + 1] - t, 16);
-        }
-    }
-    (samples, truth)
+    sine_log(A, B, times, v0, mu, gamma, sigma)
 }
 
 fn config(window: f64, mu: f64) -> FiniteMemoryConfig {
