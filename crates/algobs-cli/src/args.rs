@@ -338,6 +338,20 @@ pub struct StreamArgs {
     /// Stop at the first bad line instead of reporting and skipping it.
     #[arg(long)]
     pub strict: bool,
+    /// The two-sided (centred) estimate of `estimate --two-sided`, byte for byte, a fixed lag
+    /// behind the input: a row comes out once the input is T/2 past it per pass (--window is
+    /// the whole span T; 3 passes with --mu, 1.5 T behind; 1 pass without, T/2), in memory
+    /// of that many rows; the last rows come out at the end of the input.
+    #[arg(long)]
+    pub two_sided: bool,
+    /// Add the column `velocity_std`: the velocity's standard deviation, the window's
+    /// Cramer-Rao bound times the position noise (--noise, or for --two-sided each window's
+    /// residual).
+    #[arg(long)]
+    pub std: bool,
+    /// The position noise's standard deviation (the position's unit) for --std.
+    #[arg(long, value_name = "SIGMA", requires = "std")]
+    pub noise: Option<f64>,
 }
 
 /// A `--delimiter` value: one ASCII character (not a quote, `#` or a line end), or `tab`.

@@ -118,3 +118,72 @@ fn causal_std_needs_the_noise_and_two_sided_what_it_runs_on() {
         assert!(!err.contains("singular"), "{extra:?}: {err}");
     }
 }
+
+#[test]
+fn stream_two_sided_is_estimate_two_sided_byte_for_byte() {
+    // A noisy log with +-20 % jitter; with and without the switch model (--mu: a cascade of
+    // three passes), --std from the residuals and from --noise; then a gap and a NaN under
+    // --on-bad-sample restart (each ends a segment in both commands).
+    let mut rng = Rng(3);
+    let mut t = vec![0.0];
+    while *t.last().unwrap() < 3.0 {
+        let last = *t.last().unwrap();
+        t.push(last + 1e-3 * (1.0 + 0.4 * (rng.next() - 0.5)));
+    }
+    let truth = simulate(&t, 0.0);
+    let noisy = |rows: &[[f64; 4]]| {
+        let mut rng = Rng(5);
+        csv(rows.iter().map(|r| {
+            let n = 1e-3 * (rng.next() - 0.5) * 3.4;
+            format!("{},{},{}", r[0], r[1] + n, r[2])
+        }))
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "jitter.csv", &noisy(&truth));
+    for extra in [
+        &["--window", "0.2", "--two-sided"][..],
+        &["--window", "0.2", "--two-sided", "--std"][..],
+        &["--window", "0.2", "--two-sided", "--mu", "2", "--std"][..],
+        &["--window", "0.2", "--two-sided", "--std", "--noise", "1e-3"][..],
+        &["--window", "0.1", "--std", "--noise", "1e-3"][..],
+    ] {
+        let out = stream_equals_estimate(&p, extra);
+        if extra.contains(&"--two-sided") {
+            let not: Vec<usize> = fields(&out)
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f[5] != "1")
+                .map(|(k, _)| k)
+                .collect();
+            assert!(not.is_empty(), "{extra:?}: {not:?}");
+        }
+    }
+    // A 50 ms gap and a NaN, each under restart.
+    let mut text = noisy(
+        &truth
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !(1500..1550).contains(k))
+            .map(|(_, r)| *r)
+            .collect::<Vec<_>>(),
+    );
+    let row = &truth[800];
+    let at = text.find(&format!("\n{},", row[0])).unwrap() + 1;
+    let end = at + text[at..].find('\n').unwrap();
+    text.replace_range(at..end, &format!("{},NaN,{}", row[0], row[2]));
+    let p = write(dir.path(), "gap_nan.csv", &text);
+    let args = [
+        "--window",
+        "0.2",
+        "--two-sided",
+        "--mu",
+        "2",
+        "--std",
+        "--on-bad-sample",
+        "restart",
+    ];
+    let out = stream_equals_estimate(&p, &args);
+    let missing = fields(&out).iter().filter(|f| f[5] != "1").count();
+    assert_eq!(missing, 1, "only the NaN row has no estimate");
+    eprintln!("stream --two-sided = estimate --two-sided byte for byte (jitter, --mu, --std, a gap and a NaN under restart)");
+}

@@ -4,11 +4,18 @@
 //! ([`crate::pipeline::Pipeline`]), so the output is byte for byte what `estimate` writes for
 //! the same log and options, one line out per line in, and a rig can pipe its samples through
 //! `algobs stream` and read the estimates back as they come.
+//!
+//! With [`Stream::set_two_sided`] the rows come out a fixed lag behind, with the two-sided
+//! estimate of `estimate --two-sided`, byte for byte ([`crate::two_sided::Lagged`]); a line
+//! in may then give no row or several, and [`Stream::finish`] gives the last ones.
 
 use crate::pipeline::{Pipeline, PipelineError, Prep};
 use crate::read::row::{self, FieldError, Header};
 use crate::read::{BadSamples, Columns, Stamp};
 use crate::run::EstimateOptions;
+use crate::two_sided::{self, Lagged, Row};
+use algobs::finite_memory::TwoSidedEstimate;
+use algobs::ParamError;
 
 /// A line that could not be used.
 #[derive(Debug, thiserror::Error)]
@@ -67,6 +74,11 @@ pub struct Stream {
     time_scale: f64,
     /// Rows used so far.
     rows: u64,
+    /// `--two-sided`: the rows waiting for their estimates, and the count without one.
+    two_sided: Option<Lagged>,
+    two_sided_missing: usize,
+    /// `--std`: the `velocity_std` column, with the position noise if given.
+    std: Option<Option<f64>>,
 }
 
 impl Stream {
@@ -88,12 +100,89 @@ impl Stream {
             step: prep.step,
             time_scale: prep.time_scale.unwrap_or(1.0),
             rows: 0,
+            two_sided: None,
+            two_sided_missing: 0,
+            std: None,
         }
+    }
+
+    /// Give the two-sided estimate of `estimate --two-sided`, a fixed lag behind the input
+    /// (see the module docs); an error for options without one
+    /// ([`crate::two_sided::check`]).
+    pub fn set_two_sided(&mut self) -> Result<(), ParamError> {
+        self.two_sided = Some(Lagged::new(self.pipeline.options())?);
+        Ok(())
+    }
+
+    /// Add the column `velocity_std` (`--std`): the velocity's bound times `noise`, or for
+    /// the two-sided estimate without `noise` each window's residual
+    /// ([`two_sided::velocity_std_text`]). The causal estimate needs `noise` and options with
+    /// `bounds`.
+    pub fn set_std(&mut self, noise: Option<f64>) {
+        self.std = Some(noise);
     }
 
     /// The output's header.
     pub fn header(&self) -> String {
-        self.pipeline.header(false)
+        let mut h = self.pipeline.header(false);
+        if self.std.is_some() {
+            h += ",velocity_std";
+        }
+        h
+    }
+
+    /// The warning on the rows without an estimate so far (the pipeline's, or the two-sided
+    /// estimate's).
+    pub fn missing_summary(&self) -> Option<String> {
+        if self.two_sided.is_some() {
+            two_sided::missing_warning(self.two_sided_missing, self.rows as usize)
+        } else {
+            self.pipeline.missing_summary()
+        }
+    }
+
+    /// The end of the input: the rows still waiting for their two-sided estimates, one per
+    /// line (`None` when there are none).
+    pub fn finish(&mut self) -> Result<Option<String>, StreamError> {
+        let mut text = String::new();
+        let Self {
+            two_sided,
+            pipeline,
+            std,
+            two_sided_missing,
+            ..
+        } = self;
+        if let Some(lag) = two_sided {
+            lag.finish(&mut |row, e| {
+                Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, Some(e))
+            })
+            .map_err(two_sided_error)?;
+        }
+        Ok((!text.is_empty()).then_some(text))
+    }
+
+    /// One output row's text into `text` (a line end before it if `text` has rows).
+    fn add_row(
+        text: &mut String,
+        pipeline: &Pipeline,
+        std: Option<Option<f64>>,
+        missing: &mut usize,
+        row: &Row,
+        two_sided: Option<Option<TwoSidedEstimate>>,
+    ) {
+        if !text.is_empty() {
+            text.push('\n');
+        }
+        let [t, x, u] = row.echo;
+        pipeline.push_line(text, t, x, u, &row.output, None);
+        if let Some(noise) = std {
+            text.push(',');
+            let ts = two_sided.as_ref().map(|e| e.as_ref());
+            text.push_str(&two_sided::velocity_std_text(&row.output, ts, noise));
+        }
+        if two_sided.is_some() && !row.output.estimate.ready {
+            *missing += 1;
+        }
     }
 
     /// The pipeline (warnings, counts of missing estimates).
@@ -204,6 +293,37 @@ impl Stream {
         self.rows += 1;
         self.last = Some(stamp);
         self.last_t = v[0];
-        Ok(Some(self.pipeline.line(v[0], v[1], v[2], &out, None)))
+        let row = Row {
+            echo: [v[0], v[1], v[2]],
+            output: out,
+        };
+        let mut text = String::with_capacity(112);
+        let Self {
+            two_sided,
+            pipeline,
+            std,
+            two_sided_missing,
+            ..
+        } = self;
+        match two_sided {
+            None => Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, None),
+            Some(lag) => {
+                lag.push(row, &mut |row, e| {
+                    Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, Some(e))
+                })
+                .map_err(two_sided_error)?;
+                if text.is_empty() {
+                    // (The row waits; the caller prints nothing for now.)
+                    return Ok(None);
+                }
+            }
+        }
+        Ok(Some(text))
     }
+}
+
+/// The two-sided estimate's error as a stream error (a time that does not increase cannot
+/// reach it: the stream refuses such lines first).
+fn two_sided_error(e: ParamError) -> StreamError {
+    StreamError::Pipeline(PipelineError::Params(e))
 }

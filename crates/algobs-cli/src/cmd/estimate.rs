@@ -145,12 +145,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     if two_sided.is_some() {
         // (The causal pass's start-up counts do not apply to the centred estimate.)
         let missing = outputs.iter().filter(|o| !o.estimate.ready).count();
-        if missing > 0 {
-            warn(Some(format!(
-                "{missing} of {} rows have no two-sided estimate (bad rows, or a segment shorter than half the window)",
-                outputs.len()
-            )));
-        }
+        warn(two_sided::missing_warning(missing, outputs.len()));
     } else {
         warn(pipe.missing_summary());
     }
@@ -176,34 +171,17 @@ fn velocity_std_column(
     if !args.std {
         return Ok(None);
     }
-    if let Some(sigma) = args.noise {
-        if !(sigma.is_finite() && sigma >= 0.0) {
-            bail!("--noise {sigma} must be a number of the position's unit >= 0");
-        }
-    }
-    let column = match two_sided {
-        Some(ts) => ts
+    two_sided::check_std(args.noise, two_sided.is_some()).map_err(anyhow::Error::msg)?;
+    Ok(Some(
+        outputs
             .iter()
-            .map(|e| {
-                e.map(|e| number(e.velocity_std(args.noise.unwrap_or(e.residual))))
-                    .unwrap_or_default()
+            .enumerate()
+            .map(|(k, o)| {
+                let ts = two_sided.map(|ts| ts[k].as_ref());
+                two_sided::velocity_std_text(o, ts, args.noise)
             })
             .collect(),
-        None => {
-            let Some(sigma) = args.noise else {
-                bail!("--std needs the position noise for the causal estimate: --noise SIGMA (or --two-sided, which takes it from each window's residuals)");
-            };
-            outputs
-                .iter()
-                .map(|o| {
-                    o.velocity_factor
-                        .map(|f| number(f * sigma))
-                        .unwrap_or_default()
-                })
-                .collect()
-        }
-    };
-    Ok(Some(column))
+    ))
 }
 
 /// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure

@@ -3,20 +3,34 @@
 use super::warn;
 use crate::args::StreamArgs;
 use algobs_io::stream::{Stream, StreamError};
+use algobs_io::two_sided;
 use anyhow::{Context, Result};
 use std::io::{BufRead, Write};
 
 /// Run the command.
 pub fn run(args: &StreamArgs) -> Result<()> {
     let mut prep = args.columns.prep()?;
-    let options = args
+    let mut options = args
         .estimator
         .options(args.columns.input_model.model(), None)?;
+    if args.two_sided {
+        two_sided::check(&options).map_err(anyhow::Error::msg)?;
+    }
+    if args.std {
+        two_sided::check_std(args.noise, args.two_sided).map_err(anyhow::Error::msg)?;
+    }
+    options.bounds = args.std && !args.two_sided;
     if let Some(h) = args.step {
         prep.step = Some(h);
         prep.check_step()?;
     }
     let mut stream = Stream::new(args.columns.columns(), options, prep);
+    if args.two_sided {
+        stream.set_two_sided().map_err(|e| anyhow::anyhow!("{e}"))?;
+    }
+    if args.std {
+        stream.set_std(args.noise);
+    }
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
@@ -52,10 +66,15 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         }
         out.flush()?;
     }
+    // The rows still waiting for their two-sided estimates.
+    if let Some(rows) = stream.finish()? {
+        writeln!(out, "{rows}")?;
+        out.flush()?;
+    }
     if skipped > 0 {
         eprintln!("warning: {skipped} bad line(s) skipped");
     }
     warn(stream.pipeline().preprocessor().restart_summary());
-    warn(stream.pipeline().missing_summary());
+    warn(stream.missing_summary());
     Ok(())
 }

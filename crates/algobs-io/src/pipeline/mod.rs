@@ -107,6 +107,11 @@ impl Pipeline {
         h
     }
 
+    /// The estimator's options.
+    pub fn options(&self) -> &EstimateOptions {
+        &self.options
+    }
+
     /// An output row's full text (no newline): the row's raw time, position and input echoed,
     /// its results, the friction column's text when given, and the `restarted` flag under
     /// [`BadSamples::Restart`].

@@ -36,10 +36,13 @@
 //!
 //! ## Validity and cost
 //! One call is one segment: the caller splits a log at its restarts (gaps, bad samples). Any
-//! increasing times are exact. An estimate needs at least [`MIN_SAMPLES`] samples spanning
-//! half the window (so a log's first and last samples get one, from a one-sided half
-//! window, with the larger factor that says so). Each estimate re-sums its window: `O(N)` per
-//! sample with one `expm1` per sample of the window, offline.
+//! increasing times are exact. An estimate needs at least [`MIN_SAMPLES`] samples and half a
+//! window of the segment: its samples span half the window, or the segment goes on beyond
+//! the window's start or end (so a half of the window lies inside the segment). A log's first
+//! and last samples get one, from a one-sided half window, with the larger factor that says
+//! so, on uneven times too (where the samples after the first may span a little less than
+//! `T/2`); a segment shorter than half the window gets none. Each estimate re-sums its
+//! window: `O(N)` per sample with one `expm1` per sample of the window, offline.
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -169,13 +172,19 @@ impl Fitter {
     }
 
     /// The estimate at `window[k]` from the samples of `window` (its whole two-sided window:
-    /// consecutive slots of one segment, those within `half` of it); `None` where they are too
-    /// few or span too little (see the module docs).
-    pub(super) fn fit(&mut self, window: &[Slot], k: usize) -> Option<TwoSidedEstimate> {
+    /// consecutive slots of one segment, those within `half` of it; `beyond`: the segment has
+    /// samples before or after them); `None` where they are too few or cover too little (see
+    /// the module docs).
+    pub(super) fn fit(
+        &mut self,
+        window: &[Slot],
+        k: usize,
+        beyond: bool,
+    ) -> Option<TwoSidedEstimate> {
         let (a, b) = (self.a, self.b);
         let count = window.len();
         let span = window[count - 1].sample.t - window[0].sample.t;
-        if count < MIN_SAMPLES || !(span >= self.need) {
+        if count < MIN_SAMPLES || !(span >= self.need || beyond) {
             return None;
         }
         let tk = window[k].sample.t;
@@ -258,7 +267,7 @@ pub fn two_sided(
         while hi + 1 < n && slots[hi + 1].sample.t <= tk + fitter.half {
             hi += 1;
         }
-        out.push(fitter.fit(&slots[lo..=hi], k - lo));
+        out.push(fitter.fit(&slots[lo..=hi], k - lo, lo > 0 || hi + 1 < n));
     }
     Ok(out)
 }

@@ -95,7 +95,7 @@ impl Stage {
             && self.ring[newest - self.base].sample.t
                 > self.ring[self.next - self.base].sample.t + self.fitter.half
         {
-            self.emit(newest - 1, out);
+            self.emit(newest, out);
         }
         Ok(())
     }
@@ -113,8 +113,8 @@ impl Stage {
         self.next = 0;
     }
 
-    /// Estimate sample `next` with the samples up to `last` (all it has), then drop the slots
-    /// no later sample needs.
+    /// Estimate sample `next` (`last`: the newest sample), then drop the slots no later sample
+    /// needs.
     fn emit(&mut self, last: usize, out: &mut Vec<(Sample, f64, Option<TwoSidedEstimate>)>) {
         let half = self.fitter.half;
         let k = self.next - self.base;
@@ -124,7 +124,8 @@ impl Stage {
             hi -= 1;
         }
         let lo = self.ring[..=k].partition_point(|s| s.sample.t < tk - half);
-        let estimate = self.fitter.fit(&self.ring[lo..=hi], k - lo);
+        let beyond = self.base + lo > 0 || hi < last - self.base;
+        let estimate = self.fitter.fit(&self.ring[lo..=hi], k - lo, beyond);
         let slot = self.ring[k];
         out.push((slot.sample, slot.dir, estimate));
         self.next += 1;

@@ -62,8 +62,14 @@ fn exact_on_jittered_times() {
         .collect();
     let (samples, truth) = run(&times, 1.0, 0.0, 0.0, 0.0);
     let out = two_sided(&config(0.1, 0.0), &samples, &[0.0; 2500]).unwrap();
-    // (At the log's ends a half window may not quite span T/2: no estimate there.)
-    assert!(out.iter().filter(|e| e.is_some()).count() >= 2490);
+    // Every sample, the ends included (where the samples of a half window span a little
+    // less than T/2 on these times: the segment goes on beyond the other end).
+    assert!(out.iter().all(|e| e.is_some()));
+    // A segment shorter than half the window has none (0.04 s < 0.05 s).
+    assert!(two_sided(&config(0.1, 0.0), &samples[..40], &[0.0; 40])
+        .unwrap()
+        .iter()
+        .all(|e| e.is_none()));
     let worst = out
         .iter()
         .zip(&truth)
