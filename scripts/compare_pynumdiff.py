@@ -50,8 +50,8 @@ from scipy.integrate import solve_ivp
 from scipy.signal import savgol_filter
 
 FROM = 0.3  # errors from this time on (s)
-# algobs' windows (s; up to the log's length, the longest --two-sided accepts)
-WINDOWS = [0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0, 4.0]
+# algobs' windows (s; up to twice the log's length, the longest --two-sided accepts)
+WINDOWS = [0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -315,7 +315,7 @@ def main():
         rows = []
         # algobs over the window grid
         grid = []
-        windows = [w for w in WINDOWS if w <= sc["duration"] + 1e-9]
+        windows = [w for w in WINDOWS if w <= 2 * sc["duration"] + 1e-9]
         for w in windows:
             d, cmd = algobs_two_sided(args.algobs, csv, sc, w)
             grid.append(dict(window=w, rms=rms_from(log["t"], d["velocity"], log["omega"]),

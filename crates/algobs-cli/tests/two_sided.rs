@@ -187,3 +187,26 @@ fn stream_two_sided_is_estimate_two_sided_byte_for_byte() {
     assert_eq!(missing, 1, "only the NaN row has no estimate");
     eprintln!("stream --two-sided = estimate --two-sided byte for byte (jitter, --mu, --std, a gap and a NaN under restart)");
 }
+
+#[test]
+fn a_two_sided_window_may_be_up_to_twice_the_log() {
+    // 3 s of log: a centred window of 6 s still has half of it inside the log at every row
+    // (each row's window then covers the whole log); the causal window may not pass 3 s.
+    let (_, text) = noisy(1e-3);
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "noisy.csv", &text);
+    let out = estimate(&path, &["--window", "6", "--two-sided"]);
+    assert!(column(&out, "ready").iter().all(|r| r == "1"));
+    let out = estimate(&path, &["--window", "6.5", "--two-sided"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("twice the log") && err.contains("--window <= 6"),
+        "{err}"
+    );
+    let out = estimate(&path, &["--window", "4"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("longer than the log"),
+        "{err}"
+    );
+}

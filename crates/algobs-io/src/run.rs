@@ -416,26 +416,47 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
 
 /// A finite window longer than the log.
 #[derive(Debug, thiserror::Error)]
-#[error("--window {window} s is longer than the log ({span} s): use a shorter --window")]
+#[error("--window {window} s is longer than {}", if *two_sided {
+    format!("twice the log ({span} s), the longest window --two-sided can use (each row's then covers the whole log): use --window <= {}", 2.0 * span)
+} else {
+    format!("the log ({span} s): use a shorter --window")
+})]
 pub struct WindowTooLong {
     /// The window (s).
     pub window: f64,
     /// The log's span (s).
     pub span: f64,
+    /// For the two-sided estimate, whose window may be up to twice the log's span.
+    pub two_sided: bool,
+}
+
+impl WindowTooLong {
+    /// Refuse a finite `window` longer than the log's `span` (twice it for the two-sided
+    /// estimate); an infinite window always fits.
+    pub fn check(window: f64, span: f64, two_sided: bool) -> Result<(), Self> {
+        let limit = if two_sided { 2.0 * span } else { span };
+        if window.is_finite() && window > limit {
+            return Err(Self {
+                window,
+                span,
+                two_sided,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Refuse a finite window longer than the log's span (its stamps' difference times the time
-/// scale); `None` and an infinite window always fit.
+/// scale; twice that with `two_sided`, see [`WindowTooLong::check`]); `None` always fits.
 pub fn check_window(
     window: Option<f64>,
     log: &Log,
     time_scale: Option<f64>,
+    two_sided: bool,
 ) -> Result<(), WindowTooLong> {
-    if let Some(w) = window.filter(|w| w.is_finite()) {
+    if let Some(w) = window {
         let span = log.stamp(log.len() - 1).since(&log.stamp(0)) * time_scale.unwrap_or(1.0);
-        if w > span {
-            return Err(WindowTooLong { window: w, span });
-        }
+        WindowTooLong::check(w, span, two_sided)?;
     }
     Ok(())
 }

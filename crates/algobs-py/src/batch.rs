@@ -48,8 +48,8 @@ pub(crate) fn estimate(
     }
     let ts = prep.time_scale.unwrap_or(1.0);
     let span = stamp_as_read(t[n - 1]).since(&stamp_as_read(t[0])) * ts;
-    if window > span {
-        return Some(Err(WindowTooLong { window, span }.into()));
+    if let Err(e) = WindowTooLong::check(window, span, false) {
+        return Some(Err(e.into()));
     }
     // The first rows through the pipeline: warnings, the window's checks, the nominal step.
     let h0 = (t[1] - t[0]) * ts;

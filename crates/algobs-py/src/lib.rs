@@ -19,7 +19,7 @@
 use algobs::{InputModel, MotorParams};
 use algobs_io::identify::json::IdentifyJson;
 use algobs_io::identify::{check_gain, identify as identify_log, IdentifyError, IdentifyOptions};
-use algobs_io::pipeline::columns::run_columns;
+use algobs_io::pipeline::columns::{check_window_span, run_columns};
 use algobs_io::pipeline::{self, Output, Pipeline, Prep};
 use algobs_io::read::columns::{check_row, stamp_as_read};
 use algobs_io::read::{self, log_from_columns, BadSamples, Columns};
@@ -358,8 +358,10 @@ fn estimate<'py>(
                 // The causal pass, then the centred one over the rows it prepared.
                 let mut rows = Vec::with_capacity(t.len());
                 let mut each = |o: &Output| rows.push(*o);
+                // (Its window may be up to twice the log: checked here, not by the causal pass.)
+                check_window_span(t, window, &prep, true).map_err(|e| PyErrLater::new(e, true))?;
                 let mut pipe =
-                    run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
+                    run_columns(t, x, u, NAMES, 0, options, prep, None, ARRAYS, &mut each)
                         .map_err(|e| PyErrLater::new(e, true))?;
                 algobs_io::two_sided::apply(&mut rows, &options)
                     .map_err(|e| PyErrLater::new(e, false))?;

@@ -24,6 +24,8 @@ CASES = [
     (["--precision", "f32", "--window", "0.05"], {"precision": "f32", "window": 0.05}),
     (["--mu", "2", "--detect-steps", "--window", "0.05"], {"mu": 2.0, "detect_steps": True, "window": 0.05}),
     (["--two-sided", "--mu", "2"], {"two_sided": True, "mu": 2.0}),
+    # a centred window may be up to twice the log (6 s here)
+    (["--two-sided", "--window", "9"], {"two_sided": True, "window": 9.0}),
 ]
 
 
@@ -31,6 +33,8 @@ CASES = [
     ({"precision": "f32", "window": float("inf")}, "precision f32 runs only"),
     ({"detect_steps": True, "estimator": "algebraic"}, "detect_steps runs only"),
     ({"two_sided": True, "window": float("inf")}, "two_sided runs"),
+    ({"two_sided": True, "window": 12.5}, "twice the log"),
+    ({"window": 6.5}, "longer than the log"),
     ({"precision": "f16"}, 'precision="f16"'),
     ({"step_threshold": 30.0}, "detect_steps=True"),
 ])

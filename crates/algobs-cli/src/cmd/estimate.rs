@@ -94,7 +94,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     options.bounds = args.std && !args.two_sided;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
-    check_window(window, &data, prep.time_scale)?;
+    check_window(window, &data, prep.time_scale, args.two_sided)?;
     let (mut outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
     // --two-sided: the second, centred pass over the rows the causal pass prepared.
     let two_sided = if args.two_sided {

@@ -8,6 +8,25 @@ use crate::read::columns::{check_lengths, check_row, stamp_as_read};
 use crate::read::BadSamples;
 use crate::run::{EstimateOptions, WindowTooLong};
 
+/// Refuse a finite `window` longer than the times' span ([`WindowTooLong::check`]; twice it
+/// for the two-sided estimate). Only when both ends are finite: a bad time is the row
+/// check's error.
+pub fn check_window_span(
+    t: &[f64],
+    window: Option<f64>,
+    prep: &Prep,
+    two_sided: bool,
+) -> Result<(), WindowTooLong> {
+    if let (Some(w), Some(&first), Some(&last)) = (window, t.first(), t.last()) {
+        if first.is_finite() && last.is_finite() {
+            let span =
+                stamp_as_read(last).since(&stamp_as_read(first)) * prep.time_scale.unwrap_or(1.0);
+            WindowTooLong::check(w, span, two_sided)?;
+        }
+    }
+    Ok(())
+}
+
 /// Run the pipeline over the columns `t`, `position`, `input` (named `names` in messages; row
 /// `k` is line `first_line + k` in every message, so a binding passing 0 reports 0-based
 /// indices), calling `each` with every row's results in order; the pipeline is returned for
@@ -32,17 +51,7 @@ pub fn run_columns(
     each: &mut dyn FnMut(&Output),
 ) -> Result<Pipeline, FileError> {
     check_lengths(source_name, names, [t.len(), position.len(), input.len()])?;
-    if let Some(w) = window.filter(|w| w.is_finite()) {
-        let (first, last) = (t[0], t[t.len() - 1]);
-        // Only when both ends are finite: a bad time is the row check's error.
-        if first.is_finite() && last.is_finite() {
-            let span =
-                stamp_as_read(last).since(&stamp_as_read(first)) * prep.time_scale.unwrap_or(1.0);
-            if w > span {
-                return Err(WindowTooLong { window: w, span }.into());
-            }
-        }
-    }
+    check_window_span(t, window, &prep, false)?;
     let policy: BadSamples = prep.policy;
     let mut pipe = Pipeline::new(options, prep, source_name);
     for k in 0..t.len() {

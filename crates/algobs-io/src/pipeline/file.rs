@@ -109,10 +109,11 @@ pub fn estimate_csv(
         let (pipe, first, last) = result?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
-            let span = last.since(&first) * prep.time_scale.unwrap_or(1.0);
-            if w > span {
-                return Err(WindowTooLong { window: w, span }.into());
-            }
+            WindowTooLong::check(
+                w,
+                last.since(&first) * prep.time_scale.unwrap_or(1.0),
+                false,
+            )?;
         }
         Ok(pipe)
     })
