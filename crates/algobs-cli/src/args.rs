@@ -25,6 +25,9 @@ pub enum ScenarioArg {
     /// The firmware estimators (ODrive, moteus, SimpleFOC) on a quantized 8 kHz log with a
     /// load step, creep and reversals.
     Firmware,
+    /// `estimate --two-sided` against the Kalman (Rauch-Tung-Striebel) smoother and filter on
+    /// the same model, and the causal observer, on three noisy logs.
+    Offline,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

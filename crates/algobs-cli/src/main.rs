@@ -44,7 +44,8 @@ enum Command {
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
         /// One scenario instead of the standard set: `firmware`, the velocity estimators of
-        /// ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step.
+        /// ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step; `offline`,
+        /// `estimate --two-sided` against the Kalman smoother on the same model.
         #[arg(long, value_enum)]
         scenario: Option<args::ScenarioArg>,
     },
@@ -76,6 +77,10 @@ fn main() {
             out,
             scenario: Some(args::ScenarioArg::Firmware),
         } => cmd::firmware::run(&out),
+        Command::Compare {
+            out,
+            scenario: Some(args::ScenarioArg::Offline),
+        } => cmd::offline::run(&out),
         Command::Compare {
             out,
             scenario: None,

@@ -5,6 +5,7 @@ pub mod compare;
 pub mod estimate;
 pub mod firmware;
 pub mod identify;
+pub mod offline;
 pub mod paper;
 pub mod response;
 pub mod stream;

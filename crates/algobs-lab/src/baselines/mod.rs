@@ -24,7 +24,7 @@ mod odrive;
 mod simplefoc;
 
 pub use jacobi::JacobiDifferentiator;
-pub use kalman::KalmanFilter;
+pub use kalman::{rts_smooth, KalmanFilter};
 pub use moteus::MoteusPll;
 pub use odrive::OdrivePll;
 pub use simplefoc::SimpleFocVelocity;

@@ -11,9 +11,12 @@
 //!
 //! [`firmware`] is the separate scenario of `algobs compare --scenario firmware`: the
 //! velocity estimators of ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step.
+//! [`offline`] is `--scenario offline`: `estimate --two-sided` against the Kalman smoother on
+//! the same model.
 
 pub mod firmware;
 mod lineup;
+pub mod offline;
 mod table;
 
 pub use table::markdown;

@@ -99,6 +99,10 @@ fn y_axis(p: &Panel) -> YAxis {
             hi = hi.max(a[a.len() - 1]);
             lo = lo.min(a[a.len() / 100]);
         }
+        // A range given for panels to compare (positive: the absolute values' range).
+        if let Some((l, h)) = p.y_range.filter(|(l, h)| *l > 0.0 && h > l) {
+            (lo, hi) = (l, h);
+        }
         let (mut lo, hi) = if hi.is_finite() {
             (lo.log10().floor(), hi.log10().ceil())
         } else {

@@ -1,0 +1,62 @@
+//! `algobs compare --scenario offline` end to end: the table on stdout and in its files, every
+//! estimator on every log, the figure, and what it shows (run with `--nocapture` to see the
+//! table): the two-sided estimate at the window it picks without the truth is the smoother's
+//! equal where the model holds without friction jumps, and far ahead of it at reversals,
+//! where it has the switch model and the smoother's random-walk disturbance does not.
+
+use std::process::Command;
+
+#[test]
+fn offline_scenario_writes_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("off");
+    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
+        .args([
+            "compare",
+            "--scenario",
+            "offline",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    eprintln!("{stdout}");
+    let rows: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare_offline.json")).unwrap())
+            .unwrap();
+    let md = std::fs::read_to_string(out.join("compare_offline.md")).unwrap();
+    assert_eq!(
+        md.trim_end(),
+        stdout.split("\nOutputs in").next().unwrap().trim_end()
+    );
+    let rms = |log: &str, estimator: &str| -> f64 {
+        rows.iter()
+            .find(|r| r["log"].as_str().unwrap().starts_with(log) && r["estimator"] == estimator)
+            .unwrap_or_else(|| panic!("{log} {estimator}"))["velocity_rms"]
+            .as_f64()
+            .unwrap()
+    };
+    for log in ["(a)", "(b)", "(c)"] {
+        let two = rms(log, "algobs --two-sided");
+        let smoother = rms(log, "Kalman RTS smoother, same model");
+        let filter = rms(log, "Kalman filter, same model (causal)");
+        let causal = rms(log, "algobs finite-memory (causal)");
+        assert!(two > 0.0 && two.is_finite());
+        // Offline beats causal, for the Kalman filter and for algobs.
+        assert!(smoother < filter && two < 0.2 * causal, "{log}");
+        if log == "(b)" {
+            assert!(two < 0.05 * smoother, "{log}: {two} vs {smoother}");
+        } else {
+            assert!(
+                (two / smoother - 1.0).abs() < 0.1,
+                "{log}: {two} vs {smoother}"
+            );
+        }
+    }
+    let svg = std::fs::read_to_string(out.join("compare_offline.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("Kalman RTS smoother"));
+    assert!(out.join("compare_offline.png").exists());
+    assert!(!out.join("compare.json").exists());
+}
