@@ -247,20 +247,8 @@ pub struct EstimateArgs {
     /// prints the response, `crates/algobs-lab/src/response.rs` the mapping).
     #[arg(long, value_name = "HZ", conflicts_with = "window")]
     pub bandwidth: Option<f64>,
-    /// The two-sided (centred) estimate for a recorded log: each row's window reaches T/2
-    /// before and after it (--window is its whole span), exact for the model and of minimum
-    /// variance on that window; every row gets an estimate (half windows at the ends and at
-    /// restarts). Reads the whole log.
-    #[arg(long)]
-    pub two_sided: bool,
-    /// Add the column `velocity_std`: the velocity's standard deviation, the window's
-    /// Cramer-Rao bound times the position noise (--noise, or for --two-sided each window's
-    /// residual). Reads the whole log.
-    #[arg(long)]
-    pub std: bool,
-    /// The position noise's standard deviation (the position's unit) for --std.
-    #[arg(long, value_name = "SIGMA", requires = "std")]
-    pub noise: Option<f64>,
+    #[command(flatten)]
+    pub offline: OfflineArgs,
     /// Identify A, B, Coulomb and offset from the log first (no --a/--b needed, and they are
     /// ignored if given); adds the column `friction` (the identified friction at the estimated
     /// direction) and uses the identified Coulomb coefficient for the switch model.
@@ -341,10 +329,20 @@ pub struct StreamArgs {
     /// Stop at the first bad line instead of reporting and skipping it.
     #[arg(long)]
     pub strict: bool,
-    /// The two-sided (centred) estimate of `estimate --two-sided`, byte for byte, a fixed lag
-    /// behind the input: a row comes out once the input is T/2 past it per pass (--window is
-    /// the whole span T; 3 passes with --mu, 1.5 T behind; 1 pass without, T/2), in memory
-    /// of that many rows; the last rows come out at the end of the input.
+    #[command(flatten)]
+    pub offline: OfflineArgs,
+}
+
+/// `--two-sided`, `--std` and `--noise` (of `estimate` and `stream`).
+#[derive(Args)]
+pub struct OfflineArgs {
+    /// The two-sided (centred) estimate for a recorded log: each row's window reaches T/2
+    /// before and after it (--window is its whole span T, up to twice the log), exact for the
+    /// model and of minimum variance on that window; every row gets an estimate (half windows
+    /// at the ends and at restarts). `estimate` reads the whole log; `stream` gives the same
+    /// rows a fixed lag behind its input: T/2 per pass of the friction switch's directions
+    /// (3 passes with --mu, 1.5 T; 1 without, T/2), in memory of that many rows, the last
+    /// ones at the end of the input.
     #[arg(long)]
     pub two_sided: bool,
     /// Add the column `velocity_std`: the velocity's standard deviation, the window's

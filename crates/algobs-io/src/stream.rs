@@ -144,7 +144,13 @@ impl Stream {
     /// The end of the input: the rows still waiting for their two-sided estimates, one per
     /// line (`None` when there are none).
     pub fn finish(&mut self) -> Result<Option<String>, StreamError> {
-        let mut text = String::new();
+        self.rows_out(None)
+    }
+
+    /// The rows that `row` (`None`: the end of the input) completes, one per line (`None`
+    /// when there are none): `row` itself without `--two-sided`.
+    fn rows_out(&mut self, row: Option<Row>) -> Result<Option<String>, StreamError> {
+        let mut text = String::with_capacity(112);
         let Self {
             two_sided,
             pipeline,
@@ -152,12 +158,19 @@ impl Stream {
             two_sided_missing,
             ..
         } = self;
-        if let Some(lag) = two_sided {
-            lag.finish(&mut |row, e| {
-                Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, Some(e))
-            })
-            .map_err(two_sided_error)?;
+        let mut done = |row: Row, e| {
+            Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, e);
+        };
+        match (two_sided, row) {
+            (None, Some(row)) => {
+                done(row, None);
+                Ok(())
+            }
+            (None, None) => Ok(()),
+            (Some(lag), Some(row)) => lag.push(row, &mut |row, e| done(row, Some(e))),
+            (Some(lag), None) => lag.finish(&mut |row, e| done(row, Some(e))),
         }
+        .map_err(two_sided_error)?;
         Ok((!text.is_empty()).then_some(text))
     }
 
@@ -297,28 +310,8 @@ impl Stream {
             echo: [v[0], v[1], v[2]],
             output: out,
         };
-        let mut text = String::with_capacity(112);
-        let Self {
-            two_sided,
-            pipeline,
-            std,
-            two_sided_missing,
-            ..
-        } = self;
-        match two_sided {
-            None => Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, None),
-            Some(lag) => {
-                lag.push(row, &mut |row, e| {
-                    Self::add_row(&mut text, pipeline, *std, two_sided_missing, &row, Some(e))
-                })
-                .map_err(two_sided_error)?;
-                if text.is_empty() {
-                    // (The row waits; the caller prints nothing for now.)
-                    return Ok(None);
-                }
-            }
-        }
-        Ok(Some(text))
+        // (With --two-sided the row may wait: then the caller prints nothing for now.)
+        self.rows_out(Some(row))
     }
 }
 

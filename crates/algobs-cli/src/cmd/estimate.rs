@@ -44,7 +44,10 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     // Without --identify nothing needs the whole log: a CSV file streams through (a figure
     // from the rows a min/max decimation keeps).
     // (--two-sided and --std need the whole log too.)
-    if !args.identify && !args.two_sided && !args.std && read::is_mat(&args.input).is_ok_and(|m| !m)
+    if !args.identify
+        && !args.offline.two_sided
+        && !args.offline.std
+        && read::is_mat(&args.input).is_ok_and(|m| !m)
     {
         return streamed(args, output, prep);
     }
@@ -88,16 +91,16 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         _ => (estimator, window),
     };
     let mut options = estimator.options(model, id.as_ref())?;
-    if args.two_sided {
+    if args.offline.two_sided {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }
-    options.bounds = args.std && !args.two_sided;
+    options.bounds = args.offline.std && !args.offline.two_sided;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
-    check_window(window, &data, prep.time_scale, args.two_sided)?;
+    check_window(window, &data, prep.time_scale, args.offline.two_sided)?;
     let (mut outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
     // --two-sided: the second, centred pass over the rows the causal pass prepared.
-    let two_sided = if args.two_sided {
+    let two_sided = if args.offline.two_sided {
         Some(two_sided::apply(&mut outputs, &options).map_err(|e| anyhow::anyhow!("{e}"))?)
     } else {
         None
@@ -168,17 +171,17 @@ fn velocity_std_column(
     outputs: &[pipeline::Output],
     two_sided: Option<&[Option<algobs::finite_memory::TwoSidedEstimate>]>,
 ) -> Result<Option<Vec<String>>> {
-    if !args.std {
+    if !args.offline.std {
         return Ok(None);
     }
-    two_sided::check_std(args.noise, two_sided.is_some()).map_err(anyhow::Error::msg)?;
+    two_sided::check_std(args.offline.noise, two_sided.is_some()).map_err(anyhow::Error::msg)?;
     Ok(Some(
         outputs
             .iter()
             .enumerate()
             .map(|(k, o)| {
                 let ts = two_sided.map(|ts| ts[k].as_ref());
-                two_sided::velocity_std_text(o, ts, args.noise)
+                two_sided::velocity_std_text(o, ts, args.offline.noise)
             })
             .collect(),
     ))

@@ -13,23 +13,24 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     let mut options = args
         .estimator
         .options(args.columns.input_model.model(), None)?;
-    if args.two_sided {
+    if args.offline.two_sided {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }
-    if args.std {
-        two_sided::check_std(args.noise, args.two_sided).map_err(anyhow::Error::msg)?;
+    if args.offline.std {
+        two_sided::check_std(args.offline.noise, args.offline.two_sided)
+            .map_err(anyhow::Error::msg)?;
     }
-    options.bounds = args.std && !args.two_sided;
+    options.bounds = args.offline.std && !args.offline.two_sided;
     if let Some(h) = args.step {
         prep.step = Some(h);
         prep.check_step()?;
     }
     let mut stream = Stream::new(args.columns.columns(), options, prep);
-    if args.two_sided {
+    if args.offline.two_sided {
         stream.set_two_sided().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
-    if args.std {
-        stream.set_std(args.noise);
+    if args.offline.std {
+        stream.set_std(args.offline.noise);
     }
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();

@@ -275,12 +275,12 @@ mod tests {
         );
     }
 
-    /// A noisy log of `theta'' + B theta' + gamma = A V` (RK4 with 20 sub-steps, not the
-    /// filter's sampled model), 1 kHz, `V = 0.5 + 0.3 sin(2 pi 2 t)`.
+    /// A noisy log of `theta'' + B theta' + gamma = A V` (Dormand-Prince with 20 sub-steps, not
+    /// the filter's sampled model), 1 kHz, `V = 0.5 + 0.3 sin(2 pi 2 t)`.
     fn noisy_log(n: usize, sigma: f64) -> (Vec<Sample>, Vec<f64>) {
         let (a, b, gamma) = (61.14, 15.14, 1.5);
         let input = |t: f64| 0.5 + 0.3 * (2.0 * core::f64::consts::PI * 2.0 * t).sin();
-        let f = |t: f64, x: [f64; 2]| [x[1], a * input(t) - b * x[1] - gamma];
+        let mut f = |t: f64, x: &[f64; 2]| [x[1], a * input(t) - b * x[1] - gamma];
         let mut noise = crate::noise::GaussianNoise::new(sigma, 4);
         let (mut x, h) = ([0.0f64, 0.0], 1e-3);
         let (mut samples, mut truth) = (Vec::new(), Vec::new());
@@ -288,22 +288,8 @@ mod tests {
             let t = k as f64 * h;
             samples.push(Sample::new(t, x[0] + noise.sample(), input(t)));
             truth.push(x[1]);
-            let hs = h / 20.0;
             for j in 0..20 {
-                let s = t + j as f64 * hs;
-                let k1 = f(s, x);
-                let k2 = f(
-                    s + hs / 2.0,
-                    [x[0] + hs / 2.0 * k1[0], x[1] + hs / 2.0 * k1[1]],
-                );
-                let k3 = f(
-                    s + hs / 2.0,
-                    [x[0] + hs / 2.0 * k2[0], x[1] + hs / 2.0 * k2[1]],
-                );
-                let k4 = f(s + hs, [x[0] + hs * k3[0], x[1] + hs * k3[1]]);
-                for i in 0..2 {
-                    x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
+                x = crate::ode::dormand_prince_step(&mut f, t + j as f64 * h / 20.0, &x, h / 20.0);
             }
         }
         (samples, truth)
