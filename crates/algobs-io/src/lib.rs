@@ -36,6 +36,10 @@
 //! - [`pipeline`]: the one per-sample path of `estimate` and `stream` (time base, units,
 //!   unwrapping, gaps, held input, the estimator, output rows);
 //! - [`stream`]: line-by-line estimation for a live rig;
+//! - [`two_sided`]: `--two-sided`, the centred estimate over a log the pipeline has read
+//!   ([`two_sided::apply`]) or a fixed lag behind a stream ([`two_sided::Lagged`]), and the
+//!   `velocity_std` column;
+//! - [`single`]: `--precision f32`, the single-precision core on the rows' steps;
 //! - [`identify`]: A, B, Coulomb friction and offset from a log (modulating functions), with
 //!   its small dense linear algebra ([`identify::linalg`]);
 //! - [`write`](mod@write): atomic file writing and CSV number formatting;
@@ -43,7 +47,7 @@
 //! - [`sim`]: the DC motor, its inputs, noise, and open- and closed-loop runs.
 //!
 //! ## What the bindings call
-//! - **Python** (next): [`read::read_log_with`] (a file to a [`read::Log`]),
+//! - **Python** (`crates/algobs-py`): [`read::read_log_with`] (a file to a [`read::Log`]),
 //!   [`pipeline::run`] with [`run::EstimateOptions`] (a log to estimates, exactly what
 //!   `algobs estimate` computes), [`pipeline::columns::run_columns`] (the same on arrays,
 //!   each row checked as the reader checks it; `crates/algobs-py` calls it),

@@ -46,6 +46,10 @@
 //!   position increments ([`WrappingCounter`] for encoder and timer registers);
 //! - [`GrowingWindowObserver`]: the window that never closes (all data since the last
 //!   reversal), at the Cramer-Rao bound of all that data;
+//! - [`finite_memory::two_sided`] (feature `alloc`): the same exact regression on a window
+//!   centred at each sample of a recorded log, and [`finite_memory::TwoSidedLag`], the same
+//!   numbers as a stream a fixed lag behind it;
+//! - [`finite_memory::LoadStepObserver`]: the window with a load-step detector;
 //! - [`CoulombEstimator`] (eq. 21) and [`PdController`] (eqs. 22-27);
 //! - [`StepModel`]: the exact sampled model of one step, which every model-based estimator
 //!   here shares (and a Kalman filter could use).

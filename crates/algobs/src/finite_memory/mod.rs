@@ -104,7 +104,7 @@ pub use kernels::FiniteMemoryKernels;
 pub use observer::FiniteMemoryObserver;
 pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
 #[cfg(feature = "alloc")]
-pub use steps::{LoadStepObserver, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
+pub use steps::{LoadStepObserver, CONFIRM, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 #[cfg(feature = "alloc")]
 pub use two_sided::{two_sided, two_sided_refined, TwoSidedEstimate};
