@@ -1,8 +1,8 @@
 //! `algobs compare --scenario offline` end to end: the table on stdout and in its files, every
 //! estimator on every log, the figure, and what it shows (run with `--nocapture` to see the
 //! table): the two-sided estimate at the window it picks without the truth is the smoother's
-//! equal where the model holds without friction jumps, and far ahead of it at reversals,
-//! where it has the switch model and the smoother's random-walk disturbance does not.
+//! equal where the friction is a constant (one direction), and far ahead of it at reversals,
+//! where algobs has the switch model and the smoother's random-walk disturbance does not.
 
 use std::process::Command;
 
@@ -40,8 +40,8 @@ fn offline_scenario_writes_its_table() {
     };
     for log in ["(a)", "(b)", "(c)"] {
         let two = rms(log, "algobs --two-sided");
-        let smoother = rms(log, "Kalman RTS smoother, same model");
-        let filter = rms(log, "Kalman filter, same model (causal)");
+        let smoother = rms(log, "Kalman RTS smoother (true A, B; no Coulomb term)");
+        let filter = rms(log, "Kalman filter (true A, B; no Coulomb term; causal)");
         let causal = rms(log, "algobs finite-memory (causal)");
         assert!(two > 0.0 && two.is_finite());
         // Offline beats causal, for the Kalman filter and for algobs.

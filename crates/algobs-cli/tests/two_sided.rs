@@ -158,19 +158,23 @@ fn stream_two_sided_is_estimate_two_sided_byte_for_byte() {
             assert!(not.is_empty(), "{extra:?}: {not:?}");
         }
     }
-    // A 50 ms gap and a NaN, each under restart.
+    // Under restart: a bad first row; a 0.1 s gap (beyond the default --max-gap, a quarter
+    // window); a NaN; and two NaNs 3 rows apart (a segment of 2 rows, too short for any
+    // estimate). Each ends a segment in both commands.
     let mut text = noisy(
         &truth
             .iter()
             .enumerate()
-            .filter(|(k, _)| !(1500..1550).contains(k))
+            .filter(|(k, _)| !(1500..1600).contains(k))
             .map(|(_, r)| *r)
             .collect::<Vec<_>>(),
     );
-    let row = &truth[800];
-    let at = text.find(&format!("\n{},", row[0])).unwrap() + 1;
-    let end = at + text[at..].find('\n').unwrap();
-    text.replace_range(at..end, &format!("{},NaN,{}", row[0], row[2]));
+    for k in [0, 800, 1200, 1203] {
+        let row = &truth[k];
+        let at = text.find(&format!("\n{},", row[0])).unwrap() + 1;
+        let end = at + text[at..].find('\n').unwrap();
+        text.replace_range(at..end, &format!("{},NaN,{}", row[0], row[2]));
+    }
     let p = write(dir.path(), "gap_nan.csv", &text);
     let args = [
         "--window",
@@ -183,9 +187,22 @@ fn stream_two_sided_is_estimate_two_sided_byte_for_byte() {
         "restart",
     ];
     let out = stream_equals_estimate(&p, &args);
-    let missing = fields(&out).iter().filter(|f| f[5] != "1").count();
-    assert_eq!(missing, 1, "only the NaN row has no estimate");
-    eprintln!("stream --two-sided = estimate --two-sided byte for byte (jitter, --mu, --std, a gap and a NaN under restart)");
+    let rows = fields(&out);
+    let missing: Vec<usize> = (0..rows.len()).filter(|&k| rows[k][5] != "1").collect();
+    assert_eq!(
+        missing,
+        vec![0, 800, 1200, 1201, 1202, 1203],
+        "the NaN rows and the two rows between two of them"
+    );
+    let restarted: Vec<usize> = (0..rows.len()).filter(|&k| rows[k][7] == "1").collect();
+    assert!(
+        restarted.contains(&1500),
+        "the row after the gap: {restarted:?}"
+    );
+    // A window between the log's span and twice it (3 s of log, 4 s).
+    let p = write(dir.path(), "jitter.csv", &noisy(&truth));
+    stream_equals_estimate(&p, &["--window", "4", "--two-sided", "--mu", "2"]);
+    eprintln!("stream --two-sided = estimate --two-sided byte for byte (jitter, --mu, --std; under restart a bad first row, a gap, NaNs, a 2-row segment; a 4 s window on 3 s)");
 }
 
 #[test]

@@ -417,7 +417,7 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
 /// A finite window longer than the log.
 #[derive(Debug, thiserror::Error)]
 #[error("--window {window} s is longer than {}", if *two_sided {
-    format!("twice the log ({span} s), the longest window --two-sided can use (each row's then covers the whole log): use --window <= {}", 2.0 * span)
+    format!("twice the log's span of {span} s, the longest window --two-sided can use (each row's window then covers the whole log): use --window <= {}", 2.0 * span)
 } else {
     format!("the log ({span} s): use a shorter --window")
 })]

@@ -6,8 +6,11 @@
 //! `algobs stream` and read the estimates back as they come.
 //!
 //! With [`Stream::set_two_sided`] the rows come out a fixed lag behind, with the two-sided
-//! estimate of `estimate --two-sided`, byte for byte ([`crate::two_sided::Lagged`]); a line
-//! in may then give no row or several, and [`Stream::finish`] gives the last ones.
+//! estimate of `estimate --two-sided`, byte for byte where `estimate` accepts the options (a
+//! stream cannot refuse a window longer than twice a log it has not seen: rows of a segment
+//! shorter than half the window get no estimate and the warning says so)
+//! ([`crate::two_sided::Lagged`]); a line in may then give no row or several, and
+//! [`Stream::finish`] gives the last ones.
 
 use crate::pipeline::{Pipeline, PipelineError, Prep};
 use crate::read::row::{self, FieldError, Header};
@@ -53,6 +56,14 @@ pub enum StreamError {
     /// A row that stops the run (a gap, a wrap jump, a window too short for the step).
     #[error(transparent)]
     Pipeline(#[from] PipelineError),
+    /// A row the two-sided estimate cannot take (it stops the run).
+    #[error("stdin: line {line}: {source}")]
+    TwoSided {
+        /// 1-based line number.
+        line: u64,
+        /// Why.
+        source: ParamError,
+    },
 }
 
 /// The streaming state: column positions, the pipeline, the previous time stamp.
@@ -150,6 +161,7 @@ impl Stream {
     /// The rows that `row` (`None`: the end of the input) completes, one per line (`None`
     /// when there are none): `row` itself without `--two-sided`.
     fn rows_out(&mut self, row: Option<Row>) -> Result<Option<String>, StreamError> {
+        let line = self.line;
         let mut text = String::with_capacity(112);
         let Self {
             two_sided,
@@ -170,7 +182,7 @@ impl Stream {
             (Some(lag), Some(row)) => lag.push(row, &mut |row, e| done(row, Some(e))),
             (Some(lag), None) => lag.finish(&mut |row, e| done(row, Some(e))),
         }
-        .map_err(two_sided_error)?;
+        .map_err(|source| StreamError::TwoSided { line, source })?;
         Ok((!text.is_empty()).then_some(text))
     }
 
@@ -203,10 +215,12 @@ impl Stream {
         &mut self.pipeline
     }
 
-    /// Feed one line (with or without its line end); `Ok(Some(row))` is the line to print,
-    /// `Ok(None)` for the header, a blank line or a comment (`#`), `Err(BadLine)` for a line
-    /// that was not used (the state is unchanged, the stream can go on), any other `Err` stops
-    /// the run.
+    /// Feed one line (with or without its line end); `Ok(Some(rows))` is the text to print
+    /// (one row per line in; with [`Stream::set_two_sided`] the rows this line completes, one
+    /// or more lines), `Ok(None)` for the header, a blank line or a comment (`#`), or a row
+    /// that waits, `Err(BadLine)` for a line that was not used (the state is unchanged, the
+    /// stream can go on), any other `Err` stops the run ([`Stream::finish`] still gives the
+    /// rows that wait, as the end of their segment).
     pub fn push(&mut self, text: &str) -> Result<Option<String>, StreamError> {
         self.push_line(text.as_bytes(), false)
     }
@@ -313,10 +327,4 @@ impl Stream {
         // (With --two-sided the row may wait: then the caller prints nothing for now.)
         self.rows_out(Some(row))
     }
-}
-
-/// The two-sided estimate's error as a stream error (a time that does not increase cannot
-/// reach it: the stream refuses such lines first).
-fn two_sided_error(e: ParamError) -> StreamError {
-    StreamError::Pipeline(PipelineError::Params(e))
 }

@@ -13,7 +13,8 @@
 //! while [`algobs::finite_memory::TwoSidedLag`] (the same numbers, bit for bit) is a fixed lag
 //! behind them, `T/2` per pass (three passes with a Coulomb coefficient: `1.5 T`, one without),
 //! and leave it in order with their estimates; a restart or a bad row ends the segment, as in
-//! [`apply`]. Memory: the rows of `(passes + 1) T/2` and one window of samples per pass.
+//! [`apply`]. Memory: the rows of `(passes + 1) T/2` and up to two windows of samples per
+//! pass.
 
 use std::collections::VecDeque;
 
@@ -202,8 +203,15 @@ impl Lagged {
         let direction = first_direction(&row.output, &self.options);
         self.waiting.push_back(row);
         let waiting = &mut self.waiting;
-        self.lag
-            .push(sample, direction, &mut |e| Self::give(waiting, e, done))
+        let pushed = self
+            .lag
+            .push(sample, direction, &mut |e| Self::give(waiting, e, done));
+        if pushed.is_err() {
+            // The lag refused the sample (it gives no estimate for it, and none of its own
+            // newest sample on any push): the row is not waiting.
+            self.waiting.pop_back();
+        }
+        pushed
     }
 
     /// The end of the stream (or of a segment): every waiting row, in order.
@@ -305,6 +313,44 @@ mod tests {
         rows += stream.finish().unwrap().unwrap().lines().count();
         assert_eq!(rows, 20_000);
         assert_eq!(stream.missing_summary(), None);
+    }
+
+    #[test]
+    fn a_sample_the_lag_refuses_leaves_no_row_waiting() {
+        // Times equal in f64 reach the lag only if the stamps differ beyond f64's precision;
+        // the refused row must not wait, or every later row would get its successor's estimate.
+        let options = EstimateOptions::new(
+            EstimatorKind::FiniteMemory { window: 0.05 },
+            MotorParams::PAPER,
+        );
+        let row = |t: f64| Row {
+            echo: [t, 0.0, 0.0],
+            output: Output {
+                estimate: Estimate::NOT_READY,
+                restarted: false,
+                sample: Some(algobs::Sample::new(t, (3.0 * t).sin(), 0.5)),
+                velocity_factor: None,
+            },
+        };
+        let mut lag = Lagged::new(&options).unwrap();
+        let mut out: Vec<(f64, Option<TwoSidedEstimate>)> = Vec::new();
+        let mut done = |r: Row, e| out.push((r.echo[0], e));
+        for k in 0..400 {
+            lag.push(row(k as f64 * 1e-3), &mut done).unwrap();
+            if k == 199 {
+                assert!(lag.push(row(k as f64 * 1e-3), &mut done).is_err());
+            }
+        }
+        lag.finish(&mut done).unwrap();
+        let samples: Vec<_> = (0..400)
+            .map(|k| row(k as f64 * 1e-3).output.sample.unwrap())
+            .collect();
+        let config = config(&options).unwrap();
+        let batch = algobs::finite_memory::two_sided(&config, &samples, &[0.0; 400]).unwrap();
+        assert_eq!(out.len(), 400);
+        for (k, (t, e)) in out.iter().enumerate() {
+            assert_eq!((*t, *e), (k as f64 * 1e-3, batch[k]), "row {k}");
+        }
     }
 
     #[test]

@@ -358,8 +358,12 @@ fn estimate<'py>(
                 // The causal pass, then the centred one over the rows it prepared.
                 let mut rows = Vec::with_capacity(t.len());
                 let mut each = |o: &Output| rows.push(*o);
-                // (Its window may be up to twice the log: checked here, not by the causal pass.)
-                check_window_span(t, window, &prep, true).map_err(|e| PyErrLater::new(e, true))?;
+                // (Its window may be up to twice the log: checked here, not by the causal pass,
+                // which checks the arrays' lengths first.)
+                if x.len() == t.len() && u.len() == t.len() {
+                    check_window_span(t, window, &prep, true)
+                        .map_err(|e| PyErrLater::new(e, true))?;
+                }
                 let mut pipe =
                     run_columns(t, x, u, NAMES, 0, options, prep, None, ARRAYS, &mut each)
                         .map_err(|e| PyErrLater::new(e, true))?;

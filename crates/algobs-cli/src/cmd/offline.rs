@@ -14,7 +14,7 @@ pub fn run(out: &Path) -> Result<()> {
     let rows = offline::run(|s| bar.set_message(format!("comparing: {s}")));
     bar.finish_and_clear();
     let md = format!(
-        "# algobs compare --scenario offline\n\n`estimate --two-sided` against the Rauch-Tung-Striebel smoother of the Kalman filter on the same model (the true A and B, the true noise, the disturbance a random walk of intensity q tuned on the truth), the filter itself and algobs' causal observer. Velocity RMS error (rad/s) from {} s on. See `crates/algobs-lab/src/compare/offline.rs`; the model-free offline differentiators (PyNumDiff, scipy) are in `scripts/compare_pynumdiff.sh`.\n{}",
+        "# algobs compare --scenario offline\n\n`estimate --two-sided` against the Rauch-Tung-Striebel smoother of the Kalman filter (the true A and B, the true noise, no Coulomb term: the friction in its disturbance, a random walk of intensity q tuned on the truth; algobs is given --mu on the reversals log), the filter itself and algobs' causal observer. Velocity RMS error (rad/s) from {} s on. See `crates/algobs-lab/src/compare/offline.rs`; the model-free offline differentiators (PyNumDiff, scipy) are in `scripts/compare_pynumdiff.sh`.\n{}",
         offline::FROM,
         offline::markdown(&rows)
     );

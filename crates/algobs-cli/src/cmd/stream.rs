@@ -63,7 +63,15 @@ pub fn run(args: &StreamArgs) -> Result<()> {
                 eprintln!("warning: {e} (skipped)");
                 skipped += 1;
             }
-            Err(e) => return Err(e.into()),
+            Err(e) => {
+                // The rows that wait for their two-sided estimates come out first, as the end
+                // of their segment (as the rows before the error do without --two-sided).
+                if let Ok(Some(rows)) = stream.finish() {
+                    writeln!(out, "{rows}")?;
+                    out.flush()?;
+                }
+                return Err(e.into());
+            }
         }
         out.flush()?;
     }

@@ -1,7 +1,8 @@
-//! `algobs compare --scenario offline`: `estimate --two-sided` against the offline estimators a
-//! user with the same model would reach for, on the three logs of issue 16's PyNumDiff table
-//! (`scripts/compare_pynumdiff.py`, which compares the model-free differentiators of PyNumDiff
-//! and scipy and needs Python; this scenario needs nothing but algobs and runs in seconds).
+//! `algobs compare --scenario offline`: `estimate --two-sided` against the Kalman filter's
+//! Rauch-Tung-Striebel smoother given the same A and B, on the three logs of issue 16's
+//! PyNumDiff table (`scripts/compare_pynumdiff.py`, which compares the model-free
+//! differentiators of PyNumDiff and scipy and needs Python; this scenario needs nothing but
+//! algobs and runs in seconds).
 //!
 //! Logs ([`logs`], the lab's simulator: Dormand-Prince sub-steps with Karnopp stick-slip,
 //! independent of the estimators' exact sampled model; white position noise):
@@ -18,10 +19,13 @@
 //!   log, and the truth-best window of the grid;
 //! - algobs' causal finite-memory observer, the truth-best window of the grid (one that fills
 //!   by [`FROM`], so that every scored row has an estimate);
-//! - the Rauch-Tung-Striebel smoother of the Kalman filter on the same model
-//!   ([`crate::baselines::rts_smooth`]; `Gamma` a random walk, the true noise variance), its
-//!   intensity `q` tuned on the truth over [`Q_GRID`]: the most favourable setting for it;
-//! - the Kalman filter itself at that `q` and at its own truth-best `q` (causal).
+//! - the Rauch-Tung-Striebel smoother of the Kalman filter ([`crate::baselines::rts_smooth`];
+//!   the true noise variance, `Gamma` a random walk whose intensity `q` is tuned on the truth
+//!   over [`Q_GRID`]: the most favourable setting for it). It has no Coulomb term: the
+//!   friction is in its disturbance, as in a user's usual Kalman filter, while algobs is given
+//!   `--mu` on log (b); so on (b) the comparison measures what the friction-switch model is
+//!   worth, on (a) and (c) (one direction: the friction a constant) the two estimators alone;
+//! - the Kalman filter itself at its own truth-best `q` (causal).
 
 use crate::baselines::{rts_smooth, KalmanFilter};
 use crate::plant::Plant;
@@ -141,7 +145,16 @@ pub struct OfflineRow {
     pub setting: String,
     /// Velocity RMS error from [`FROM`] on (rad/s).
     pub velocity_rms: f64,
+    /// The setting's number: the window (s) for algobs, `q` for the Kalman rows.
+    pub value: f64,
 }
+
+/// The rows' estimator names.
+pub const TWO_SIDED: &str = "algobs --two-sided";
+/// The smoother's row.
+pub const RTS: &str = "Kalman RTS smoother (true A, B; no Coulomb term)";
+/// The filter's row.
+pub const KF: &str = "Kalman filter (true A, B; no Coulomb term; causal)";
 
 /// The velocity RMS error from [`FROM`] on (`NaN` if a row there has no estimate).
 pub fn rms(traj: &Trajectory, est: &[Estimate]) -> f64 {
@@ -222,12 +235,14 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<OfflineRow> {
     for log in logs() {
         progress(log.name);
         let span = log.traj.t[log.traj.t.len() - 1] - log.traj.t[0];
-        let row = |estimator: &str, setting: String, velocity_rms: f64| OfflineRow {
-            log: log.name.into(),
-            estimator: estimator.into(),
-            setting,
-            velocity_rms,
-        };
+        let row =
+            |estimator: &str, setting: String, (value, velocity_rms): (f64, f64)| OfflineRow {
+                log: log.name.into(),
+                estimator: estimator.into(),
+                setting,
+                velocity_rms,
+                value,
+            };
         let grid: Vec<(f64, f64, f64)> = WINDOWS
             .iter()
             .filter(|&&w| w <= 2.0 * span + 1e-9)
@@ -250,17 +265,17 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<OfflineRow> {
             String::new()
         };
         rows.push(row(
-            "algobs --two-sided",
+            TWO_SIDED,
             format!(
                 "window {} s{mu} (least mean velocity_std, no truth)",
                 pick.0
             ),
-            pick.1,
+            (pick.0, pick.1),
         ));
         rows.push(row(
-            "algobs --two-sided",
+            TWO_SIDED,
             format!("window {} s{mu} (truth-best of the grid)", oracle.0),
-            oracle.1,
+            (oracle.0, oracle.1),
         ));
         let causal = WINDOWS
             .iter()
@@ -275,19 +290,19 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<OfflineRow> {
                 "window {} s{mu} (truth-best of the grid; it must fill by {FROM} s)",
                 causal.0
             ),
-            causal.1,
+            causal,
         ));
-        let (q, e) = best_q(&log, smoother);
+        let q = best_q(&log, smoother);
         rows.push(row(
-            "Kalman RTS smoother, same model",
-            format!("q {q:.3e} (truth-best of the grid)"),
-            e,
+            RTS,
+            format!("q {:.3e} (truth-best of the grid)", q.0),
+            q,
         ));
-        let (qf, ef) = best_q(&log, filter);
+        let qf = best_q(&log, filter);
         rows.push(row(
-            "Kalman filter, same model (causal)",
-            format!("q {qf:.3e} (truth-best of the grid)"),
-            ef,
+            KF,
+            format!("q {:.3e} (truth-best of the grid)", qf.0),
+            qf,
         ));
     }
     rows
@@ -324,22 +339,13 @@ pub fn figure(rows: &[OfflineRow]) -> Figure {
     let logs = logs();
     let log = &logs[1];
     let t = &log.traj;
-    let setting = |estimator: &str| {
+    let value = |estimator: &str| {
         rows.iter()
             .find(|r| r.log == log.name && r.estimator == estimator)
-            .map(|r| r.setting.clone())
-            .unwrap_or_default()
+            .map(|r| r.value)
+            .expect("the rows of run()")
     };
-    let number = |s: &str, key: &str| -> f64 {
-        s.split(key)
-            .nth(1)
-            .and_then(|r| r.split_whitespace().next())
-            .and_then(|v| v.trim_end_matches(',').parse().ok())
-            .expect("the setting names its number")
-    };
-    let window = number(&setting("algobs --two-sided"), "window ");
-    let q_rts = number(&setting("Kalman RTS smoother, same model"), "q ");
-    let q_kf = number(&setting("Kalman filter, same model (causal)"), "q ");
+    let (window, q_rts, q_kf) = (value(TWO_SIDED), value(RTS), value(KF));
     let error = |e: Vec<Estimate>| -> Vec<f64> {
         e.iter()
             .zip(&t.omega)
@@ -360,7 +366,7 @@ pub fn figure(rows: &[OfflineRow]) -> Figure {
             error(algobs(log, window, true).0),
         ),
         (
-            format!("Kalman RTS smoother, same model, q {q_rts:.2e}"),
+            format!("Kalman RTS smoother (true A, B; no Coulomb term), q {q_rts:.2e}"),
             Role::Kalman,
             error(smoother(log, q_rts)),
         ),
@@ -370,7 +376,7 @@ pub fn figure(rows: &[OfflineRow]) -> Figure {
             error(algobs(log, 0.2, false).0),
         ),
         (
-            format!("Kalman filter (causal), same model, q {q_kf:.2e}"),
+            format!("Kalman filter (true A, B; no Coulomb term; causal), q {q_kf:.2e}"),
             Role::Jacobi,
             error(filter(log, q_kf)),
         ),

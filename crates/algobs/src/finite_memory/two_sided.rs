@@ -41,8 +41,10 @@
 //! the window's start or end (so a half of the window lies inside the segment). A log's first
 //! and last samples get one, from a one-sided half window, with the larger factor that says
 //! so, on uneven times too (where the samples after the first may span a little less than
-//! `T/2`); a segment shorter than half the window gets none. Each estimate re-sums its
-//! window: `O(N)` per sample with one `expm1` per sample of the window, offline.
+//! `T/2`); a segment shorter than half the window gets none. (With a `--max-gap` of half a
+//! window or more, a few samples beside a gap can carry an estimate of a half window that
+//! holds little; its factor, large, says so.) Each estimate re-sums its window: `O(N)` per
+//! sample with one `expm1` per sample of the window, offline.
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -152,7 +154,7 @@ impl Fitter {
             let h = sample.t - prev.sample.t;
             if !(h > 0.0) {
                 return Err(ParamError::Singular {
-                    what: "two-sided estimate: the times must increase",
+                    what: "two-sided estimate: the times must increase (rows whose time stamps differ by less than f64 seconds can hold are the same time)",
                 });
             }
             if h != self.last_h {

@@ -10,7 +10,8 @@
 //! sample) and re-estimates `passes` times with the directions of the previous pass. Pass
 //! `j + 1` at `t_k` needs pass `j`'s directions up to `t_k + T/2`, which pass `j` gives at
 //! `t_k + T`: so the passes are stages of a cascade, each `T/2` behind the one before, and
-//! the stream's lag is `(passes + 1) T/2` with one window of samples per stage. Without a
+//! the stream's lag is `(passes + 1) T/2` with a window of samples (up to two, see Cost) per
+//! stage. Without a
 //! Coulomb coefficient there is one stage.
 //!
 //! ## Equality with the batch form
@@ -23,8 +24,8 @@
 //!
 //! ## Cost
 //! Each estimate re-sums its window, `O(N)` per sample and stage, like the batch form. The
-//! ring holds the samples within one window of the oldest pending one: its size follows the
-//! samples' rate, not the log's length.
+//! ring holds the samples from the oldest pending one's window on (dropped in halves, so up
+//! to two windows of samples): its size follows the samples' rate, not the log's length.
 //!
 //! ```
 //! use algobs::finite_memory::{two_sided_refined, TwoSidedLag};
