@@ -32,7 +32,7 @@ model from the log itself; the 2 s logs are too short for `identify`, which says
 
 Usage: compare_pynumdiff.py [--algobs target/release/algobs] [--out target/compare_pynumdiff.md]
        [--quick] (fewer PyNumDiff methods, for a smoke test) [--only abc] [--fresh]
-The PyNumDiff tuning takes most of an hour on 2 cores (tvrdiff and smooth_acceleration,
+The PyNumDiff tuning takes about two hours on 2 cores (tvrdiff and smooth_acceleration,
 cvxpy per call); its results are cached in target/compare_pynumdiff_cache.json.
 """
 
@@ -195,7 +195,7 @@ def pynumdiff_methods(quick):
         ("polydiff", pnd.polydiff, {}),
         # slow ones (cvxpy per sample or per window, CG iterations): reduced restarts,
         # the optimizer otherwise as is. Not run: rbfdiff (3 s per call at 2000
-        # samples, a dense system; the optimizer needs hundreds of calls).
+        # samples, 9 to 50 s at 4000; the optimizer needs some 250 calls per log).
         ("robustdiff", pnd.robustdiff, {"order": {2, 3}, "log_q": [4., 10.],
                                         "proc_huberM": [6.], "meas_huberM": [6.]}),
         ("lineardiff", pnd.lineardiff, {"kernel": {"friedrichs"}, "order": {2},

@@ -3,7 +3,7 @@
 # scipy.signal.savgol_filter on three noisy logs (issue 16, Done-when bullet 1); then the EMPS
 # force residual (bullet 3) with scripts/emps_force_residual.py.
 # A venv under target/ gets numpy, scipy, pynumdiff and cvxpy (for PyNumDiff's TV methods)
-# where missing. The tuning takes most of an hour on 2 cores (cached in
+# where missing. The tuning takes about two hours on 2 cores (cached in
 # target/compare_pynumdiff_cache.json; --fresh retunes). Arguments go to compare_pynumdiff.py;
 # the table lands in target/compare_pynumdiff.md.
 set -euo pipefail
