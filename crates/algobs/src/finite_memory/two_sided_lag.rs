@@ -11,8 +11,7 @@
 //! `j + 1` at `t_k` needs pass `j`'s directions up to `t_k + T/2`, which pass `j` gives at
 //! `t_k + T`: so the passes are stages of a cascade, each `T/2` behind the one before, and
 //! the stream's lag is `(passes + 1) T/2` with a window of samples (up to two, see Cost) per
-//! stage. Without a
-//! Coulomb coefficient there is one stage.
+//! stage. Without a Coulomb coefficient there is one stage.
 //!
 //! ## Equality with the batch form
 //! Each stage builds its slots and fits its windows with the same code as [`two_sided`]
