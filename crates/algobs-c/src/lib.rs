@@ -196,32 +196,95 @@ unsafe fn deref<'a, T>(p: *const T) -> Option<&'a T> {
     unsafe { p.as_ref() }
 }
 
-/// The initialised state behind `state`, or the error code.
+/// A state buffer's header ([`State`], [`StateF32`]): `#[repr(C)]`, its magic number first
+/// (written last by its init), then the buffer's address at init.
+trait Header {
+    /// The magic number its init writes.
+    const MAGIC: u64;
+    /// The buffer's address at init.
+    fn addr(&self) -> usize;
+}
+
+impl Header for State {
+    const MAGIC: u64 = MAGIC_F64;
+    fn addr(&self) -> usize {
+        self.addr
+    }
+}
+
+/// The initialised state `H` behind `state`, or the error code.
 ///
 /// # Safety
-/// A non-NULL `state` points to at least `ALGOBS_FM_HEADER_BYTES` readable and writable
-/// bytes, not used by anything else for `'a`.
+/// A non-NULL `state` points to at least the header's bytes (`ALGOBS_FM_HEADER_BYTES` or
+/// `ALGOBS_FM32_HEADER_BYTES`), readable and writable, not used by anything else for `'a`.
 #[allow(unsafe_code)]
-unsafe fn state_mut<'a>(state: *mut c_void) -> Result<&'a mut State, i32> {
+unsafe fn state_mut<'a, H: Header>(state: *mut c_void) -> Result<&'a mut H, i32> {
     if state.is_null() {
         return Err(ALGOBS_ERR_NULL);
     }
     if state as usize % ALGOBS_FM_ALIGN != 0 {
         return Err(ALGOBS_ERR_MISALIGNED);
     }
-    // SAFETY: non-NULL, aligned for u64, and the buffer is at least `ALGOBS_FM_HEADER_BYTES`
-    // long by the contract (a buffer `algobs_fm_init` never saw fails this check but for
-    // a 1-in-2^64 match of its first 8 bytes).
+    // SAFETY: non-NULL, aligned for u64, and the buffer is at least the header's bytes
+    // long by the contract (a buffer the init never saw fails this check but for a 1-in-2^64
+    // match of its first 8 bytes).
     let magic = unsafe { (state as *const u64).read() };
-    if magic != MAGIC_F64 {
+    if magic != H::MAGIC {
         return Err(ALGOBS_ERR_NOT_INITIALISED);
     }
-    // SAFETY: the magic says `algobs_fm_init` wrote a State here (it writes the magic last).
-    let s = unsafe { &mut *(state as *mut State) };
-    if s.addr != state as usize {
+    // SAFETY: the magic says the init wrote an `H` here (it writes the magic last).
+    let s = unsafe { &mut *(state as *mut H) };
+    if s.addr() != state as usize {
         return Err(ALGOBS_ERR_MOVED);
     }
     Ok(s)
+}
+
+/// The checks of an init before it touches the buffer: the configuration (NULL, valid) and
+/// the state pointer (NULL, aligned); the core's configuration or the error code.
+///
+/// # Safety
+/// `config` is NULL or points to a configuration.
+#[allow(unsafe_code)]
+unsafe fn init_config(
+    state: *mut c_void,
+    config: *const AlgobsFmConfig,
+) -> Result<FiniteMemoryConfig, i32> {
+    // SAFETY: the caller's contract.
+    let Some(c) = (unsafe { deref(config) }) else {
+        return Err(ALGOBS_ERR_NULL);
+    };
+    if state.is_null() {
+        return Err(ALGOBS_ERR_NULL);
+    }
+    if state as usize % ALGOBS_FM_ALIGN != 0 {
+        return Err(ALGOBS_ERR_MISALIGNED);
+    }
+    core_config(c).map_err(|_| ALGOBS_ERR_CONFIG)
+}
+
+/// The ring of `capacity` default slots `offset` bytes into the buffer at `state`.
+///
+/// # Safety
+/// `state` is aligned to `ALGOBS_FM_ALIGN` and has at least `offset + capacity *
+/// size_of::<T>()` writable bytes that nothing else uses while the ring lives (the API's
+/// contract behind `'static`); `offset` is a multiple of `T`'s alignment, which divides
+/// `ALGOBS_FM_ALIGN` (the constant assertions).
+#[allow(unsafe_code)]
+unsafe fn ring_at<T: Default>(
+    state: *mut c_void,
+    offset: usize,
+    capacity: usize,
+) -> &'static mut [T] {
+    // SAFETY: the offset stays inside the buffer (the contract).
+    let ring = unsafe { (state as *mut u8).add(offset) } as *mut T;
+    for i in 0..capacity {
+        // SAFETY: slot `i < capacity` is inside the buffer and aligned (the contract).
+        unsafe { ring.add(i).write(T::default()) };
+    }
+    // SAFETY: the `capacity` slots were just written, and nothing else refers to them; they
+    // live as long as the caller's buffer.
+    unsafe { core::slice::from_raw_parts_mut(ring, capacity) }
 }
 
 /// Bytes the state buffer needs for a window of `window` s at the nominal step `step` s
@@ -287,34 +350,18 @@ pub unsafe extern "C" fn algobs_fm_init(
 ) -> i32 {
     guard(|| {
         // SAFETY: the function's contract.
-        let Some(c) = (unsafe { deref(config) }) else {
-            return ALGOBS_ERR_NULL;
-        };
-        if state.is_null() {
-            return ALGOBS_ERR_NULL;
-        }
-        if state as usize % ALGOBS_FM_ALIGN != 0 {
-            return ALGOBS_ERR_MISALIGNED;
-        }
-        let Ok(config) = core_config(c) else {
-            return ALGOBS_ERR_CONFIG;
+        let config = match unsafe { init_config(state, config) } {
+            Ok(config) => config,
+            Err(code) => return code,
         };
         let capacity = config.capacity();
         match state_bytes(&config) {
             Some(n) if n <= size => {}
             _ => return ALGOBS_ERR_BUFFER_TOO_SMALL,
         }
-        // SAFETY: `state` has `size >= HEADER + capacity * SLOT` bytes, so the offset stays
-        // inside the buffer.
-        let ring = unsafe { (state as *mut u8).add(ALGOBS_FM_HEADER_BYTES) } as *mut WindowSlot;
-        for i in 0..capacity {
-            // SAFETY: slot `i < capacity` is inside the buffer, aligned (the buffer is aligned
-            // to ALGOBS_FM_ALIGN and the header's size is a multiple of the slot's alignment).
-            unsafe { ring.add(i).write(WindowSlot::default()) };
-        }
-        // SAFETY: the `capacity` slots were just written, and nothing else refers to them;
-        // they live as long as the caller's buffer (the contract behind `'static`).
-        let ring = unsafe { core::slice::from_raw_parts_mut(ring, capacity) };
+        // SAFETY: `state` is aligned (checked) with `size >= HEADER + capacity * SLOT` bytes
+        // (checked), for the observer alone (the contract).
+        let ring = unsafe { ring_at::<WindowSlot>(state, ALGOBS_FM_HEADER_BYTES, capacity) };
         let Ok(observer) = WindowObserver::new(config, ring) else {
             return ALGOBS_ERR_CONFIG;
         };
@@ -354,7 +401,7 @@ pub unsafe extern "C" fn algobs_fm_update(
             return ALGOBS_ERR_NULL;
         }
         // SAFETY: the function's contract.
-        let (code, e) = match unsafe { state_mut(state) } {
+        let (code, e) = match unsafe { state_mut::<State>(state) } {
             Err(code) => (code, AlgobsEstimate::default()),
             Ok(s) => update(s, Sample::new(t, position, input)),
         };
@@ -391,7 +438,7 @@ fn update(s: &mut State, sample: Sample) -> (i32, AlgobsEstimate) {
 #[no_mangle]
 pub unsafe extern "C" fn algobs_fm_reset(state: *mut c_void) -> i32 {
     // SAFETY: the function's contract.
-    guard(|| match unsafe { state_mut(state) } {
+    guard(|| match unsafe { state_mut::<State>(state) } {
         Err(code) => code,
         Ok(s) => {
             s.observer.reset();
@@ -442,29 +489,11 @@ const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<StateF32>() == 0);
 const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<SlotF32>() == 0);
 const _: () = assert!(ALGOBS_FM32_HEADER_BYTES % core::mem::align_of::<SlotF32>() == 0);
 
-/// The initialised single-precision state behind `state`, or the error code.
-///
-/// # Safety
-/// As for [`state_mut`].
-#[allow(unsafe_code)]
-unsafe fn state_f32_mut<'a>(state: *mut c_void) -> Result<&'a mut StateF32, i32> {
-    if state.is_null() {
-        return Err(ALGOBS_ERR_NULL);
+impl Header for StateF32 {
+    const MAGIC: u64 = MAGIC_F32;
+    fn addr(&self) -> usize {
+        self.addr
     }
-    if state as usize % ALGOBS_FM_ALIGN != 0 {
-        return Err(ALGOBS_ERR_MISALIGNED);
-    }
-    // SAFETY: as in `state_mut`: non-NULL, aligned, at least the header's bytes.
-    let magic = unsafe { (state as *const u64).read() };
-    if magic != MAGIC_F32 {
-        return Err(ALGOBS_ERR_NOT_INITIALISED);
-    }
-    // SAFETY: the magic says `algobs_fm32_init` wrote a StateF32 here.
-    let s = unsafe { &mut *(state as *mut StateF32) };
-    if s.addr != state as usize {
-        return Err(ALGOBS_ERR_MOVED);
-    }
-    Ok(s)
 }
 
 /// Bytes of a single-precision state whose ring holds `2 N + 8` samples,
@@ -503,32 +532,16 @@ pub unsafe extern "C" fn algobs_fm32_init(
 ) -> i32 {
     guard(|| {
         // SAFETY: the function's contract.
-        let Some(c) = (unsafe { deref(config) }) else {
-            return ALGOBS_ERR_NULL;
-        };
-        if state.is_null() {
-            return ALGOBS_ERR_NULL;
-        }
-        if state as usize % ALGOBS_FM_ALIGN != 0 {
-            return ALGOBS_ERR_MISALIGNED;
-        }
-        let Ok(config) = core_config(c) else {
-            return ALGOBS_ERR_CONFIG;
+        let config = match unsafe { init_config(state, config) } {
+            Ok(config) => config,
+            Err(code) => return code,
         };
         let capacity = size.saturating_sub(ALGOBS_FM32_HEADER_BYTES) / ALGOBS_FM32_SLOT_BYTES;
         if size < ALGOBS_FM32_HEADER_BYTES || capacity <= algobs::finite_memory::MIN_SAMPLES {
             return ALGOBS_ERR_BUFFER_TOO_SMALL;
         }
-        // SAFETY: `size >= HEADER + capacity * SLOT`: the offset stays inside the buffer.
-        let ring = unsafe { (state as *mut u8).add(ALGOBS_FM32_HEADER_BYTES) } as *mut SlotF32;
-        for i in 0..capacity {
-            // SAFETY: slot `i < capacity` is inside the buffer and aligned (as in
-            // `algobs_fm_init`).
-            unsafe { ring.add(i).write(SlotF32::default()) };
-        }
-        // SAFETY: the slots were just written and nothing else refers to them; they live as
-        // long as the caller's buffer.
-        let ring = unsafe { core::slice::from_raw_parts_mut(ring, capacity) };
+        // SAFETY: as in `algobs_fm_init`: aligned, `size >= HEADER + capacity * SLOT`.
+        let ring = unsafe { ring_at::<SlotF32>(state, ALGOBS_FM32_HEADER_BYTES, capacity) };
         let Ok(observer) = FiniteMemoryF32::new(config, ring) else {
             return ALGOBS_ERR_CONFIG;
         };
@@ -568,7 +581,7 @@ pub unsafe extern "C" fn algobs_fm32_update(
             return ALGOBS_ERR_NULL;
         }
         // SAFETY: the function's contract.
-        let (code, e) = match unsafe { state_f32_mut(state) } {
+        let (code, e) = match unsafe { state_mut::<StateF32>(state) } {
             Err(code) => (code, AlgobsEstimateF32::default()),
             Ok(s) => update_f32(s, dt, dy, input),
         };
@@ -606,7 +619,7 @@ fn update_f32(s: &mut StateF32, dt: f32, dy: f32, input: f32) -> (i32, AlgobsEst
 #[no_mangle]
 pub unsafe extern "C" fn algobs_fm32_reset(state: *mut c_void) -> i32 {
     // SAFETY: the function's contract.
-    guard(|| match unsafe { state_f32_mut(state) } {
+    guard(|| match unsafe { state_mut::<StateF32>(state) } {
         Err(code) => code,
         Ok(s) => {
             s.observer.reset();

@@ -23,6 +23,14 @@ pub struct Simulated {
 }
 
 impl Simulated {
+    /// The direction of motion at each sample, `sign(omega)` (0 at rest).
+    pub fn directions(&self) -> Vec<f64> {
+        self.omega
+            .iter()
+            .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
+            .collect()
+    }
+
     /// Whether the motion turns (forward, at rest, backward) in `[t0, t1]`.
     pub fn turns_within(&self, t0: f64, t1: f64) -> bool {
         let i = self.turns.partition_point(|&s| s < t0);

@@ -620,6 +620,26 @@ fn mixed_sign(
     sim.signed_integral(md, t0, t1) + corr
 }
 
+/// One window's instrumental-variable block: the data's rows `raw` and the instruments' rows
+/// `inst` whitened by the window's factor `l`, and its equations' left-hand sides likewise.
+fn iv_block(l: &[Vec<f64>], raw: &[Vec<f64>], inst: &[Vec<f64>], block: &[Equation]) -> iv::Block {
+    let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
+    iv::Block {
+        x: whiten_rows(l, raw),
+        z: whiten_rows(l, inst),
+        y: forward(l, &ys),
+    }
+}
+
+/// The instrumental-variable fit of the blocks with its relative residual; `None` where it is
+/// singular or not finite.
+fn iv_solve(blocks: &[iv::Block]) -> Option<Fit> {
+    let (q, cov, rms, y_rms) = iv::iv_fit(blocks)?;
+    q.iter()
+        .all(|v| v.is_finite())
+        .then_some((q, cov, rms, rms / y_rms))
+}
+
 /// One instrumental-variable pass: simulate the model `p = [A, B, mu, c]` from the input
 /// ([`iv::simulate`]), build each window's equations from the simulated position and
 /// direction, and use their rows (whitened like the data's) as instruments; `None` when the
@@ -634,11 +654,7 @@ fn iv_pass(
 ) -> Option<Fit> {
     let simulated = iv::simulate(&log.t, &log.input, p, input_model, IV_SUBSTEPS)?;
     let sim = Log::from_columns(log.t.clone(), simulated.theta.clone(), log.input.clone());
-    let dir: Vec<f64> = simulated
-        .omega
-        .iter()
-        .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
-        .collect();
+    let dir = simulated.directions();
     let k = mods.len();
     let mut blocks = Vec::with_capacity(spans.len());
     for (block, &(lo, hi)) in eqs.chunks(k).zip(spans) {
@@ -665,17 +681,9 @@ fn iv_pass(
                 rows(&e)
             })
             .collect();
-        let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
-        blocks.push(iv::Block {
-            x: whiten_rows(&l, &raw),
-            z: whiten_rows(&l, &inst),
-            y: forward(&l, &ys),
-        });
+        blocks.push(iv_block(&l, &raw, &inst, block));
     }
-    let (q, cov, rms, y_rms) = iv::iv_fit(&blocks)?;
-    q.iter()
-        .all(|v| v.is_finite())
-        .then_some((q, cov, rms, rms / y_rms))
+    iv_solve(&blocks)
 }
 
 /// The per-direction model by instrumental variables: one pass with the single-friction model
@@ -694,11 +702,7 @@ fn per_direction_iv(
     (reliable, half): (&[f64], f64),
 ) -> Option<Fit> {
     let simulated = iv::simulate(&log.t, &log.input, p, input_model, IV_SUBSTEPS)?;
-    let own: Vec<f64> = simulated
-        .omega
-        .iter()
-        .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
-        .collect();
+    let own = simulated.directions();
     let mixed: Vec<f64> = (0..log.len())
         .map(|i| {
             let (d, t) = (reliable[i], log.t[i]);
@@ -722,17 +726,9 @@ fn per_direction_iv(
             .iter()
             .map(|&md| rows(&equation(&sim, &own, lo, hi, md, input_model)))
             .collect();
-        let ys: Vec<f64> = block.iter().map(|e| e.y).collect();
-        blocks.push(iv::Block {
-            x: whiten_rows(&l, &raw),
-            z: whiten_rows(&l, &inst),
-            y: forward(&l, &ys),
-        });
+        blocks.push(iv_block(&l, &raw, &inst, block));
     }
-    let (q, cov, rms, y_rms) = iv::iv_fit(&blocks)?;
-    q.iter()
-        .all(|v| v.is_finite())
-        .then_some((q, cov, rms, rms / y_rms))
+    iv_solve(&blocks)
 }
 
 /// Identify the model from a log; see the module documentation.

@@ -171,6 +171,7 @@ pub(crate) type Outputs = [f64; 3];
 /// `psi(tau) = (e^(-B tau) - 1 + B tau)/B^2` from `tau` alone (derivation in `window.rs`):
 /// its series `tau^2 sum_j (-B tau)^j/(j + 2)!` for `|B tau| < 0.05`, else `expm1`, so
 /// that neither form cancels (for the estimators that re-sum their window).
+#[cfg(feature = "alloc")]
 #[inline]
 pub(super) fn psi_of(b: f64, tau: f64) -> f64 {
     let x = b * tau;
@@ -186,6 +187,7 @@ pub(super) fn psi_of(b: f64, tau: f64) -> f64 {
 }
 
 /// `psi'(tau) = (1 - e^(-B tau))/B` from `tau` alone (`tau (1 - B tau/2)` below `1e-8`).
+#[cfg(feature = "alloc")]
 #[inline]
 pub(super) fn psi_prime_of(b: f64, tau: f64) -> f64 {
     let x = b * tau;
