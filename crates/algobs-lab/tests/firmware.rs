@@ -52,7 +52,11 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
     // and the observer sits at its bound for that noise (measured: 1.01, 0.89, 0.88).
     let sigma = 2.0 * std::f64::consts::PI / firmware::COUNTS / 12f64.sqrt();
     for (w, r) in [(0.02, w02), (0.05, w05), (0.1, w10)] {
-        let bound = firmware::finite_memory(w).kernels().bound(sigma).velocity;
+        let bound = firmware::finite_memory(w)
+            .kernels()
+            .expect("a short window")
+            .bound(sigma)
+            .velocity;
         assert!(
             r[0] / bound > 0.7 && r[0] / bound < 1.3,
             "{w}: {} against the bound {bound}",

@@ -257,7 +257,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
     }
     for w in WINDOWS {
         progress("firmware: algobs f32");
-        let mut e = algobs_io::single::F32OnSamples::new(*finite_memory(w).kernels().config())
+        let mut e = algobs_io::single::F32OnSamples::new(*finite_memory(w).config())
             .expect("a valid configuration");
         let v = run_estimator(&mut e, &traj);
         rows.push(FirmwareRow {
@@ -268,7 +268,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
     }
     for w in DETECT_WINDOWS {
         progress("firmware: algobs --detect-steps");
-        let c = *finite_memory(w).kernels().config();
+        let c = *finite_memory(w).config();
         let mut e =
             algobs::LoadStepObserver::new(c, algobs::finite_memory::DEFAULT_STEP_THRESHOLD, 0.0)
                 .expect("a valid configuration");

@@ -84,7 +84,9 @@ impl FiniteMemoryConfig {
         self
     }
 
-    /// Most samples the causal observer's window holds (0: [`Self::capacity`]'s default).
+    /// Most samples the causal [`crate::FiniteMemoryObserver`]'s ring grows to (0: the
+    /// default, [`crate::finite_memory::MAX_SLOTS`]); a window that would need more gives no
+    /// estimate. (A [`super::WindowObserver`]'s ring is the storage it is given.)
     pub fn with_max_samples(mut self, max_samples: usize) -> Self {
         self.max_samples = max_samples;
         self
@@ -101,7 +103,7 @@ impl FiniteMemoryConfig {
     }
 
     /// Nominal sampling step `h` (s). The causal observer (`lag = 0`) runs on the samples' own
-    /// times, whatever the steps; `step` only sizes its buffers ([`Self::capacity`]). The
+    /// times, whatever the steps; `step` only sizes its first buffers ([`Self::capacity`]). The
     /// uniform kernels ([`crate::FiniteMemoryKernels`]: the bound of a uniform grid, the batch
     /// path, the centred smoother, the uniform fast path) are for this step.
     pub fn step(&self) -> f64 {
@@ -142,7 +144,11 @@ impl FiniteMemoryConfig {
         self.max_samples
     }
 
-    /// The causal observer's ring size: [`Self::max_samples`], or `2 N + 8` when it is 0.
+    /// A ring size for the causal observer that holds any steps down to half the nominal one:
+    /// [`Self::max_samples`], or `2 N + 8` when it is 0. A [`super::WindowObserver`] on a ring
+    /// of this length reports no estimate where the steps come denser (the windows that would
+    /// miss a sample); [`crate::FiniteMemoryObserver`] starts with it (at most
+    /// [`crate::finite_memory::INITIAL_SLOTS`]) and grows its ring as the samples demand.
     pub fn capacity(&self) -> usize {
         if self.max_samples > 0 {
             self.max_samples

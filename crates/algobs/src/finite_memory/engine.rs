@@ -59,6 +59,9 @@ pub(crate) struct TimeWindow<S> {
     acc: [Accumulator; 2],
     serving: usize,
     shortened: u64,
+    /// Windows ending at or before this time (relative, as `last_t`) lack a sample that was
+    /// pushed out early for room: they are not reported.
+    short_until: f64,
     /// Estimates since the (re)start.
     estimates: u64,
     /// The uniform fast path (see the module docs): the kernels' sliding form at the nominal
@@ -121,6 +124,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             acc: [Accumulator::default(); 2],
             serving: 0,
             shortened: 0,
+            short_until: f64::NEG_INFINITY,
             estimates: 0,
             uniform: None,
             last_irregular: 0,
@@ -137,6 +141,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.acc = [Accumulator::default(); 2];
         self.serving = 0;
         self.estimates = 0;
+        self.short_until = f64::NEG_INFINITY;
         self.last_irregular = 0;
         self.live = true;
         // (A fresh step model too: what comes after a reset depends on nothing before it.)
@@ -328,7 +333,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 break;
             }
             if !late {
+                // (Every window that should still hold it is short: none is reported.)
                 self.shortened += 1;
+                self.short_until = self.short_until.max(old.t + self.span_keep);
             }
             if self.sliding && self.live {
                 for j in 0..2 {
@@ -415,7 +422,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.ring.as_mut()[hs] = slot;
         self.head_slot = if hs + 1 == self.cap { 0 } else { hs + 1 };
         self.count = index + 1;
-        if !ready || self.len() < MIN_SAMPLES {
+        if !ready || self.len() < MIN_SAMPLES || t <= self.short_until {
             return None;
         }
         if let (Some(out), Some(fast)) = (fast_out, &self.uniform) {
@@ -569,6 +576,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     }
 }
 
+#[cfg(feature = "alloc")]
+mod grow;
 mod rescan;
 
 #[cfg(test)]

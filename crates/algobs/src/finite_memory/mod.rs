@@ -101,7 +101,7 @@ pub use config::FiniteMemoryConfig;
 #[cfg(feature = "alloc")]
 pub use kernels::FiniteMemoryKernels;
 #[cfg(feature = "alloc")]
-pub use observer::FiniteMemoryObserver;
+pub use observer::{FiniteMemoryObserver, INITIAL_SLOTS, KERNEL_SAMPLES, MAX_SLOTS};
 pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
 #[cfg(feature = "alloc")]
 pub use steps::{LoadStepObserver, CONFIRM, DEFAULT_STEP_THRESHOLD, MIN_AFTER};

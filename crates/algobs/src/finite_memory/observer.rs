@@ -9,13 +9,17 @@ use super::window::{direction_of, WindowObserver};
 use super::WindowSlot;
 use super::{FiniteMemoryConfig, FiniteMemoryKernels};
 use crate::estimator::{Estimate, PerOutput, Sample, StateEstimator};
-use crate::params::ParamError;
+use crate::params::{in_range, ParamError};
 
 /// The sliding-window observer; see the module documentation.
 #[derive(Clone, Debug)]
 pub struct FiniteMemoryObserver {
-    kernels: FiniteMemoryKernels,
+    config: FiniteMemoryConfig,
+    /// The uniform kernels at the nominal step, for windows of at most [`KERNEL_SAMPLES`].
+    kernels: Option<FiniteMemoryKernels>,
     engine: Engine,
+    /// The most slots the causal observer's ring may grow to.
+    ring_limit: usize,
     /// The uniform-grid sliding form of the kernels, for [`FiniteMemoryObserver::batch`].
     batch: Option<SlidingKernels>,
     restarts: u64,
@@ -48,27 +52,47 @@ struct Lagged {
     direction: f64,
 }
 
+/// The most samples in a window for which the observer precomputes the uniform grid's
+/// kernels (the uniform fast path, [`FiniteMemoryObserver::batch`], the centred smoother):
+/// they take about 150 bytes per sample. Longer windows run on the samples' own times alone.
+pub const KERNEL_SAMPLES: usize = 1 << 16;
+/// The causal observer's first ring, at most this many slots (72 bytes each): a longer
+/// window's ring grows as its samples arrive, so memory follows the data, not a setting.
+pub const INITIAL_SLOTS: usize = 4096;
+/// The most slots the causal observer's ring grows to when
+/// [`FiniteMemoryConfig::max_samples`] is 0 (1.2 GB); beyond, a window that would need more
+/// gives no estimate.
+pub const MAX_SLOTS: usize = 1 << 24;
+
 impl FiniteMemoryObserver {
-    /// An observer with its own kernels.
+    /// An observer for `config`, with the uniform kernels when its window holds at most
+    /// [`KERNEL_SAMPLES`] samples at the nominal step (the centred smoother, `lag > 0`, needs
+    /// them).
     pub fn new(config: FiniteMemoryConfig) -> Result<Self, ParamError> {
-        Ok(Self::with_kernels(FiniteMemoryKernels::new(config)?))
+        config.validate()?;
+        if config.samples() <= KERNEL_SAMPLES {
+            return Ok(Self::with_kernels(FiniteMemoryKernels::new(config)?));
+        }
+        in_range(
+            "lag (the centred smoother needs the uniform kernels: windows of at most 65536 samples at the step)",
+            config.lag() as f64,
+            0.0,
+            0.0,
+        )?;
+        Ok(Self::causal(config, None))
     }
 
     /// An observer on precomputed kernels.
     pub fn with_kernels(kernels: FiniteMemoryKernels) -> Self {
-        let batch = SlidingKernels::fit(&kernels);
-        let n = kernels.len();
         let c = *kernels.config();
-        let engine = if c.lag() == 0 {
-            let w = WindowObserver::new(c, vec![WindowSlot::default(); c.capacity()]).expect(
-                "a validated configuration: its capacity holds at least MIN_SAMPLES + 1 samples",
-            );
-            Engine::Time(match &batch {
-                Some(k) => w.with_uniform(Uniform::new(k.clone(), c.step(), n)),
-                None => w,
-            })
-        } else {
-            Engine::Lagged(Lagged {
+        if c.lag() == 0 {
+            return Self::causal(c, Some(kernels));
+        }
+        let n = kernels.len();
+        let batch = SlidingKernels::fit(&kernels);
+        Self {
+            config: c,
+            engine: Engine::Lagged(Lagged {
                 y: vec![0.0; 2 * n],
                 u: vec![0.0; 2 * n],
                 dir: vec![0.0; 2 * n],
@@ -76,20 +100,63 @@ impl FiniteMemoryObserver {
                 filled: 0,
                 last_t: 0.0,
                 direction: 0.0,
-            })
+            }),
+            kernels: Some(kernels),
+            batch,
+            ring_limit: 0,
+            restarts: 0,
+        }
+    }
+
+    /// The causal observer: a ring of [`FiniteMemoryConfig::capacity`] slots (at most
+    /// [`INITIAL_SLOTS`], or the configuration's `max_samples`) that grows when samples arrive
+    /// denser than it was sized for, up to `max_samples` (or [`MAX_SLOTS`]).
+    fn causal(c: FiniteMemoryConfig, kernels: Option<FiniteMemoryKernels>) -> Self {
+        let ring_limit = if c.max_samples() > 0 {
+            c.max_samples()
+        } else {
+            MAX_SLOTS
         };
+        let slots = c.capacity().min(INITIAL_SLOTS).min(ring_limit);
+        let w = WindowObserver::new(c, vec![WindowSlot::default(); slots]).expect(
+            "a validated configuration: its capacity holds at least MIN_SAMPLES + 1 samples",
+        );
+        let batch = kernels.as_ref().and_then(SlidingKernels::fit);
+        let engine = Engine::Time(match (&batch, &kernels) {
+            (Some(k), Some(kernels)) => {
+                w.with_uniform(Uniform::new(k.clone(), c.step(), kernels.len()))
+            }
+            _ => w,
+        });
         Self {
+            config: c,
             kernels,
             engine,
             batch,
+            ring_limit,
             restarts: 0,
         }
     }
 
     /// The kernels of the uniform grid at the configuration's step (the bound, the batch
-    /// path and the centred smoother use them).
-    pub fn kernels(&self) -> &FiniteMemoryKernels {
-        &self.kernels
+    /// path and the centred smoother use them); `None` for a window of more than
+    /// [`KERNEL_SAMPLES`] samples.
+    pub fn kernels(&self) -> Option<&FiniteMemoryKernels> {
+        self.kernels.as_ref()
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &FiniteMemoryConfig {
+        &self.config
+    }
+
+    /// The causal observer's ring: the most samples its window holds now (it grows as the
+    /// samples demand; 0 for the smoother).
+    pub fn capacity(&self) -> usize {
+        match &self.engine {
+            Engine::Time(w) => w.capacity(),
+            Engine::Lagged(_) => 0,
+        }
     }
 
     /// How many times the centred smoother (`lag > 0`) restarted at a step off its kernels'
@@ -98,9 +165,9 @@ impl FiniteMemoryObserver {
         self.restarts
     }
 
-    /// Samples that left the causal observer's window early because it held
-    /// [`FiniteMemoryConfig::capacity`] samples (the window was shorter than its span there:
-    /// still exact, noisier). 0 for the smoother.
+    /// Samples that left the causal observer's window early because its ring could not grow
+    /// (at [`MAX_SLOTS`] or the configuration's `max_samples`, or out of memory): the windows
+    /// that miss one are not reported. 0 for the smoother.
     pub fn shortened(&self) -> u64 {
         match &self.engine {
             Engine::Time(w) => w.shortened(),
@@ -112,7 +179,7 @@ impl FiniteMemoryObserver {
     pub fn window_samples(&self) -> usize {
         match &self.engine {
             Engine::Time(w) => w.window_samples(),
-            Engine::Lagged(l) => l.filled.min(self.kernels.len()),
+            Engine::Lagged(l) => l.filled.min(self.config.samples()),
         }
     }
 
@@ -197,10 +264,13 @@ impl FiniteMemoryObserver {
     #[inline(always)] // (into `update` and `update_with_direction`: no call in between)
     fn update_with(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
         match &mut self.engine {
-            Engine::Time(w) => match given_direction {
-                Some(d) => w.update_with_direction(s, d),
-                None => w.update(s),
-            },
+            Engine::Time(w) => {
+                w.make_room(s.t, self.ring_limit);
+                match given_direction {
+                    Some(d) => w.update_with_direction(s, d),
+                    None => w.update(s),
+                }
+            }
             Engine::Lagged(_) => self.update_lagged(s, given_direction),
         }
     }
@@ -208,11 +278,11 @@ impl FiniteMemoryObserver {
     /// The centred smoother's update: the direct FIR of the uniform kernels, restarting at a
     /// step more than 10 % off the kernels' step.
     fn update_lagged(&mut self, s: Sample, given_direction: Option<f64>) -> Estimate {
-        let cfg = *self.kernels.config();
-        let n = self.kernels.len();
-        let Engine::Lagged(l) = &mut self.engine else {
+        let cfg = self.config;
+        let (Engine::Lagged(l), Some(kernels)) = (&mut self.engine, &self.kernels) else {
             return Estimate::NOT_READY;
         };
+        let n = kernels.len();
         if !s.is_finite() {
             return Estimate::NOT_READY;
         }
@@ -246,7 +316,7 @@ impl FiniteMemoryObserver {
         if l.filled < n {
             return Estimate::NOT_READY;
         }
-        let mut out = direct_fir(&self.kernels, &l.y[next..next + n], &l.u[next..next + n]);
+        let mut out = direct_fir(kernels, &l.y[next..next + n], &l.u[next..next + n]);
         if l.filled == n && cfg.coulomb() > 0.0 && given_direction.is_none() {
             // As for the causal observer: backfill the first window's unknown directions.
             let d1 = direction_of(out[0], cfg.direction_threshold());
@@ -258,7 +328,7 @@ impl FiniteMemoryObserver {
                         l.u[i] += shift;
                     }
                 }
-                out = direct_fir(&self.kernels, &l.y[next..next + n], &l.u[next..next + n]);
+                out = direct_fir(kernels, &l.y[next..next + n], &l.u[next..next + n]);
             }
         }
         let [velocity, acceleration, constant] = out;
@@ -288,3 +358,7 @@ fn direct_fir(kernels: &FiniteMemoryKernels, ys: &[f64], us: &[f64]) -> [f64; 3]
             .sum()
     })
 }
+
+#[cfg(test)]
+#[path = "ring_tests.rs"]
+mod tests;

@@ -97,9 +97,11 @@
 //! T`, with the same slack), and never while the window holds fewer than [`MIN_SAMPLES`]
 //! samples. A step longer than the window empties it: it fills afresh from the sample after
 //! the step, as after a restart, and reports again once the new samples span the window. A
-//! shorter gap only leaves the window with fewer samples. The window holds at
-//! most `capacity` samples: when more arrive within one span the oldest leave early (the
-//! window is shorter, still exact, and [`TimeWindow::shortened`] counts such samples).
+//! shorter gap only leaves the window with fewer samples. The window holds at most the
+//! ring's length of samples: when more arrive within one span the oldest leave early,
+//! [`TimeWindow::shortened`] counts them, and no window that misses one is reported (a fixed
+//! ring that is too small gives samples without an estimate, never a shorter window in
+//! silence). [`super::FiniteMemoryObserver`], which owns its ring, grows it instead.
 
 use super::engine::TimeWindow;
 #[cfg(feature = "alloc")]
@@ -258,6 +260,27 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
     /// Whether the latest estimate came from the uniform kernels' sliding form.
     pub fn serves_uniform_kernels(&self) -> bool {
         self.window.serves_uniform()
+    }
+}
+
+#[cfg(feature = "alloc")]
+impl WindowObserver<alloc::vec::Vec<WindowSlot>> {
+    /// Before a sample at time `t`: when it would push a sample still inside its window out of
+    /// the ring for room, grow the ring (it doubles, up to `limit` slots). `false` when the
+    /// ring is at `limit` or the memory cannot be had: the sample then shortens the window, and
+    /// the windows that miss a sample are not reported.
+    pub(crate) fn make_room(&mut self, t: f64, limit: usize) -> bool {
+        if !self.window.would_shorten(t) {
+            return true;
+        }
+        let cap = self.window.capacity();
+        let new_cap = cap.saturating_mul(2).min(limit);
+        new_cap > cap && self.window.grow(new_cap)
+    }
+
+    /// The ring's length (the most samples its window holds now).
+    pub(crate) fn capacity(&self) -> usize {
+        self.window.capacity()
     }
 }
 

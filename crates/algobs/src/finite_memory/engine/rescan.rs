@@ -78,6 +78,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if self.count == 0
             || self.last_t - self.t_fill < self.span_ready
             || self.len() < MIN_SAMPLES
+            || self.last_t <= self.short_until
         {
             return None;
         }
