@@ -305,7 +305,8 @@ impl Stream {
             })
         })?;
         let (v, stamp) = (r.values, r.stamp);
-        if let Some(prev) = self.last {
+        // (Under BadSamples::Restart the pipeline takes such a row as a bad one.)
+        if let (Some(prev), BadSamples::Error) = (self.last, self.policy) {
             if stamp.since(&prev) <= 0.0 {
                 return Err(bad(format!(
                     "column '{}': time {} does not increase (previous: {})",

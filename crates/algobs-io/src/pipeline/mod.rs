@@ -70,7 +70,8 @@ pub struct Pipeline {
     pre: Preprocessor,
     options: EstimateOptions,
     estimator: Option<Box<dyn StateEstimator>>,
-    pending: Option<Sample>,
+    /// The good samples since the (re)start, before the nominal step is known.
+    pending: Vec<Sample>,
     prev_input: Option<f64>,
     ready_since_start: bool,
     missing: Missing,
@@ -87,7 +88,7 @@ impl Pipeline {
             pre: Preprocessor::new(prep, source_name, window),
             options,
             estimator: None,
-            pending: None,
+            pending: Vec::new(),
             prev_input: None,
             ready_since_start: false,
             missing: Missing::default(),
@@ -257,36 +258,36 @@ impl Pipeline {
         if !p.bad {
             let sample = Sample::new(p.t, p.position, held);
             given = Some(sample);
-            let needs_step = matches!(self.options.kind, EstimatorKind::FiniteMemory { .. });
+            let needs_step = matches!(self.options.kind, EstimatorKind::FiniteMemory { window } if window.is_finite());
+            if p.restart {
+                self.pending.clear();
+                self.ready_since_start = false;
+            }
             if self.estimator.is_none() {
                 match self.pre.step() {
                     Some(h) => self.estimator = Some(self.build(h)?),
                     None if !needs_step => self.estimator = Some(self.build(0.0)?),
                     None => {}
                 }
-                if let (Some(est), Some(first)) = (self.estimator.as_mut(), self.pending.take()) {
-                    est.update(first);
+                if let Some(est) = self.estimator.as_mut() {
+                    // (What came before the nominal step was known, since the last restart.)
+                    for s in self.pending.drain(..) {
+                        est.update(s);
+                    }
                 }
             }
             match self.estimator.as_mut() {
                 Some(est) => {
                     if p.restart {
                         est.reset();
-                        self.ready_since_start = false;
                     }
                     e = est.update(sample);
                     if self.options.bounds && e.ready {
                         velocity_factor = est.bound_factors().map(|b| b.velocity);
                     }
                 }
-                None => {
-                    // Before the nominal step is known (the first good row, or the good rows
-                    // before the first usable interval): only the newest one is kept.
-                    self.pending = Some(sample);
-                    if p.restart {
-                        self.ready_since_start = false;
-                    }
-                }
+                // Before the nominal step is known: the good samples wait (a few rows).
+                None => self.pending.push(sample),
             }
         } else {
             self.ready_since_start = false;

@@ -111,12 +111,19 @@ pub const PERIODS: [(f64, &str); 10] = [
     (4294967296.0, "2^32"),
 ];
 
-/// The nominal step from a measured interval: rounded to 4 significant digits (it only sizes
-/// the finite-memory observer's buffers and checks the window, so a jittered or rounded first
-/// interval gives the same value as the grid's step).
-pub fn nominal_step(h: f64) -> f64 {
-    round_digits(h, 4, f64::round)
+/// The nominal step from measured intervals: the median of the first [`STEP_INTERVALS`],
+/// rounded to 4 significant digits (it sizes the finite-memory observer's first buffers and
+/// its uniform fast path, and checks the window, so a jittered or rounded interval gives the
+/// same value as the grid's step, and one odd interval among them, a logger's first sample
+/// early or two samples at once, does not count).
+pub fn nominal_step(intervals: &[f64]) -> f64 {
+    let mut v: Vec<f64> = intervals.to_vec();
+    v.sort_by(f64::total_cmp);
+    round_digits(v[v.len() / 2], 4, f64::round)
 }
+
+/// The intervals whose median is the nominal step ([`nominal_step`]).
+pub const STEP_INTERVALS: usize = 3;
 
 /// `x` to `digits` significant digits with `rule` (round, ceil, floor); `x` when not finite
 /// and positive.
@@ -193,6 +200,10 @@ pub struct Prepared {
     pub gap: bool,
     /// The estimator restarts here (a gap, or the first good row after a bad one).
     pub restart: bool,
+    /// The row before was a time stamp glitched forward (taken as a gap when it came, it is
+    /// followed by a row whose time is later than the one before it): it is a bad row after
+    /// all ([`BadSamples::Restart`]).
+    pub voids_previous: bool,
 }
 
 /// The causal preprocessing: time base, scales, unwrapping, nominal step, gaps, heuristics.
@@ -204,7 +215,11 @@ pub struct Preprocessor {
     window: Option<f64>,
     t0: Option<Stamp>,
     last_t: Option<f64>,
+    /// The time before the latest row when that row came after a gap (a glitch it may be).
+    before_gap: Option<f64>,
     step: Option<f64>,
+    /// The first intervals (no gap), until the nominal step is known.
+    intervals: Vec<f64>,
     max_gap: Option<f64>,
     rows: u64,
     good_rows: u64,
@@ -232,7 +247,9 @@ impl Preprocessor {
             window: window.filter(|w| w.is_finite()),
             t0: None,
             last_t: None,
+            before_gap: None,
             step: prep.step,
+            intervals: Vec::with_capacity(STEP_INTERVALS),
             max_gap: prep.max_gap,
             rows: 0,
             good_rows: 0,
@@ -256,10 +273,13 @@ impl Preprocessor {
         self.step
     }
 
-    /// The maximum gap (s), once known.
+    /// The maximum gap (s), once known: from the nominal step, or before it is known (after
+    /// the first interval, which is never a gap by default) from the longest interval so far.
     pub fn max_gap(&self) -> Option<f64> {
         self.max_gap.or_else(|| {
-            let h = self.step?;
+            let h = self
+                .step
+                .or_else(|| self.intervals.iter().copied().reduce(f64::max))?;
             Some(match self.window {
                 Some(w) => (w / 4.0).max(2.0 * h),
                 None => GAP_STEPS * h,
@@ -312,6 +332,24 @@ impl Preprocessor {
         let t = stamp.since(&t0) * self.prep.time_scale.unwrap_or(1.0);
         let bad = !(position.is_finite() && input.is_finite());
         let mut gap = false;
+        let mut voids_previous = false;
+        if let (Some(prev), BadSamples::Restart) = (self.last_t, self.prep.policy) {
+            if !(t > prev) {
+                match self.before_gap {
+                    // The row before jumped ahead, and this one carries on from before it.
+                    Some(before) if t > before => {
+                        voids_previous = true;
+                        self.last_t = Some(before);
+                        self.gaps -= 1;
+                        self.bad += 1;
+                        self.before_gap = None;
+                    }
+                    // A time that does not increase: a bad row, skipped.
+                    _ => return Ok(self.bad_row(prev)),
+                }
+            }
+        }
+        self.before_gap = None;
         if let Some(prev) = self.last_t {
             let dt = t - prev;
             self.min_step = self.min_step.min(dt);
@@ -328,8 +366,13 @@ impl Preprocessor {
                     max_gap: self.max_gap().unwrap_or(f64::INFINITY),
                 });
             }
-            if self.step.is_none() && !gap {
-                self.step = Some(nominal_step(dt));
+            if gap {
+                self.before_gap = Some(prev);
+            } else if self.step.is_none() {
+                self.intervals.push(dt);
+                if self.intervals.len() == STEP_INTERVALS {
+                    self.step = Some(nominal_step(&self.intervals));
+                }
             }
         }
         self.last_t = Some(t);
@@ -343,7 +386,7 @@ impl Preprocessor {
                 self.source_name, self.min_step
             ));
         }
-        let restart = gap || (self.prev_bad && !bad);
+        let restart = gap || voids_previous || (self.prev_bad && !bad);
         if gap {
             self.gaps += 1;
         }
@@ -365,6 +408,7 @@ impl Preprocessor {
                 bad,
                 gap,
                 restart,
+                voids_previous,
             });
         }
         // Unwrapping and the wrap-jump check, in the log's unit.
@@ -426,7 +470,26 @@ impl Preprocessor {
             bad,
             gap,
             restart,
+            voids_previous,
         })
+    }
+
+    /// A row whose time does not increase, under [`BadSamples::Restart`]: a bad row at the
+    /// time of the row before (`prev`), which stays the latest time; the estimators restart at
+    /// the next good row.
+    fn bad_row(&mut self, prev: f64) -> Prepared {
+        self.bad += 1;
+        self.prev_bad = true;
+        self.before_gap = None;
+        Prepared {
+            t: prev,
+            position: f64::NAN,
+            input: f64::NAN,
+            bad: true,
+            gap: false,
+            restart: false,
+            voids_previous: false,
+        }
     }
 }
 
@@ -443,6 +506,13 @@ pub fn prepare(
     let mut out = Log::default();
     for k in 0..log.len() {
         let p = pre.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?;
+        if p.voids_previous {
+            // (The row before is bad after all, at the time of the one before it.)
+            let j = out.len() - 1;
+            out.position[j] = f64::NAN;
+            out.input[j] = f64::NAN;
+            out.t[j] = if j > 0 { out.t[j - 1] } else { 0.0 };
+        }
         out.t.push(p.t);
         out.position.push(p.position);
         out.input.push(p.input);

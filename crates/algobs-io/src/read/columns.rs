@@ -1,6 +1,8 @@
 //! A log from columns in memory (a binding's arrays), checked as a file's columns are: every
-//! time finite and strictly increasing, every position and input finite (or kept as a bad
-//! sample under [`BadSamples::Restart`]), at least one row, the three columns of one length.
+//! time finite and strictly increasing, every position and input finite (a bad position or
+//! input, and a time that does not increase, kept as a bad sample under
+//! [`BadSamples::Restart`], for the pipeline to judge), at least one row, the three columns
+//! of one length.
 //! The errors are the file reader's ([`LogError`]), with `first_line + k` as row `k`'s line
 //! (a binding passes 0, so that its messages give the 0-based index).
 
@@ -96,7 +98,8 @@ pub fn check_row(
         }
     }
     match previous {
-        Some(p) if row[0] <= p => Err(LogError::TimeNotIncreasing {
+        // (Under BadSamples::Restart the pipeline takes such a row as a bad one.)
+        Some(p) if row[0] <= p && policy == BadSamples::Error => Err(LogError::TimeNotIncreasing {
             source_name: source_name.to_string(),
             line,
             column: names[0].to_string(),

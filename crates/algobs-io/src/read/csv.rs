@@ -247,7 +247,7 @@ impl<R: Read> CsvRows<R> {
                 }
             }
             self.bytes = Some(record.into_byte_record());
-            if let Some((prev, prev_stamp)) = self.prev {
+            if let (Some((prev, prev_stamp)), BadSamples::Error) = (self.prev, self.policy) {
                 if stamp.since(&prev_stamp) <= 0.0 {
                     return Err(LogError::TimeNotIncreasing {
                         source_name: name(),

@@ -79,7 +79,7 @@ pub fn parse_mat_with(
                 });
             }
         }
-        if let Some(&prev) = log.t.last() {
+        if let (Some(&prev), BadSamples::Error) = (log.t.last(), policy) {
             if vectors[0][k] <= prev {
                 return Err(LogError::TimeNotIncreasing {
                     source_name: name(),
