@@ -1,12 +1,12 @@
 //! `algobs estimate`: velocity, acceleration and disturbance from a log.
 
-use super::{read_log, warn};
+use super::warn;
 use crate::args::EstimateArgs;
 use algobs_io::decimate::{self, Decimator};
 use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
 use algobs_io::pipeline::{self, Prep};
-use algobs_io::read::{self, LogRow};
+use algobs_io::read::{self, source, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::two_sided;
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
@@ -41,18 +41,20 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     let prep = args.columns.prep()?;
-    // Without --identify nothing needs the whole log: a CSV file streams through (a figure
+    // The log is read once, from its start (a pipe or stdin as well as a file).
+    let src = source::open(&args.input)?;
+    // Without --identify nothing needs the whole log: a CSV log streams through (a figure
     // from the rows a min/max decimation keeps).
     // (--two-sided and --std need the whole log too.)
     if !args.identify
         && !args.offline.two_sided
         && !args.offline.std
-        && read::is_mat(&args.input).is_ok_and(|m| !m)
+        && src.format == source::Format::Csv
     {
-        return streamed(args, output, prep);
+        return streamed(args, src, output, prep);
     }
-    let data = read_log(&args.input, &args.columns)?;
-    let name = args.input.display().to_string();
+    let name = src.name.clone();
+    let data = read::read_source(src, &args.columns.columns(), args.columns.policy())?;
     let model = args.columns.input_model.model();
     // (With --bandwidth and --identify: a provisional window for the identification's own
     // preprocessing, the estimates' window from the identified B below.)
@@ -189,7 +191,12 @@ fn velocity_std_column(
 
 /// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure
 /// (`--plot`) from a [`Decimator`].
-fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
+fn streamed(
+    args: &EstimateArgs,
+    src: source::Source,
+    output: Option<&PathBuf>,
+    prep: Prep,
+) -> Result<()> {
     let estimator = args.estimator_for(args.estimator.b, true)?;
     let spec = estimator.spec();
     let options = estimator.options(args.columns.input_model.model(), None)?;
@@ -200,8 +207,10 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
         .plot
         .as_ref()
         .map(|_| Decimator::new(decimate::COLUMNS));
+    let mut src = Some(src);
     let mut run = |w: &mut dyn Write| {
         let (columns, policy) = (args.columns.columns(), args.columns.policy());
+        let src = src.take().expect("the log is read once");
         let mut progress = |p: Progress| bar.show(p);
         let mut each = |r: &LogRow, o: &pipeline::Output| {
             if let Some(d) = figure.as_mut() {
@@ -209,7 +218,7 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
             }
         };
         pipeline::file::estimate_csv(
-            &args.input,
+            src,
             &columns,
             policy,
             options,
@@ -279,12 +288,21 @@ impl Bar {
 
     fn show(&mut self, p: Progress) {
         if self.bar.is_none() && self.terminal && self.start.elapsed().as_secs_f64() > 1.0 {
-            let style = indicatif::ProgressStyle::with_template(
-                "estimating {wide_bar} {bytes}/{total_bytes} {elapsed}, {eta} left",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-            let bar = indicatif::ProgressBar::new(p.total).with_style(style);
-            self.bar = Some(bar);
+            // (Of a pipe or compressed data the size is not known: a count of bytes.)
+            let (template, bar) = if p.total > 0 {
+                (
+                    "estimating {wide_bar} {bytes}/{total_bytes} {elapsed}, {eta} left",
+                    indicatif::ProgressBar::new(p.total),
+                )
+            } else {
+                (
+                    "estimating {spinner} {bytes} {elapsed}",
+                    indicatif::ProgressBar::new_spinner(),
+                )
+            };
+            let style = indicatif::ProgressStyle::with_template(template)
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            self.bar = Some(bar.with_style(style));
         }
         if let Some(b) = &self.bar {
             b.set_position(p.read);

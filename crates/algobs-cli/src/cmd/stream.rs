@@ -2,10 +2,12 @@
 
 use super::warn;
 use crate::args::StreamArgs;
+use algobs_io::read::source;
 use algobs_io::stream::{Stream, StreamError};
 use algobs_io::two_sided;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use std::io::{BufRead, Write};
+use std::path::Path;
 
 /// Run the command.
 pub fn run(args: &StreamArgs) -> Result<()> {
@@ -32,12 +34,16 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     if args.offline.std {
         stream.set_std(args.offline.noise);
     }
-    let stdin = std::io::stdin();
+    // (gzip-compressed text is read decompressed.)
+    let src = source::open(Path::new(source::STDIN))?;
+    if src.format == source::Format::Mat {
+        bail!("stdin holds a MAT-file: stream reads CSV text line by line; give the file to `algobs estimate --input FILE` (which reads MAT-files) instead");
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut header_written = false;
     let mut skipped = 0u64;
-    let mut input = stdin.lock();
+    let mut input = std::io::BufReader::with_capacity(1 << 16, src.reader);
     let mut line = Vec::new();
     loop {
         line.clear();

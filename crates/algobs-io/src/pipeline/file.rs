@@ -6,10 +6,10 @@
 //! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
 
 use super::{Output, Pipeline, PipelineError, Prep};
+use crate::read::source::Source;
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
 use crate::run::{EstimateOptions, WindowTooLong};
 use std::io::{self, Write};
-use std::path::Path;
 use std::sync::mpsc;
 
 /// Rows per chunk between the reading thread and the estimator.
@@ -37,13 +37,14 @@ pub enum FileError {
 /// Where the reading is, for progress: bytes read of the file's `total`.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
-    /// Bytes read so far.
+    /// Bytes read so far (decompressed).
     pub read: u64,
-    /// The file's size.
+    /// The file's size (0 when not known: a pipe, compressed data).
     pub total: u64,
 }
 
-/// Estimate the CSV log at `path` into `out` (header, then one line per row), row by row; the
+/// Estimate the CSV log `src` ([`crate::read::source::open`]) into `out` (header, then one
+/// line per row), row by row; the
 /// pipeline is returned for its warnings and counts. A finite `window` longer than the log
 /// (`--window`) is an error at the end, after the rows were written (a file output written
 /// with [`crate::write::write_atomically`] is then not created). `each` sees every row and its
@@ -51,7 +52,7 @@ pub struct Progress {
 /// each chunk of rows.
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_csv(
-    path: &Path,
+    src: Source,
     columns: &Columns,
     policy: BadSamples,
     options: EstimateOptions,
@@ -61,14 +62,10 @@ pub fn estimate_csv(
     each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Pipeline, FileError> {
-    let name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|error| LogError::Io {
-        source_name: name.clone(),
-        error,
-    })?;
-    let total = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let name = src.name.clone();
+    let total = src.size.unwrap_or(0);
     // The header is read here: a missing column fails before anything is written.
-    let mut rows = CsvRows::new(&name, file, columns, policy)?;
+    let mut rows = CsvRows::new(&name, src.reader, columns, policy)?;
     let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(4);
     std::thread::scope(|scope| {
         scope.spawn(move || loop {

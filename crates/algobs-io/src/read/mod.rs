@@ -17,6 +17,7 @@ pub mod csv;
 pub mod mat;
 pub mod mat5;
 pub mod row;
+pub mod source;
 
 pub use self::columns::log_from_columns;
 pub use self::csv::{parse_csv, parse_csv_with, read_csv, CsvRows, LogRow};
@@ -49,7 +50,8 @@ impl Default for Columns {
 /// A validated log.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
-    /// Sample times, strictly increasing.
+    /// Sample times, strictly increasing (under [`BadSamples::Restart`] a row whose time does
+    /// not increase is kept, for the pipeline to take as a bad sample).
     pub t: Vec<f64>,
     /// Positions (NaN only for a bad sample accepted by [`BadSamples::Restart`]).
     pub position: Vec<f64>,
@@ -144,7 +146,10 @@ pub enum BadSamples {
     #[default]
     Error,
     /// Keep the log; the estimators restart after each bad sample or gap, the output flags the
-    /// rows where they restarted, and identification skips the windows that contain one.
+    /// rows where they restarted, and identification skips the windows that contain one. A row
+    /// whose time does not increase is a bad sample too (skipped); a time stamp glitched ahead
+    /// is taken as a gap when it comes, and as a bad sample once the next row's time is later
+    /// than the one before it ([`crate::pipeline::Prepared::voids_previous`]).
     Restart,
 }
 
@@ -406,36 +411,24 @@ pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     read_log_with(path, columns, BadSamples::Error)
 }
 
-/// Whether `path` is read as a MAT-file (by its header, or its `.mat` name) rather than CSV.
-pub fn is_mat(path: &Path) -> io::Result<bool> {
-    use std::io::Read as _;
-    let mut head = Vec::with_capacity(20);
-    std::fs::File::open(path)?.take(19).read_to_end(&mut head)?;
-    Ok(head.starts_with(b"MATLAB 5.0 MAT-file")
-        || head.starts_with(b"MATLAB 7.3 MAT-file")
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mat")))
+/// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in
+/// time are judged by [`crate::pipeline`] (`--max-gap`). `path` may be `-` (standard input),
+/// a pipe or a FIFO ([`source::open`]: read once), and gzip-compressed.
+pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
+    read_source(source::open(path)?, columns, policy)
 }
 
-/// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in
-/// time are judged by [`crate::pipeline`] (`--max-gap`).
-pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|error| LogError::Io {
-        source_name: name.clone(),
-        error,
-    })?;
-    let looks_mat = bytes.starts_with(b"MATLAB 5.0 MAT-file")
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    let log = if looks_mat {
-        parse_mat_with(&name, &bytes, columns, policy)?
-    } else {
-        parse_csv_with(&name, bytes.as_slice(), columns, policy)?
-    };
-    Ok(log)
+/// The whole log from an opened [`source::Source`].
+pub fn read_source(
+    src: source::Source,
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<Log, LogError> {
+    let name = src.name.clone();
+    match src.format {
+        source::Format::Mat => parse_mat_with(&name, &src.bytes()?, columns, policy),
+        source::Format::Csv => parse_csv_with(&name, src.reader, columns, policy),
+    }
 }
 
 #[cfg(test)]
