@@ -92,8 +92,9 @@ pub struct ColumnArgs {
     pub wrap: Option<f64>,
     /// A step longer than this (s, after --time-scale) is a gap: an error, or a restart with
     /// --on-bad-sample restart; shorter steps are simply uneven steps. Default: a quarter of
-    /// --window (at least twice the log's first step); for --window inf, the other estimators
-    /// and identify, 50 times the log's first step.
+    /// --window (at least twice the log's nominal step, the median of its first three
+    /// intervals, which are not judged as gaps); for --window inf, the other estimators and
+    /// identify, 50 times the nominal step.
     #[arg(long, value_name = "SECONDS")]
     pub max_gap: Option<f64>,
 }
@@ -321,9 +322,10 @@ pub struct StreamArgs {
     #[command(flatten)]
     pub estimator: EstimatorArgs,
     /// Nominal step of the finite-memory observer (s, after --time-scale); it sizes the
-    /// observer's buffers and checks --window (the estimates use the rows' own times).
-    /// Default: the first interval. For a rig that does not send time (no time column in the
-    /// header), row k is at k times this.
+    /// observer's first buffers (they grow if the rows come denser) and checks --window (the
+    /// estimates use the rows' own times). Default: the median of the first three intervals.
+    /// For a rig that does not send time (no time column in the header), row k is at k times
+    /// this.
     #[arg(long)]
     pub step: Option<f64>,
     /// Stop at the first bad line instead of reporting and skipping it.

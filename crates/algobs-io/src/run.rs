@@ -54,7 +54,7 @@ pub struct EstimateOptions {
     /// Velocity below which the finite-memory observer takes the motor as at rest.
     pub direction_threshold: f64,
     /// Nominal sampling step of the finite-memory observer (s): it sizes the observer's
-    /// buffers; the estimates use the samples' own times. 0: the log's first interval
+    /// first buffers; the estimates use the samples' own times. 0: the log's nominal step
     /// ([`crate::pipeline::Pipeline`]).
     pub step: f64,
     /// The finite-memory observer's arithmetic: [`Precision::F32`] runs the single-precision

@@ -10,8 +10,10 @@
 //! - **counters**: `--wrap P` unwraps exactly (an integer turn count, `raw + turns P`), at any
 //!   speed below `P/2` per step; without it, a jump far larger than the motion so far is an
 //!   error suggesting `--wrap` with the likely period;
-//! - **nominal step**: the first interval to 4 digits ([`nominal_step`]; or `--step`), which sizes the finite-memory
-//!   observer's buffers and checks its window; the estimates use the rows' own times;
+//! - **nominal step**: the median of the first three intervals to 4 digits ([`nominal_step`];
+//!   or `--step`), which sizes the finite-memory observer's first buffers and its uniform fast
+//!   path and checks its window; the estimates use the rows' own times, and the observer's
+//!   ring grows if the rows come denser; the good rows before it is known wait for it;
 //! - **gaps**: a step over the maximum gap ([`Prep::max_gap`]) is an error, or with
 //!   [`BadSamples::Restart`] a restart of the estimator, flagged in the `restarted` column;
 //! - **held input**: with [`InputModel::ZeroOrderHold`] row `k`'s input acts over

@@ -20,10 +20,11 @@ pub struct Prep {
     /// A step longer than this (s, after the time scale) is a gap (`--max-gap`). Default: a
     /// quarter of a finite window, at least 2 nominal steps; otherwise (`--window inf`, the
     /// paper's observer, the backward difference, `identify`) 50 nominal steps. The default is
-    /// known from the first interval on, which sets the nominal step and is never a gap by
-    /// default.
+    /// known once the nominal step is, from the first [`STEP_INTERVALS`] intervals on, which
+    /// are not judged as gaps by default (a long one among them is an uneven step).
     pub max_gap: Option<f64>,
-    /// A nominal step (s, after the time scale) instead of the first interval (`--step`).
+    /// A nominal step (s, after the time scale) instead of the median of the first intervals
+    /// (`--step`).
     pub step: Option<f64>,
     /// Bad samples and gaps: an error, or a restart.
     pub policy: BadSamples,
@@ -273,13 +274,11 @@ impl Preprocessor {
         self.step
     }
 
-    /// The maximum gap (s), once known: from the nominal step, or before it is known (after
-    /// the first interval, which is never a gap by default) from the longest interval so far.
+    /// The maximum gap (s), once known: given, or from the nominal step (the first
+    /// [`STEP_INTERVALS`] intervals, which set it, are not gaps by default).
     pub fn max_gap(&self) -> Option<f64> {
         self.max_gap.or_else(|| {
-            let h = self
-                .step
-                .or_else(|| self.intervals.iter().copied().reduce(f64::max))?;
+            let h = self.step?;
             Some(match self.window {
                 Some(w) => (w / 4.0).max(2.0 * h),
                 None => GAP_STEPS * h,

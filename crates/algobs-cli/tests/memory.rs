@@ -1,0 +1,51 @@
+//! Memory follows the data, never a setting or a declared size: each run's peak resident set
+//! (getrusage of this process's children: the largest since the start, so one test in this
+//! binary, each case checked against the limit as it runs).
+
+mod common;
+use common::*;
+use nix::sys::resource::{getrusage, UsageWho};
+
+/// The largest resident set of any child so far (KB).
+fn peak_kb() -> i64 {
+    getrusage(UsageWho::RUSAGE_CHILDREN).unwrap().max_rss()
+}
+
+fn check(name: &str, out: &Output, limit_mb: i64) {
+    let kb = peak_kb();
+    println!(
+        "{name}: exit {:?}, peak so far {:.1} MB",
+        out.status.code(),
+        kb as f64 / 1024.0
+    );
+    assert!(kb <= limit_mb * 1024, "{name}: {kb} KB");
+    assert!(out.status.code().is_some(), "{name}: killed by a signal");
+}
+
+#[test]
+fn memory_is_set_by_the_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = simulate(&uniform(1000.0, 3.0), 0.0);
+    let p = write(dir.path(), "log.csv", &exact_csv(&rows));
+    let bytes = std::fs::read(&p).unwrap();
+    // Two samples 20 ns apart at the start.
+    let mut twice = rows.clone();
+    twice.insert(1, [rows[0][0] + 2e-8, rows[0][1], rows[0][2], rows[0][3]]);
+    let q = write(dir.path(), "twice.csv", &exact_csv(&twice));
+    let o = estimate(&q, &[]);
+    assert!(o.status.success());
+    check("a first step of 20 ns", &o, 64);
+    // A window of 1e7 samples at the given step, on 3 s of log.
+    let o = run_stdin(
+        &[
+            "stream", "--a", "61.14", "--b", "15.14", "--window", "10000", "--step", "0.001",
+        ],
+        &bytes,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    check("stream --window 10000 --step 0.001", &o, 64);
+    // A window far longer than the log: refused, without the window's memory.
+    let o = estimate(&p, &["--window", "1e4"]);
+    assert!(!o.status.success());
+    check("estimate --window 1e4", &o, 64);
+}
