@@ -38,7 +38,11 @@ pub fn parse_mat_with(
     })?;
     let vars = super::mat5::parse(bytes).map_err(|e| LogError::NotMat {
         source_name: name(),
-        reason: format!("it is truncated or corrupt ({e})"),
+        reason: if e.starts_with(super::mat5::TOO_BIG) {
+            e
+        } else {
+            format!("it is truncated or corrupt ({e})")
+        },
     })?;
     let mut vectors = Vec::new();
     for (col, role) in [

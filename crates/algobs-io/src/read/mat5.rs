@@ -44,9 +44,26 @@ const MI_MATRIX: u32 = 14;
 const MI_COMPRESSED: u32 = 15;
 /// Nesting deeper than this (structs in structs) is refused.
 const MAX_DEPTH: usize = 32;
+/// The most numbers the variables of a MAT-file may hold together (128 MiB as `f64`): a
+/// MAT-file is read whole, so its declared sizes are checked against this before the memory
+/// is taken.
+pub const MAX_NUMBERS: usize = 1 << 24;
+/// The most bytes one compressed variable may inflate to (zlib can declare a thousand times
+/// the file's size).
+pub const MAX_INFLATED: usize = 1 << 27;
 
 struct Reader {
     little: bool,
+    /// The numbers the variables may still hold ([`MAX_NUMBERS`]).
+    budget: std::cell::Cell<usize>,
+}
+
+/// How the refusal of a file for its size begins.
+pub const TOO_BIG: &str = "too big to read:";
+
+/// Why a file is refused for its size (the same words for both limits).
+fn too_big(what: String) -> String {
+    format!("{TOO_BIG} {what}, more than a MAT-file read here may hold ({MAX_NUMBERS} numbers, {} MiB inflated per variable): save only the log's variables, or save the log as CSV, which is read row by row", MAX_INFLATED >> 20)
 }
 
 impl Reader {
@@ -87,15 +104,20 @@ impl Reader {
         Ok((first, &b[8..end], taken.min(b.len())))
     }
 
+    /// The bytes per number of a numeric storage type.
+    fn width(kind: u32) -> Result<usize, String> {
+        match kind {
+            1 | 2 => Ok(1),
+            3 | 4 => Ok(2),
+            5..=7 => Ok(4),
+            9 | 12 | 13 => Ok(8),
+            _ => Err(format!("numeric data of storage type {kind}")),
+        }
+    }
+
     /// A numeric subelement as `f64`s, whatever its storage type.
     fn numbers(&self, kind: u32, d: &[u8]) -> Result<Vec<f64>, String> {
-        let width = match kind {
-            1 | 2 => 1,
-            3 | 4 => 2,
-            5..=7 => 4,
-            9 | 12 | 13 => 8,
-            _ => return Err(format!("numeric data of storage type {kind}")),
-        };
+        let width = Self::width(kind)?;
         let word = |c: &[u8]| -> [u8; 8] {
             let mut a = [0u8; 8];
             if self.little {
@@ -157,7 +179,16 @@ impl Reader {
         let value = match class {
             6..=15 => {
                 let (kind, re) = next()?;
+                // (The budget is checked before the numbers are made.)
+                let left = self.budget.get();
+                if re.len() / Self::width(kind)? > left || count.is_none_or(|c| c > left) {
+                    return Err(too_big(format!(
+                        "variable '{}' declares {dims:?} numbers",
+                        super::row::preview(&name)
+                    )));
+                }
                 let real = self.numbers(kind, re)?;
+                self.budget.set(left.saturating_sub(real.len()));
                 if Some(real.len()) != count {
                     return Err(format!(
                         "'{name}' holds {} numbers for its dimensions {dims:?}",
@@ -215,7 +246,10 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Var>, String> {
         Some(b"MI") => false,
         _ => return Err("its endianness indicator is neither 'IM' nor 'MI'".into()),
     };
-    let r = Reader { little };
+    let r = Reader {
+        little,
+        budget: std::cell::Cell::new(MAX_NUMBERS),
+    };
     let mut vars = Vec::new();
     let mut at = 128;
     while at < bytes.len() {
@@ -229,8 +263,15 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Var>, String> {
         let (kind, body) = if kind == MI_COMPRESSED {
             let mut out = Vec::new();
             flate2::read::ZlibDecoder::new(data)
+                .take(MAX_INFLATED as u64 + 1)
                 .read_to_end(&mut out)
                 .map_err(|e| format!("a compressed variable does not inflate ({e})"))?;
+            if out.len() > MAX_INFLATED {
+                return Err(too_big(format!(
+                    "a compressed variable inflates to more than {} MiB",
+                    MAX_INFLATED >> 20
+                )));
+            }
             inflated = out;
             let (k, b, _) = r.element(&inflated, true)?;
             (k, b)
