@@ -91,7 +91,7 @@ fn main() {
             // The reader of stdout went away (`| head`): a quiet success, as ripgrep does.
             std::process::exit(0);
         }
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", cmd::shown(&format!("{e:#}")));
         std::process::exit(1);
     }
 }

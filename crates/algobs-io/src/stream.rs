@@ -293,9 +293,11 @@ impl Stream {
                     "column '{}' is missing (the row has {found} fields)",
                     names[column]
                 ),
-                FieldError::NotANumber { column, text } => {
-                    format!("column '{}': '{text}' is not a number", names[column])
-                }
+                FieldError::NotANumber { column, text } => format!(
+                    "column '{}': '{text}' is not a number{}",
+                    names[column],
+                    row::number_hint(&text)
+                ),
                 FieldError::NotFinite { column, text } => {
                     format!(
                         "column '{}': '{text}' is not a finite number",

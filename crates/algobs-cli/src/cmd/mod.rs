@@ -37,6 +37,16 @@ fn print(text: &str) -> Result<()> {
 /// Print warnings to stderr.
 fn warn(messages: impl IntoIterator<Item = String>) {
     for m in messages {
-        eprintln!("warning: {m}");
+        eprintln!("warning: {}", shown(&m));
     }
+}
+
+/// The most characters of one message on stderr.
+const MESSAGE: usize = 4096;
+
+/// A message as it may reach the terminal: every control character escaped (text from the
+/// input never moves the cursor, clears the screen or retitles the window), at most
+/// [`MESSAGE`] characters.
+pub fn shown(message: &str) -> String {
+    algobs_io::read::row::bounded(message, MESSAGE)
 }

@@ -9,6 +9,9 @@ use anyhow::{bail, Context, Result};
 use std::io::{BufRead, Write};
 use std::path::Path;
 
+/// The bad lines reported one by one; the rest are counted.
+const SHOWN: u64 = 20;
+
 /// Run the command.
 pub fn run(args: &StreamArgs) -> Result<()> {
     let mut prep = args.columns.prep()?;
@@ -66,7 +69,9 @@ pub fn run(args: &StreamArgs) -> Result<()> {
                 }
             }
             Err(e @ StreamError::BadLine { .. }) if !args.strict => {
-                eprintln!("warning: {e} (skipped)");
+                if skipped < SHOWN {
+                    warn([format!("{e} (skipped)")]);
+                }
                 skipped += 1;
             }
             Err(e) => {
@@ -87,7 +92,12 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         out.flush()?;
     }
     if skipped > 0 {
-        eprintln!("warning: {skipped} bad line(s) skipped");
+        let shown = if skipped > SHOWN {
+            format!(" (the first {SHOWN} shown above)")
+        } else {
+            String::new()
+        };
+        warn([format!("{skipped} bad line(s) skipped{shown}")]);
     }
     warn(stream.pipeline().preprocessor().restart_summary());
     warn(stream.missing_summary());

@@ -215,10 +215,8 @@ fn column(vars: &[Var], col: &str, role: &'static str) -> Result<Vec<f64>, Colum
     let mut parts = path.split('.');
     let first = parts.next().unwrap_or("");
     let all = || {
-        vars.iter()
-            .flat_map(|v| names(&v.name, &v.value))
-            .collect::<Vec<_>>()
-            .join(", ")
+        let all: Vec<String> = vars.iter().flat_map(|v| names(&v.name, &v.value)).collect();
+        super::row::preview_list(all.iter().map(String::as_str))
     };
     let mut value = &vars
         .iter()

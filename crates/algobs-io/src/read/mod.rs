@@ -341,7 +341,10 @@ pub enum LogError {
         column: String,
     },
     /// A field is not a number.
-    #[error("{source_name}: line {line}, column '{column}': '{text}' is not a number")]
+    #[error(
+        "{source_name}: line {line}, column '{column}': '{text}' is not a number{}",
+        row::number_hint(text)
+    )]
     NotANumber {
         /// The file.
         source_name: String,

@@ -78,12 +78,61 @@ pub fn is_skipped_line(line: &[u8]) -> bool {
     t.is_empty() || t[0] == COMMENT
 }
 
-/// A text cut to a length fit for a message (60 characters, then `...`).
+/// A text from the input fit for a message: control characters escaped (`\u{1b}`, `\n`:
+/// no terminal escape reaches the user's screen) and cut to 60 characters, then `...`.
 pub fn preview(text: &str) -> String {
-    const MAX: usize = 60;
-    match text.char_indices().nth(MAX) {
-        Some((i, _)) => format!("{}...", &text[..i]),
-        None => text.to_string(),
+    bounded(text, 60)
+}
+
+/// [`preview`] to `max` characters.
+pub fn bounded(text: &str, max: usize) -> String {
+    let mut out = String::with_capacity(text.len().min(max + 8));
+    for (n, c) in text.chars().enumerate() {
+        if n == max {
+            out.push_str("...");
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A list of names from the input for a message: each [`preview`]ed, comma-separated, at most
+/// [`LISTED`] of them (then how many more).
+pub fn preview_list<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+    let mut out = String::new();
+    let mut n = 0usize;
+    for name in names {
+        if n < LISTED {
+            if n > 0 {
+                out.push_str(", ");
+            }
+            out.push_str(&preview(name));
+        }
+        n += 1;
+    }
+    if n > LISTED {
+        out.push_str(&format!(", and {} more", n - LISTED));
+    }
+    out
+}
+
+/// The most names a message lists.
+pub const LISTED: usize = 30;
+
+/// A hint for a field that is not a number: a decimal comma (`1,5` where a point is read).
+pub fn number_hint(text: &str) -> &'static str {
+    let (int, frac) = text.split_once(',').unwrap_or(("", ""));
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let int = int.strip_prefix(['-', '+']).unwrap_or(int);
+    if digits(int) && digits(frac) {
+        "; it has a decimal comma: numbers are read with a decimal point (convert the file first, e.g. `sed 's/,/./g'` where the columns are separated by ';' or a tab)"
+    } else {
+        ""
     }
 }
 
@@ -252,9 +301,9 @@ impl Header {
         self.names.len()
     }
 
-    /// The columns, comma-separated.
+    /// The columns, comma-separated ([`preview_list`]).
     pub fn found(&self) -> String {
-        self.names.join(", ")
+        preview_list(self.names.iter().map(String::as_str))
     }
 
     /// The index of column `name` (for `role`: time, position or input): the column of that
@@ -270,7 +319,7 @@ impl Header {
             return Ok(*i);
         }
         Err(MissingColumn {
-            column: name.to_string(),
+            column: preview(name),
             role,
             found: self.found(),
             hint: self.hint(name, role),
@@ -294,6 +343,7 @@ impl Header {
             .find(|h| close(h))
         {
             Some(h) => {
+                let h = preview(h);
                 let shown = if h.contains(|c: char| c.is_whitespace() || c == '\'') {
                     format!("\"{h}\"")
                 } else {
