@@ -117,6 +117,12 @@ impl Stream {
         }
     }
 
+    /// Check the given model against the stream's first seconds
+    /// ([`crate::pipeline::check::ModelCheck`]; the verdict from [`Pipeline::take_mismatch`]).
+    pub fn check_model(&mut self) {
+        self.pipeline.check_model();
+    }
+
     /// Give the two-sided estimate of `estimate --two-sided`, a fixed lag behind the input
     /// (see the module docs); an error for options without one
     /// ([`crate::two_sided::check`]).

@@ -150,6 +150,15 @@ pub fn number(x: f64) -> String {
     s
 }
 
+/// A number for a message: `x` to 4 significant digits, in [`number`]'s form (`61.14`,
+/// `0.001`, `1e300`), never the 300 digits of a plain format.
+pub fn short(x: f64) -> String {
+    if !x.is_finite() {
+        return number(x);
+    }
+    number(format!("{x:.3e}").parse().unwrap_or(x))
+}
+
 /// [`number`] appended to `out`, with the `ryu` crate's shortest round-trip digits (Rust's
 /// formatting's, except at exact ties between two shortest forms, where ryu rounds half to
 /// even; several times faster), in the same form.

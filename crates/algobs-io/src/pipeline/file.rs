@@ -5,10 +5,10 @@
 //! the estimator. The rows, their checks and the output bytes are those of
 //! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
 
-use super::{Output, Pipeline, PipelineError, Prep};
+use super::{Output, Pipeline, PipelineError};
 use crate::read::source::Source;
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
-use crate::run::{EstimateOptions, WindowTooLong};
+use crate::run::WindowTooLong;
 use std::io::{self, Write};
 use std::sync::mpsc;
 
@@ -55,8 +55,7 @@ pub fn estimate_csv(
     src: Source,
     columns: &Columns,
     policy: BadSamples,
-    options: EstimateOptions,
-    prep: Prep,
+    pipe: Pipeline,
     window: Option<f64>,
     out: &mut dyn Write,
     each: &mut dyn FnMut(&LogRow, &Output),
@@ -100,17 +99,14 @@ pub fn estimate_csv(
                 break;
             }
         });
-        let result = consume(&rx, options, prep, &name, out, total, each, progress);
+        let time_scale = pipe.prep().time_scale;
+        let result = consume(&rx, pipe, out, total, each, progress);
         // Unblock the reader if it is still sending.
         drop(rx);
         let (pipe, first, last) = result?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
-            WindowTooLong::check(
-                w,
-                last.since(&first) * prep.time_scale.unwrap_or(1.0),
-                false,
-            )?;
+            WindowTooLong::check(w, last.since(&first) * time_scale.unwrap_or(1.0), false)?;
         }
         Ok(pipe)
     })
@@ -132,15 +128,12 @@ struct Chunk {
 #[allow(clippy::too_many_arguments)]
 fn consume(
     rx: &mpsc::Receiver<Result<Chunk, LogError>>,
-    options: EstimateOptions,
-    prep: Prep,
-    name: &str,
+    mut pipe: Pipeline,
     out: &mut dyn Write,
     total: u64,
     each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Consumed, FileError> {
-    let mut pipe = Pipeline::new(options, prep, name);
     let mut text = String::with_capacity(2 * FLUSH);
     let (mut first, mut last) = (None, None);
     let write = |out: &mut dyn Write, text: &mut String| {
@@ -180,5 +173,6 @@ fn consume(
     }
     write(out, &mut text)?;
     out.flush().map_err(FileError::Write)?;
+    pipe.finish();
     Ok((pipe, first, last))
 }

@@ -22,6 +22,7 @@
 //! - **heuristics**: warnings that name the option for integer positions without
 //!   `--position-scale` and for time that looks like milliseconds.
 
+pub mod check;
 pub mod columns;
 pub mod file;
 mod prep;
@@ -77,6 +78,9 @@ pub struct Pipeline {
     prev_input: Option<f64>,
     ready_since_start: bool,
     missing: Missing,
+    /// The check of the given model against the log's first seconds, and its verdict.
+    check: Option<check::ModelCheck>,
+    mismatch: Option<check::Mismatch>,
 }
 
 impl Pipeline {
@@ -94,6 +98,34 @@ impl Pipeline {
             prev_input: None,
             ready_since_start: false,
             missing: Missing::default(),
+            check: None,
+            mismatch: None,
+        }
+    }
+
+    /// Check the model of the options against the log's first seconds
+    /// ([`check::ModelCheck`]): for a model the user gave (not one identified on this log).
+    pub fn check_model(&mut self) {
+        let p = self.options.params;
+        self.check = Some(check::ModelCheck::new(
+            p.a(),
+            p.b(),
+            self.options.input_model,
+        ));
+    }
+
+    /// The model check's verdict, once it is known ([`Pipeline::finish`] at the end of a log
+    /// shorter than [`check::CHECK_SPAN`]); `None` when the log agrees with the model or
+    /// carries too little to say. Taken once.
+    pub fn take_mismatch(&mut self) -> Option<(check::Mismatch, f64)> {
+        let span = self.check.as_ref().map_or(0.0, |c| c.span());
+        self.mismatch.take().map(|m| (m, span))
+    }
+
+    /// The end of the log: the model check's verdict on a log shorter than its span.
+    pub fn finish(&mut self) {
+        if let Some(c) = self.check.as_mut() {
+            self.mismatch = self.mismatch.or(c.finish());
         }
     }
 
@@ -113,6 +145,22 @@ impl Pipeline {
     /// The estimator's options.
     pub fn options(&self) -> &EstimateOptions {
         &self.options
+    }
+
+    /// The preprocessing options.
+    pub fn prep(&self) -> &Prep {
+        &self.pre.prep
+    }
+
+    /// Run over a whole log: the output rows, and the pipeline (for its warnings, counts and
+    /// the model check's verdict, [`Pipeline::finish`] done).
+    pub fn run_log(mut self, log: &Log) -> Result<(Vec<Output>, Self), PipelineError> {
+        let mut out = Vec::with_capacity(log.len());
+        for k in 0..log.len() {
+            out.push(self.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?);
+        }
+        self.finish();
+        Ok((out, self))
     }
 
     /// An output row's full text (no newline): the row's raw time, position and input echoed,
@@ -178,10 +226,13 @@ impl Pipeline {
         &self.pre
     }
 
-    /// When rows lack an estimate: how many and why (None when every row has one).
+    /// When rows lack an estimate for another reason than the start-up (which every log has:
+    /// the output's `ready` column says which rows): how many and why; `None` when only the
+    /// start-up lacks them. Also when no row at all has one.
     pub fn missing_summary(&self) -> Option<String> {
         let m = self.missing;
-        if m.missing == 0 {
+        let expected = m.restarts == 0 && m.bad == 0 && m.other == 0;
+        if m.missing == 0 || (expected && m.missing < m.rows) {
             return None;
         }
         let what = match self.options.kind {
@@ -245,6 +296,13 @@ impl Pipeline {
         input: f64,
     ) -> Result<Output, PipelineError> {
         let p = self.pre.push(line, stamp, position, input)?;
+        if let Some(c) = self.check.as_mut() {
+            if p.voids_previous {
+                c.void_last();
+            }
+            let max_gap = self.pre.max_gap().unwrap_or(f64::INFINITY);
+            self.mismatch = self.mismatch.or(c.push(p.t, p.position, p.input, max_gap));
+        }
         self.missing.rows += 1;
         if p.restart {
             self.missing.restarts += 1;
@@ -323,12 +381,7 @@ pub fn run(
     prep: Prep,
     source_name: &str,
 ) -> Result<(Vec<Output>, Pipeline), PipelineError> {
-    let mut p = Pipeline::new(options, prep, source_name);
-    let mut out = Vec::with_capacity(log.len());
-    for k in 0..log.len() {
-        out.push(p.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?);
-    }
-    Ok((out, p))
+    Pipeline::new(options, prep, source_name).run_log(log)
 }
 
 /// Write `estimate`'s output for a log run through `pipe` ([`run`]): the header, then one line
