@@ -2,7 +2,6 @@
 //! options.
 
 use algobs::InputModel;
-use algobs_io::identify::IdentifyOptions;
 use algobs_io::pipeline::{Prep, PrepError};
 use algobs_io::read::{BadSamples, Columns};
 use algobs_io::run::{Estimator, EstimatorSpec};
@@ -66,9 +65,10 @@ pub struct ColumnArgs {
     /// How the input acts between rows.
     #[arg(long, value_enum, default_value = "smooth")]
     pub input_model: InputModelArg,
-    /// A NaN or infinite position or input, or a gap in time (a step over --max-gap):
-    /// `error` refuses the log naming the row; `restart` restarts the estimators there, flags
-    /// the rows in a `restarted` column and warns with the count.
+    /// A NaN or infinite position or input, a time that does not increase, or a gap in time
+    /// (a step over --max-gap): `error` refuses the log naming the row; `restart` restarts
+    /// the estimators there (a bad row is skipped), flags the rows in a `restarted` column and
+    /// warns with the count.
     #[arg(long, value_enum, default_value = "error")]
     pub on_bad_sample: BadSampleArg,
     /// The log's time times S is in seconds (e.g. 1e-3 for a log in milliseconds). The echoed
@@ -142,7 +142,7 @@ impl ColumnArgs {
 
 #[derive(Args, Clone)]
 pub struct EstimatorArgs {
-    /// Model input gain A (1/(V s^2)), > 0.
+    /// Model input gain A (rad/(V s^2), for the position in rad and the input in V), > 0.
     #[arg(long)]
     pub a: Option<f64>,
     /// Model viscous coefficient B (1/s), >= 0.
@@ -155,8 +155,8 @@ pub struct EstimatorArgs {
     /// last restart, which happens at each reversal).
     #[arg(long, default_value_t = 0.1)]
     pub window: f64,
-    /// Coulomb coefficient mu (1/s^2) for the finite-memory observer's friction-switch model;
-    /// 0 leaves the friction to the constant disturbance term.
+    /// Coulomb coefficient mu (rad/s^2) for the finite-memory observer's friction-switch
+    /// model; 0 leaves the friction to the constant disturbance term.
     #[arg(long, default_value_t = 0.0)]
     pub mu: f64,
     /// Velocity below which the finite-memory observer takes the motor as at rest.
@@ -307,9 +307,10 @@ pub struct IdentifyArgs {
     /// Force or torque per unit of input: also print the physical parameters.
     #[arg(long)]
     pub gain: Option<f64>,
-    /// Length of each modulating window (s).
-    #[arg(long, default_value_t = IdentifyOptions::default().window)]
-    pub mf_window: f64,
+    /// Length of each modulating window (s). Default: 0.5 s, or a tenth of the log where
+    /// that is shorter.
+    #[arg(long, value_name = "SECONDS")]
+    pub mf_window: Option<f64>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -366,4 +367,74 @@ fn parse_delimiter(s: &str) -> Result<u8, String> {
         }
         _ => Err("one character such as , or ; or tab (not a quote, # or a line end)".into()),
     }
+}
+
+/// `simulate --signal`.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum DriveArg {
+    /// The paper's open-loop input, MEAN + AMPLITUDE phi(t), the rest-to-rest Bezier rise
+    /// over [0, 1] s (defaults 0.8 and 1 V): one way, no reversal.
+    Paper,
+    /// MEAN + AMPLITUDE sin(2 pi FREQUENCY t) (defaults 0.3 V, 0.9 V, 0.5 Hz): reversals.
+    Sine,
+    /// MEAN + AMPLITUDE (sin(2 pi 1.3 t) + 0.5625 sin(2 pi 3.7 t + 1) + 0.25 sin(2 pi 9.1 t + 2))
+    /// (defaults 0.3 and 1.6 V): rich excitation with reversals, for identification.
+    Multisine,
+    /// A square wave MEAN +- AMPLITUDE at FREQUENCY (defaults 0, 0.5 V, 0.5 Hz), each
+    /// sample's value held until the next (read the log with --input-model hold).
+    Steps,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// The log to write (CSV: t,position,input); stdout when absent or `-`.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// The motor's input gain A (rad/(V s^2)), > 0.
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.a())]
+    pub a: f64,
+    /// The motor's viscous coefficient B (1/s), >= 0.
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.b())]
+    pub b: f64,
+    /// The Coulomb friction mu (rad/s^2), >= 0 (Karnopp's stick-slip model at rest).
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.mu())]
+    pub mu: f64,
+    /// A constant friction offset (rad/s^2), e.g. gravity.
+    #[arg(long, default_value_t = 0.0)]
+    pub offset: f64,
+    /// The input's shape.
+    #[arg(long, value_enum, default_value = "paper")]
+    pub signal: DriveArg,
+    /// The input's mean (V); default per --signal.
+    #[arg(long, value_name = "V")]
+    pub mean: Option<f64>,
+    /// The input's amplitude (V); default per --signal.
+    #[arg(long, value_name = "V")]
+    pub amplitude: Option<f64>,
+    /// The input's frequency (Hz) for sine and steps; default per --signal.
+    #[arg(long, value_name = "HZ")]
+    pub frequency: Option<f64>,
+    /// Samples per second.
+    #[arg(long, default_value_t = 1000.0, value_name = "HZ")]
+    pub rate: f64,
+    /// Seconds of log (round(duration rate) + 1 samples from t = 0).
+    #[arg(long, default_value_t = 2.0, value_name = "SECONDS")]
+    pub duration: f64,
+    /// The position noise's standard deviation (rad), white and Gaussian.
+    #[arg(long, default_value_t = 1e-3, value_name = "SIGMA")]
+    pub noise: f64,
+    /// The noise's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Log the position as the count of an encoder with this many counts per revolution
+    /// (integers; read them back with --position-scale 2pi/COUNTS), instead of rad.
+    #[arg(long, value_name = "COUNTS")]
+    pub counts: Option<f64>,
+    /// The initial position (rad); the motor starts at rest.
+    #[arg(long, default_value_t = 100.0, value_name = "RAD")]
+    pub theta0: f64,
+    /// Add the true position, velocity and acceleration (columns theta, velocity,
+    /// acceleration).
+    #[arg(long)]
+    pub truth: bool,
 }

@@ -22,20 +22,39 @@ struct Cli {
     command: Command,
 }
 
+/// `identify --on-bad-sample`'s help (it writes no rows).
+const IDENTIFY_BAD_SAMPLE: &str = "A NaN or infinite position or input, a time that does not increase, or a gap in time (a step over --max-gap): `error` refuses the log naming the row; `restart` leaves out the modulating windows that hold one, and warns with the count";
+
+/// `stream --time-col`'s help (it reads CSV text).
+const STREAM_TIME_COL: &str = "Name of the time column (seconds, or see --time-scale); a header without it takes row k at k times --step";
+
 #[derive(Subcommand)]
 enum Command {
     /// Reproduce the paper: open-loop estimation, Coulomb friction, PD control; data, figures,
     /// summary.json and a report with every claim checked.
     Paper(cmd::paper::PaperArgs),
+    /// Write a log of the simulated motor (t,position,input; the paper's open-loop experiment
+    /// by default) to try the other commands on.
+    #[command(allow_negative_numbers = true)]
+    Simulate(args::SimulateArgs),
     /// Estimate velocity, acceleration and disturbance from a log (CSV with a header, or a
-    /// MATLAB level-5 MAT-file).
+    /// MATLAB level-5 MAT-file; `-` for stdin; gzip read as it is). One row out per row in;
+    /// the rows of the first window (the start-up) have `ready` 0 and no estimate.
     #[command(allow_negative_numbers = true)]
     Estimate(EstimateArgs),
     /// Identify A, B, Coulomb friction and offset from a log (modulating functions).
-    #[command(allow_negative_numbers = true)]
+    #[command(
+        allow_negative_numbers = true,
+        mut_arg("on_bad_sample", |a| a.help(IDENTIFY_BAD_SAMPLE))
+    )]
     Identify(IdentifyArgs),
-    /// Estimate line by line: CSV with a header on stdin, the columns of `estimate` on stdout.
-    #[command(allow_negative_numbers = true)]
+    /// Estimate line by line: CSV with a header on stdin (gzip read as it is), the columns of
+    /// `estimate` on stdout, one line out per line in; the rows of the first window (the
+    /// start-up) have `ready` 0 and no estimate.
+    #[command(
+        allow_negative_numbers = true,
+        mut_arg("time_col", |a| a.help(STREAM_TIME_COL))
+    )]
     Stream(StreamArgs),
     /// Compare every estimator (finite-memory, growing window, the paper's, Kalman, Jacobi,
     /// backward difference) on several scenarios and noise levels, next to the bound.
@@ -68,6 +87,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cmd::paper::run(&args),
+        Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Estimate(args) => cmd::estimate::run(&args),
         Command::Identify(args) => cmd::identify::run(&args),
         Command::Stream(args) => cmd::stream::run(&args),

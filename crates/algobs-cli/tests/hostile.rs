@@ -171,7 +171,7 @@ fn cases() -> Vec<Case> {
         case(
             "MAT without the variables",
             mat_file(&[("x", 50, 1, t.clone(), false)]),
-            &["'t'", "the columns found are: x"],
+            &["'t'", "the variables found are: x"],
         ),
         case(
             "MAT variable of the wrong shape",

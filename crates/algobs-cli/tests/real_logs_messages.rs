@@ -92,7 +92,13 @@ fn warnings_name_the_option() {
             .find(|l| l.contains("no estimate"))
             .unwrap_or("");
         eprintln!("(e) {name}: {line}");
-        assert_eq!(missing_count(&err), Some((empty, rows.len())), "{err}");
+        if name == "plain" {
+            // (The start-up alone: expected, no word.)
+            assert!(line.is_empty(), "{err}");
+            assert!(empty > 0 && empty < 150);
+        } else {
+            assert_eq!(missing_count(&err), Some((empty, rows.len())), "{err}");
+        }
     }
 }
 

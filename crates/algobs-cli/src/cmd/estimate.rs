@@ -1,11 +1,11 @@
 //! `algobs estimate`: velocity, acceleration and disturbance from a log.
 
-use super::warn;
+use super::{model_warning, warn};
 use crate::args::EstimateArgs;
 use algobs_io::decimate::{self, Decimator};
-use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
+use algobs_io::identify::{identify, window_for, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
-use algobs_io::pipeline::{self, Prep};
+use algobs_io::pipeline::{self, Pipeline, Prep};
 use algobs_io::read::{self, source, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::two_sided;
@@ -65,6 +65,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         // The same preprocessing as the estimates (its warnings come with those).
         let (prepared, max_gap, _) = pipeline::prepare(&data, prep, &name, window)?;
         let opts = IdentifyOptions {
+            window: window_for(&prepared),
             input_model: model,
             max_gap,
             ..IdentifyOptions::default()
@@ -77,7 +78,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
                 ),
             },
             Err(e @ IdentifyError::TooShort { .. }) => {
-                bail!("identifying the model (--identify): {e}; or give --a and --b instead of --identify")
+                bail!("identifying the model (--identify): {e}; a longer log, or give --a and --b instead of --identify")
             }
             Err(e) => return Err(e).context("identifying the model (--identify)"),
         }
@@ -100,7 +101,11 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale, args.offline.two_sided)?;
-    let (mut outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
+    let mut pipe = Pipeline::new(options, prep, &name);
+    if id.is_none() {
+        pipe.check_model();
+    }
+    let (mut outputs, mut pipe) = pipe.run_log(&data)?;
     // --two-sided: the second, centred pass over the rows the causal pass prepared.
     let two_sided = if args.offline.two_sided {
         Some(two_sided::apply(&mut outputs, &options).map_err(|e| anyhow::anyhow!("{e}"))?)
@@ -146,6 +151,10 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     warn(pipe.take_warnings());
+    warn(
+        pipe.take_mismatch()
+            .map(|(m, span)| model_warning(m, span, true)),
+    );
     warn(pipe.preprocessor().restart_summary());
     if two_sided.is_some() {
         // (The causal pass's start-up counts do not apply to the centred estimate.)
@@ -211,6 +220,8 @@ fn streamed(
     let mut run = |w: &mut dyn Write| {
         let (columns, policy) = (args.columns.columns(), args.columns.policy());
         let src = src.take().expect("the log is read once");
+        let mut pipe = Pipeline::new(options, prep, &src.name);
+        pipe.check_model();
         let mut progress = |p: Progress| bar.show(p);
         let mut each = |r: &LogRow, o: &pipeline::Output| {
             if let Some(d) = figure.as_mut() {
@@ -221,8 +232,7 @@ fn streamed(
             src,
             &columns,
             policy,
-            options,
-            prep,
+            pipe,
             window,
             w,
             &mut each,
@@ -265,6 +275,10 @@ fn streamed(
     }
     let mut pipe = pipe;
     warn(pipe.take_warnings());
+    warn(
+        pipe.take_mismatch()
+            .map(|(m, span)| model_warning(m, span, true)),
+    );
     warn(pipe.preprocessor().restart_summary());
     warn(pipe.missing_summary());
     Ok(())

@@ -3,7 +3,10 @@
 use super::{read_log, warn};
 use crate::args::IdentifyArgs;
 use algobs_io::identify::json::{IdentifyJson, UNITS};
-use algobs_io::identify::{check_gain, identify, left_out_warning, IdentifyError, IdentifyOptions};
+use algobs_io::identify::{
+    check_gain, identify, left_out_warning, window_for, IdentifyError, IdentifyOptions,
+    MIN_WINDOW_SAMPLES,
+};
 use algobs_io::pipeline;
 use algobs_io::read::BadSamples;
 use anyhow::{bail, Result};
@@ -18,15 +21,22 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     let (data, max_gap, warnings) = pipeline::prepare(&raw, prep, &name, None)?;
     warn(warnings);
     let opts = IdentifyOptions {
-        window: args.mf_window,
+        window: args.mf_window.unwrap_or_else(|| window_for(&data)),
         input_model: args.columns.input_model.model(),
         max_gap,
         ..IdentifyOptions::default()
     };
     let id = match identify(&data, &opts) {
         Ok(id) => id,
-        Err(e @ IdentifyError::TooShort { .. }) => {
-            bail!("{e}; use a shorter --mf-window or a longer log")
+        Err(e @ IdentifyError::TooShort { samples, .. }) => {
+            let step = data.mean_step_within(max_gap);
+            if samples < MIN_WINDOW_SAMPLES {
+                bail!(
+                    "{e}; give a longer --mf-window (at this log's step, {MIN_WINDOW_SAMPLES} samples take {} s)",
+                    algobs_io::write::short(MIN_WINDOW_SAMPLES as f64 * step)
+                )
+            }
+            bail!("{e}; a longer log, or a shorter --mf-window")
         }
         Err(e) => return Err(e.into()),
     };

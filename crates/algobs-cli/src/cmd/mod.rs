@@ -8,10 +8,13 @@ pub mod identify;
 pub mod offline;
 pub mod paper;
 pub mod response;
+pub mod simulate;
 pub mod stream;
 
 use crate::args::ColumnArgs;
+use algobs_io::pipeline::check::Mismatch;
 use algobs_io::read::{self, Log};
+use algobs_io::write::short;
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::Path;
@@ -38,6 +41,40 @@ fn print(text: &str) -> Result<()> {
 fn warn(messages: impl IntoIterator<Item = String>) {
     for m in messages {
         eprintln!("warning: {}", shown(&m));
+    }
+}
+
+/// The warning for a log that contradicts the model given with `--a`/`--b`
+/// ([`Mismatch`]), identified on its first `span` seconds; `identify` names the option that
+/// identifies the model instead (`estimate` has it, `stream` points to the command).
+fn model_warning(m: Mismatch, span: f64, identify: bool) -> String {
+    let instead = if identify {
+        "--identify (the model from the log)"
+    } else {
+        "the model from `algobs identify` on such a log"
+    };
+    let head = format!("the log does not fit the model: identified on its first {span:.3} s");
+    match m {
+        Mismatch::InputSign { a, given } => format!(
+            "{head}, A = {} against --a {given}: the input acts the other way; if its sign is flipped, give --input-scale -1; or {instead}",
+            short(a)
+        ),
+        Mismatch::Degrees { a, given, degrees: true } => format!(
+            "{head}, A = {} against --a {given}, 57.3 times it: the position looks like degrees where the model is per radian; give --position-scale 0.017453292519943295 (pi/180), or {instead}",
+            short(a)
+        ),
+        Mismatch::Degrees { a, given, degrees: false } => format!(
+            "{head}, A = {} against --a {given}, 1/57.3 of it: the position looks like radians where the model is per degree; give --position-scale 57.29577951308232 (180/pi), or {instead}",
+            short(a)
+        ),
+        Mismatch::Scale { a, given } => format!(
+            "{head}, A = {} against --a {given}: the position or the input is on another scale than the model's (--position-scale, --input-scale), or the model is another motor's; or {instead}",
+            short(a)
+        ),
+        Mismatch::Viscous { b, given } => format!(
+            "{head}, B = {} against --b {given}: the model is another motor's (or the time is on another scale: --time-scale); or {instead}",
+            short(b)
+        ),
     }
 }
 

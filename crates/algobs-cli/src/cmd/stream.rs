@@ -1,6 +1,6 @@
 //! `algobs stream`: line-by-line estimation, CSV on stdin, the columns of `estimate` on stdout.
 
-use super::warn;
+use super::{model_warning, warn};
 use crate::args::StreamArgs;
 use algobs_io::read::source;
 use algobs_io::stream::{Stream, StreamError};
@@ -8,6 +8,12 @@ use algobs_io::two_sided;
 use anyhow::{bail, Context, Result};
 use std::io::{BufRead, Write};
 use std::path::Path;
+
+/// The warning of the model check, once its verdict is known.
+fn mismatch(stream: &mut Stream) -> Option<String> {
+    let (m, span) = stream.pipeline().take_mismatch()?;
+    Some(model_warning(m, span, false))
+}
 
 /// The bad lines reported one by one; the rest are counted.
 const SHOWN: u64 = 20;
@@ -31,6 +37,7 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         prep.check_step()?;
     }
     let mut stream = Stream::new(args.columns.columns(), options, prep);
+    stream.check_model();
     if args.offline.two_sided {
         stream.set_two_sided().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
@@ -60,6 +67,7 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         // Bytes, not text: a line that is not UTF-8 is that line's error.
         let pushed = stream.push_bytes(&line);
         warn(stream.pipeline().take_warnings());
+        warn(mismatch(&mut stream));
         match pushed {
             Ok(Some(row)) => writeln!(out, "{row}")?,
             Ok(None) => {
@@ -91,6 +99,8 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         writeln!(out, "{rows}")?;
         out.flush()?;
     }
+    stream.pipeline().finish();
+    warn(mismatch(&mut stream));
     if skipped > 0 {
         let shown = if skipped > SHOWN {
             format!(" (the first {SHOWN} shown above)")

@@ -207,16 +207,36 @@ pub struct PerDirectionStd {
     pub coulomb: [f64; 2],
 }
 
+/// The modulating window for a log when none is given: the default 0.5 s, or a tenth of the
+/// log's span where that is shorter (so that a log of 2 s still gives ten windows).
+pub fn window_for(log: &Log) -> f64 {
+    let span = match (log.t.first(), log.t.last()) {
+        (Some(a), Some(b)) => b - a,
+        _ => 0.0,
+    };
+    let default = IdentifyOptions::default().window;
+    if span > 0.0 && span / 10.0 < default {
+        span / 10.0
+    } else {
+        default
+    }
+}
+
+/// The fewest samples a modulating window holds.
+pub const MIN_WINDOW_SAMPLES: usize = 8;
+
 /// Why identification failed.
 #[derive(Debug, thiserror::Error)]
 pub enum IdentifyError {
     /// Too few windows.
-    #[error("the log is too short for identification: {windows} windows of {window} s (at least {needed} are needed): a shorter window or a longer log")]
+    #[error("the log is too short for identification: {windows} windows of {window} s, {samples} samples each (at least {needed} windows of at least {MIN_WINDOW_SAMPLES} samples are needed)")]
     TooShort {
         /// Windows available.
         windows: usize,
         /// Window length.
         window: f64,
+        /// Samples in a window at the log's typical step.
+        samples: usize,
         /// Windows needed.
         needed: usize,
     },
@@ -746,7 +766,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
     // The typical step, gaps left out: it sizes the windows in samples.
     let h = log.mean_step_within(opts.max_gap);
     let per = (opts.window / h).round() as usize;
-    let windows = if per >= 8 {
+    let windows = if per >= MIN_WINDOW_SAMPLES {
         (log.len().saturating_sub(1)) / per
     } else {
         0
@@ -755,6 +775,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         return Err(IdentifyError::TooShort {
             windows,
             window: opts.window,
+            samples: per,
             needed: 8,
         });
     }
@@ -773,6 +794,7 @@ pub fn identify(log: &Log, opts: &IdentifyOptions) -> Result<Identification, Ide
         return Err(IdentifyError::TooShort {
             windows: usable.len(),
             window: opts.window,
+            samples: per,
             needed: 8,
         });
     }
@@ -911,7 +933,7 @@ pub enum Implausible {
         sd: f64,
     },
     /// The relative residual above [`MAX_RELATIVE_RESIDUAL`].
-    #[error("the model explains too little of the log: relative residual {relative_residual:.3} > {MAX_RELATIVE_RESIDUAL} (the equations are mostly position noise, and the estimates then carry a bias their standard deviations do not show; a longer log, a larger input amplitude, or less position noise would help)")]
+    #[error("the model explains too little of the log: relative residual {relative_residual:.3} > {MAX_RELATIVE_RESIDUAL} (the equations are mostly what the model leaves out: position noise, or windows too short for the sampling to resolve, and the estimates then carry a bias their standard deviations do not show; a longer log, a larger input amplitude, or less position noise would help)")]
     UnsupportedFit {
         /// [`Identification::relative_residual`].
         relative_residual: f64,

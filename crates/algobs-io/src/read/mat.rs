@@ -168,12 +168,11 @@ impl ColumnError {
     fn into_log_error(self, source_name: String, col: &str) -> LogError {
         let variable = col.to_string();
         match self {
-            ColumnError::Missing { role, found } => LogError::MissingColumn {
+            ColumnError::Missing { role, found } => LogError::MissingVariable {
                 source_name,
-                column: variable,
+                variable: super::row::preview(&variable),
                 role,
                 found,
-                hint: String::new(),
             },
             ColumnError::Shape(shape) => LogError::WrongShape {
                 source_name,

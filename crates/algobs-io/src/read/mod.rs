@@ -307,6 +307,20 @@ pub enum LogError {
         /// What may be meant ([`row::MissingColumn::hint`]).
         hint: String,
     },
+    /// A requested variable is not in a MAT-file.
+    #[error(
+        "{source_name}: no variable named '{variable}' ({role}); the variables found are: {found} (a struct's field as s.t, a matrix's column as data:1); give its name with --{role}-col"
+    )]
+    MissingVariable {
+        /// The file.
+        source_name: String,
+        /// The name looked for.
+        variable: String,
+        /// Which of time, position, input it was for.
+        role: &'static str,
+        /// The file's variables (and struct fields), comma-separated.
+        found: String,
+    },
     /// A row refused as a whole (more fields than the header, text that is not UTF-8, the
     /// data ending inside it): the same words as `stream`'s.
     #[error("{source_name}: line {line}: {reason}")]

@@ -351,7 +351,7 @@ impl Header {
                 };
                 format!(" (did you mean '{h}'? --{role}-col {shown})")
             }
-            None => String::new(),
+            None => format!("; give its name with --{role}-col"),
         }
     }
 }

@@ -6,9 +6,12 @@
 //! - [`noise`]: seeded, portable Gaussian measurement noise;
 //! - [`simulate`]: open- and closed-loop runs that feed estimators only what a sensor gives;
 //! - [`load`]: open-loop runs with a load torque (a window or a sine), any input function and
-//!   an encoder's quantization.
+//!   an encoder's quantization;
+//! - [`log`]: a log to try the tools on (`algobs simulate`): the motor, an input shape, the
+//!   sampling and the sensor, written as `t,position,input`.
 
 pub mod load;
+pub mod log;
 pub mod noise;
 pub mod ode;
 pub mod plant;
