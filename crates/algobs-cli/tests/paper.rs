@@ -21,8 +21,15 @@ fn paper_writes_every_output_with_the_agreed_keys() {
         "fig03_noiseless_estimates.svg",
         "fig03_noiseless_estimates.png",
         "fig14_voltage_noisy.svg",
+        "figB1_finite_memory_noisy.svg",
+        "figB2_voltage_finite_memory_noisy.png",
     ] {
         assert!(out.join(f).is_file(), "{f}");
+    }
+    // Every figure file is named by the number the report gives it.
+    for e in std::fs::read_dir(&out).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.contains("04b") && !name.contains("14b"), "{name}");
     }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -61,6 +68,19 @@ fn paper_writes_every_output_with_the_agreed_keys() {
         html.contains("<svg") && !html.contains("src=\""),
         "self-contained"
     );
+    // The report states the duration the command prints, that of the whole run.
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let printed = stdout
+        .rsplit_once(" (")
+        .and_then(|(_, t)| t.strip_suffix(" s).\n"))
+        .unwrap_or_else(|| panic!("no duration in {stdout}"));
+    for report in ["report.html", "report.md"] {
+        let text = std::fs::read_to_string(out.join(report)).unwrap();
+        assert!(
+            text.contains(&format!("The run took {printed} s, from the start of")),
+            "{report} states {printed} s"
+        );
+    }
 }
 
 #[test]

@@ -103,12 +103,9 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let results = paper::run(&cfg, |stage| {
         bar.set_message(format!("simulating: {stage}"))
     })?;
-    let (summary, claims) = report::write_paper(
-        &results,
-        out,
-        Some(start.elapsed().as_secs_f64()),
-        |stage| bar.set_message(format!("writing {stage}")),
-    )
+    let (summary, claims, seconds) = report::write_paper(&results, out, Some(start), |stage| {
+        bar.set_message(format!("writing {stage}"))
+    })
     .with_context(|| format!("writing the outputs into {}", out.display()))?;
     bar.finish_and_clear();
     let n = &summary.open_loop.noiseless;
@@ -141,10 +138,11 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             cfg.differs_from_paper().join(", ")
         )
     };
+    // The duration the report states: from the start to the writing of the report.
     println!(
         "{verdict} Outputs in {} ({:.2} s).",
         out.display(),
-        start.elapsed().as_secs_f64()
+        seconds.unwrap_or_else(|| start.elapsed().as_secs_f64())
     );
     Ok(())
 }

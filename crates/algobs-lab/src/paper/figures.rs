@@ -1,12 +1,12 @@
-//! The paper's data figures (Figs. 2-4, 6-7, 9-14, with the paper's numbers and panel
-//! letters) and two beyond it, from the runs; their captions are in [`super::captions`].
+//! The paper's data figures (Figs. 2-4, 6-7 here, 9-14 in [`super::figures_closed`], with the
+//! paper's numbers and panel letters) and two beyond it (Figs. B1, B2: files `figB1_...`,
+//! `figB2_...`), from the runs; their captions are in [`super::captions`].
 
 use super::captions::{caption, scenario};
+use super::figures_closed::{closed_loop, finite_memory_voltage};
 use super::runs::{mu_values, OpenLoopRun, PaperResults, FINITE_MEMORY_WINDOW};
 use super::summary::Summary;
-use crate::plant::Plant;
 use crate::plot::{Figure, Panel, Role, Series};
-use crate::simulate::ClosedLoopRun;
 use algobs::{CoulombEstimate, Estimate};
 
 /// A figure of the report: the drawing, its number and caption, the claims it supports.
@@ -34,7 +34,7 @@ fn mus(c: &[Option<CoulombEstimate>]) -> Vec<f64> {
     mu_values(c).iter().map(|m| m.unwrap_or(f64::NAN)).collect()
 }
 
-fn minus(a: &[f64], b: &[f64]) -> Vec<f64> {
+pub(super) fn minus(a: &[f64], b: &[f64]) -> Vec<f64> {
     a.iter().zip(b).map(|(a, b)| a - b).collect()
 }
 
@@ -320,99 +320,11 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
         )
         .columns(2),
     );
-    let limit = Plant::new(r.config.params().expect("validated")).limit;
-    for (i, runs) in r.control.iter().enumerate() {
-        let (ta, tb) = (&runs[0].run, &runs[1].run);
-        let ct = ta.trajectory.t.clone();
-        let cs = |role: Role, l: &str, v: Vec<f64>| Series::new(role, l, ct.clone(), v);
-        let err = |r: &ClosedLoopRun| minus(&r.reference, &r.trajectory.theta);
-        let (ft, fe, fv) = if i == 0 { (9, 10, 11) } else { (12, 13, 14) };
-        let tag = if i == 0 { "noiseless" } else { "noisy" };
-        let title = scenario(
-            r,
-            if i == 0 {
-                "Closed loop, no noise"
-            } else {
-                "Closed loop, position noise"
-            },
-        );
-        push(
-            &ft.to_string(),
-            &format!("fig{ft:02}_tracking_{tag}"),
-            Figure::new(
-                "",
-                title.clone(),
-                vec![Panel::new(
-                    "Trajectory tracking",
-                    "position θ (rad)",
-                    vec![
-                        cs(Role::Reference, "reference θ*", ta.reference.clone()),
-                        cs(
-                            Role::BackwardDifference,
-                            "numerical PD",
-                            tb.trajectory.theta.clone(),
-                        ),
-                        cs(Role::Algebraic, "algebraic PD", ta.trajectory.theta.clone()),
-                    ],
-                )],
-            ),
-        );
-        push(
-            &fe.to_string(),
-            &format!("fig{fe:02}_tracking_error_{tag}"),
-            Figure::new(
-                "",
-                title.clone(),
-                vec![
-                    Panel::new(
-                        "(a) Tracking error with the numerical PD",
-                        "tracking error θ* − θ (rad)",
-                        vec![cs(Role::BackwardDifference, "", err(tb))],
-                    ),
-                    Panel::new(
-                        "(b) Tracking error with the algebraic PD",
-                        "tracking error θ* − θ (rad)",
-                        vec![cs(Role::Algebraic, "", err(ta))],
-                    ),
-                ],
-            )
-            .shared_y(),
-        );
-        let lim = |v: f64, l: &str| Series::level(Role::Limit, l, (ct[0], ct[ct.len() - 1]), v);
-        let volt = |role: Role, run: &ClosedLoopRun| {
-            let mut v = vec![cs(role, "", run.command.clone())];
-            if i == 1 {
-                v.push(lim(limit, &format!("amplifier limit ±{limit} V")));
-                v.push(lim(-limit, ""));
-            }
-            v
-        };
-        push(
-            &fv.to_string(),
-            &format!("fig{fv:02}_voltage_{tag}"),
-            Figure::new(
-                "",
-                title,
-                vec![
-                    Panel::new(
-                        "(a) Input voltage with the numerical PD",
-                        "input voltage V (V)",
-                        volt(Role::BackwardDifference, tb),
-                    ),
-                    Panel::new(
-                        "(b) Input voltage with the algebraic PD",
-                        "input voltage V (V)",
-                        volt(Role::Algebraic, ta),
-                    ),
-                ],
-            )
-            .shared_y(),
-        );
-    }
+    closed_loop(r, s, &mut push);
     let fm = format!("finite memory ({FINITE_MEMORY_WINDOW} s)");
     push(
         "B1",
-        "fig04b_finite_memory_noisy",
+        "figB1_finite_memory_noisy",
         Figure::new(
             "",
             noisy,
@@ -465,31 +377,7 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
         )
         .columns(2),
     );
-    let fr = &r.control_finite_memory[1].run;
-    let ft = fr.trajectory.t.clone();
-    let lim = |v: f64, l: &str| Series::level(Role::Limit, l, (ft[0], ft[ft.len() - 1]), v);
-    push(
-        "B2",
-        "fig14b_voltage_finite_memory_noisy",
-        Figure::new(
-            "",
-            scenario(r, "Closed loop, position noise"),
-            vec![Panel::new(
-                "Input voltage with the PD on the finite-memory observer",
-                "input voltage V (V)",
-                vec![
-                    Series::new(
-                        Role::FiniteMemory,
-                        "finite-memory PD",
-                        ft.clone(),
-                        fr.command.clone(),
-                    ),
-                    lim(limit, &format!("amplifier limit ±{limit} V")),
-                    lim(-limit, ""),
-                ],
-            )],
-        ),
-    );
+    finite_memory_voltage(r, &mut push);
     figs
 }
 

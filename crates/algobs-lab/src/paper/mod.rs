@@ -14,12 +14,15 @@
 
 mod captions;
 mod claims;
+mod drift;
 mod figures;
+mod figures_closed;
 mod runs;
 mod summary;
 
 pub use captions::num;
 pub use claims::{claims, half_step_explanation, Check, Claim, Status, NOT_EVALUATED};
+pub use drift::{interval_friction, Drift};
 pub use figures::{figures, PaperFigure, PNG_FIGURES};
 pub use runs::{
     control_run, mu_errors, mu_values, open_loop_run, reversal_flagged_fraction, run, state_errors,

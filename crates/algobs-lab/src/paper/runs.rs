@@ -306,6 +306,9 @@ pub struct PaperResults {
     pub control_finite_memory: [ControlRun; 2],
     /// The same noiseless loops without Coulomb compensation (to show its sign is right).
     pub control_uncompensated: [ControlRun; 2],
+    /// The algebraic loops on the motor without Coulomb friction, `[noiseless, noisy]` (what
+    /// the friction does to the algebraic PD's tracking error after the move).
+    pub control_frictionless: [ControlRun; 2],
     /// Coulomb value used by the controllers' compensation: the algebraic open-loop estimate.
     pub compensation_mu: f64,
     /// Claim 5: noiseless velocity error on `[0.05, 2] s` for other initial states and disturbances.
@@ -366,6 +369,11 @@ pub fn run(
         control_run(cfg, params, LoopEstimator::Algebraic, 0.0, 0.0)?,
         control_run(cfg, params, LoopEstimator::BackwardDifference, 0.0, 0.0)?,
     ];
+    let smooth = params.with_mu(0.0)?;
+    let control_frictionless = [
+        control_run(cfg, smooth, LoopEstimator::Algebraic, 0.0, 0.0)?,
+        control_run(cfg, smooth, LoopEstimator::Algebraic, cfg.noise, 0.0)?,
+    ];
     let control_finite_memory = [
         control_run(
             cfg,
@@ -410,6 +418,7 @@ pub fn run(
         control,
         control_finite_memory,
         control_uncompensated,
+        control_frictionless,
         compensation_mu,
         initial_conditions,
     })

@@ -1,11 +1,14 @@
 //! The schema of `summary.json` and the numbers that fill it.
 
+use super::drift::Drift;
 use super::runs::{
     mu_errors, reversal_flagged_fraction, state_errors, ControlMetrics, ControlRun,
     InitialConditionCase, OpenLoopRun, PaperConfig, PaperResults, FINITE_MEMORY_WINDOW,
 };
 use crate::metrics::{max_abs, rms};
-use algobs::{CoulombEstimate, Estimate, FiniteMemoryConfig, FiniteMemoryKernels, PdConfig};
+use algobs::{
+    CoulombEstimate, Estimate, FiniteMemoryConfig, FiniteMemoryKernels, MotorParams, PdConfig,
+};
 use serde::Serialize;
 
 /// A pair of numbers keyed by estimator, as in `summary.json`.
@@ -127,6 +130,8 @@ pub struct ControlLevel {
     pub voltage_total_variation: ByEstimator,
     /// Fraction of samples at the amplifier's limit.
     pub saturated_fraction: ByEstimator,
+    /// Why the algebraic PD's tracking error drifts after the move.
+    pub algebraic_drift: Drift,
 }
 
 /// `control` of `summary.json`.
@@ -192,7 +197,7 @@ pub struct FiniteMemorySummary {
     pub control_noisy: ControlMetrics,
 }
 
-fn level(runs: &[ControlRun; 2]) -> ControlLevel {
+fn level(runs: &[ControlRun; 2], frictionless: &ControlRun, params: MotorParams) -> ControlLevel {
     let by = |f: fn(&ControlMetrics) -> f64| ByEstimator {
         algebraic: f(&runs[0].metrics),
         backward_difference: f(&runs[1].metrics),
@@ -203,6 +208,7 @@ fn level(runs: &[ControlRun; 2]) -> ControlLevel {
         voltage_rms: by(|m| m.voltage_rms),
         voltage_total_variation: by(|m| m.voltage_total_variation),
         saturated_fraction: by(|m| m.saturated_fraction),
+        algebraic_drift: Drift::of(&runs[0], &runs[1], frictionless, params),
     }
 }
 
@@ -268,7 +274,8 @@ impl Summary {
             };
             by(f(&run.coulomb_algebraic), f(&run.coulomb_backward))
         };
-        let pd = PdConfig::new(c.params().expect("validated"), c.pole);
+        let params = c.params().expect("validated");
+        let pd = PdConfig::new(params, c.pole);
         Summary {
             config: *c,
             open_loop: OpenSummary {
@@ -314,8 +321,8 @@ impl Summary {
                 kv: pd.kv(),
                 reference_amplitude: c.reference_amplitude,
                 compensation_mu: r.compensation_mu,
-                noiseless: level(&r.control[0]),
-                noisy: level(&r.control[1]),
+                noiseless: level(&r.control[0], &r.control_frictionless[0], params),
+                noisy: level(&r.control[1], &r.control_frictionless[1], params),
                 uncompensated_tracking_rms_error: by(
                     r.control_uncompensated[0].metrics.tracking_rms_error,
                     r.control_uncompensated[1].metrics.tracking_rms_error,

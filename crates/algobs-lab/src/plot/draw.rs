@@ -2,7 +2,7 @@
 //! the data (never over it), ticks chosen here (no `-0`, superscript exponents), the truth
 //! dashed underneath, log scales as powers of ten.
 
-use super::ticks::{nice_ticks, power_of_ten, segments, tick_label};
+use super::ticks::{nice_ticks, power_of_ten, segments, signed_ticks, tick_label};
 use super::{Figure, Panel, PlotError, Series, WIDTH};
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::coord::types::RangedCoordf64;
@@ -122,20 +122,29 @@ fn y_axis(p: &Panel) -> YAxis {
             step: 1.0,
         };
     }
-    let (lo, hi) = p.y_range.or_else(|| p.data_range()).unwrap_or((-1.0, 1.0));
+    let data = p.y_range.or_else(|| p.data_range()).unwrap_or((-1.0, 1.0));
+    let (lo, hi) = data;
     let pad = if hi > lo {
         0.05 * (hi - lo)
     } else {
         0.5 * lo.abs().max(1e-12)
     };
-    let (lo, hi) = (lo - pad, hi + pad);
-    let (ticks, step) = nice_ticks(lo, hi, 6);
+    // Data that go below zero get a tick below zero (and likewise above).
+    let (ticks, step, (lo, hi)) = signed_ticks((lo - pad, hi + pad), data, 6);
     YAxis {
         log: false,
         lo,
         hi,
         ticks,
         step,
+    }
+}
+
+impl Panel {
+    /// The vertical axis as drawn: its ticks and range (in powers of ten on a log scale).
+    pub fn y_ticks(&self) -> (Vec<f64>, (f64, f64)) {
+        let ax = y_axis(self);
+        (ax.ticks, (ax.lo, ax.hi))
     }
 }
 

@@ -34,6 +34,45 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
     (ticks, step)
 }
 
+/// The ticks of a linear axis over `[lo, hi]` (about `target` of them) for data spanning
+/// `data`: when the data cross zero by more than 1 % of the range on each side, ticks show
+/// both signs, with a finer step (up to `target + 4` ticks) or, failing that, the range
+/// extended to the next tick. Returns the ticks, their step and the (possibly extended) range.
+pub fn signed_ticks(
+    (lo, hi): (f64, f64),
+    (data_lo, data_hi): (f64, f64),
+    target: usize,
+) -> (Vec<f64>, f64, (f64, f64)) {
+    let margin = 0.01 * (hi - lo).abs();
+    let below = data_lo < -margin;
+    let above = data_hi > margin;
+    let shows = |t: &[f64]| {
+        (!below || t.iter().any(|v| *v < 0.0)) && (!above || t.iter().any(|v| *v > 0.0))
+    };
+    let (ticks, step) = nice_ticks(lo, hi, target);
+    if shows(&ticks) {
+        return (ticks, step, (lo, hi));
+    }
+    for more in 1..=4 {
+        let (t, s) = nice_ticks(lo, hi, target + more);
+        if shows(&t) {
+            return (t, s, (lo, hi));
+        }
+    }
+    let (_, step) = nice_ticks(lo, hi, target + 4);
+    let mut first = (lo / step).ceil() as i64;
+    let mut last = (hi / step).floor() as i64;
+    if below && first >= 0 {
+        first = -1;
+    }
+    if above && last <= 0 {
+        last = 1;
+    }
+    let ticks: Vec<f64> = (first..=last).map(|k| k as f64 * step).collect();
+    let (lo, hi) = (lo.min(ticks[0]), hi.max(ticks[ticks.len() - 1]));
+    (ticks, step, (lo, hi))
+}
+
 /// A tick label: as many decimals as the step needs, never `-0`, scientific with a
 /// superscript exponent when the numbers are very small or large.
 pub fn tick_label(v: f64, step: f64) -> String {
@@ -122,6 +161,33 @@ mod tests {
         let (t, s) = nice_ticks(-0.03, 2.1, 5);
         assert_eq!(s, 0.5);
         assert_eq!(t, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+    }
+
+    #[test]
+    fn data_below_zero_get_a_tick_below_zero() {
+        // A tracking error from -0.0042 to 0.0107 rad, padded by 5 %: the step of 6 ticks,
+        // 0.005, puts none below 0; a finer one does.
+        let (t, s, r) = signed_ticks((-0.00497, 0.01145), (-0.00422, 0.0107), 6);
+        assert_eq!(r, (-0.00497, 0.01145));
+        assert!((s - 0.002).abs() < 1e-12, "{s}");
+        assert!(
+            t.iter().any(|v| *v < 0.0) && t.iter().all(|v| *v >= r.0),
+            "{t:?}"
+        );
+        // A dip too shallow for any step's first tick: the range reaches the next tick.
+        let (t, _, r) = signed_ticks((-0.00185, 0.0109), (-0.00127, 0.0103), 6);
+        assert!(
+            r.0 <= -0.002 + 1e-12 && t[0] < 0.0 && t[0] >= r.0 - 1e-12,
+            "{t:?} {r:?}"
+        );
+        // The same above zero, and nothing changes for data of one sign or a dip under 1 %.
+        let (t, _, _) = signed_ticks((-0.0109, 0.00185), (-0.0103, 0.00127), 6);
+        assert!(t.iter().any(|v| *v > 0.0), "{t:?}");
+        assert_eq!(
+            signed_ticks((0.5, 2.1), (0.6, 2.0), 5).0,
+            nice_ticks(0.5, 2.1, 5).0
+        );
+        assert_eq!(signed_ticks((-0.03, 2.1), (-0.01, 2.0), 5).2, (-0.03, 2.1));
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! `report.html`: the same report, one self-contained file: the figures inline as SVG, a
 //! numbered caption under each, styles for the screen and for A4 paper.
 
-use super::markdown::{beyond_markdown, configuration, fmt, open_choices, verdict};
+use super::markdown::{beyond_markdown, configuration, duration, fmt, open_choices, verdict};
 use super::Shown;
 use crate::paper::{Claim, Status, Summary};
 
@@ -185,7 +185,7 @@ pub(super) fn report_html(
     }
     h += "<h2>Files</h2><p>All numbers: summary.json; data: open_loop_*.csv, closed_loop_*.csv; every figure as SVG and PNG beside this file; the same report in markdown: report.md.";
     if let Some(sec) = seconds {
-        h += &format!(" Simulation and analysis took {sec:.2} s.");
+        h += &format!(" {}", esc(&duration(sec)).replace('`', ""));
     }
     h += "</p></body></html>\n";
     h

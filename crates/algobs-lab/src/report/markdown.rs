@@ -144,10 +144,15 @@ pub(super) fn report_markdown(
         md += &figure(f);
     }
     if let Some(sec) = seconds {
-        md += &format!("Simulation and analysis took {sec:.3} s. ");
+        md += &format!("{} ", duration(sec));
     }
     md += "All numbers: `summary.json`; data: `open_loop_*.csv`, `closed_loop_*.csv`; every figure as SVG and PNG beside this file.\n";
     md
+}
+
+/// The footer's sentence on the run's duration, `sec` as `algobs paper` prints it.
+pub(super) fn duration(sec: f64) -> String {
+    format!("The run took {sec:.2} s, from the start of `algobs paper` to the writing of this report: the simulations, the analysis, the data files and the figures (the command prints the same number).")
 }
 
 /// The finite-memory observer on the same experiments, next to the paper's two estimators.

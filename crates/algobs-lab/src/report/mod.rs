@@ -18,6 +18,7 @@ use html::report_html;
 use markdown::report_markdown;
 use serde::Serialize;
 use std::path::Path;
+use std::time::Instant;
 
 /// A figure or diagram of the report, in the report's order.
 pub(crate) struct Shown {
@@ -110,13 +111,15 @@ pub enum ReportError {
     Plot(#[from] PlotError),
 }
 
-/// Write every output of `paper` into `dir`; `seconds` is the computation time to report.
+/// Write every output of `paper` into `dir`. With `started` (when the run began: before the
+/// simulations), the report states the time from then to the writing of the report, which is
+/// also returned (s) for the caller to print.
 pub fn write_paper(
     results: &PaperResults,
     dir: &Path,
-    seconds: Option<f64>,
+    started: Option<Instant>,
     mut progress: impl FnMut(&str),
-) -> Result<(Summary, Vec<Claim>), ReportError> {
+) -> Result<(Summary, Vec<Claim>, Option<f64>), ReportError> {
     let summary = Summary::of(results);
     let claims = claims(&summary);
     progress("data");
@@ -175,6 +178,8 @@ pub fn write_paper(
         );
     }
     progress("report");
+    // Everything but the report's own two files, which take milliseconds.
+    let seconds = started.map(|t| t.elapsed().as_secs_f64());
     let json = serde_json::to_string_pretty(&SummaryFile::new(&summary, &claims))
         .expect("summary serialises");
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
@@ -186,7 +191,7 @@ pub fn write_paper(
         &dir.join("report.html"),
         report_html(&summary, &claims, &shown, seconds).as_bytes(),
     )?;
-    Ok((summary, claims))
+    Ok((summary, claims, seconds))
 }
 
 /// Write every figure as SVG, and as PNG when the build renders PNG, on two threads; returns
