@@ -39,38 +39,41 @@ def figure_panels(t, sim, est, grad, sg, sg_acc, inside, rms):
     err = lambda name, e, color, unit: {  # noqa: E731
         "label": f"{name} (RMS {rms(e):.3g} {unit})", "y": cut(e), "color": color}
     return [
-        {"title": "(a) Velocity", "ylabel": "velocity \u03b8\u0307 (rad/s)",
+        {"title": "(a) Velocity", "ylabel": "velocity θ̇ (rad/s)",
          "ylim": _range(sim.omega, cut(grad)),
          "series": [
              {"label": "numpy.gradient", "y": grad, "color": GRAD, "lw": 0.5, "alpha": 0.5},
              {"label": "savgol_filter 101 (non-causal)", "y": sg, "color": SAVGOL},
              {"label": "algobs (causal)", "y": est.velocity, "color": ALGOBS},
              {"label": "true", "y": sim.omega, "color": TRUE, "style": "--"}]},
-        {"title": "(b) Velocity error" + off(ve["grad"], "rad/s"), "ylabel": "\u03b8\u0307\u2091 \u2212 \u03b8\u0307 (rad/s)",
+        {"title": "(b) Velocity error" + off(ve["grad"], "rad/s"), 
+         "ylabel": "θ̇ₑ − θ̇ (rad/s)",
          "ylim": _range(cut(ve["algobs"]), cut(ve["sg"])),
          "series": [
              err("savgol_filter", ve["sg"], SAVGOL, "rad/s"),
              err("algobs", ve["algobs"], ALGOBS, "rad/s")]},
-        {"title": "(c) Acceleration (numpy.gradient twice: off scale)", "ylabel": "acceleration \u03b8\u0308 (rad/s\u00b2)",
+        {"title": "(c) Acceleration (numpy.gradient twice: off scale)",
+         "ylabel": "acceleration θ̈ (rad/s²)",
          "ylim": _range(sim.alpha, cut(est.acceleration)),
          "series": [
              {"label": "savgol_filter 101 (non-causal)", "y": sg_acc, "color": SAVGOL},
              {"label": "algobs (causal)", "y": est.acceleration, "color": ALGOBS},
              {"label": "true", "y": sim.alpha, "color": TRUE, "style": "--"}]},
-        {"title": "(d) Acceleration error" + off(ae["grad"], "rad/s\u00b2"), "ylabel": "\u03b8\u0308\u2091 \u2212 \u03b8\u0308 (rad/s\u00b2)",
+        {"title": "(d) Acceleration error" + off(ae["grad"], "rad/s²"), 
+         "ylabel": "θ̈ₑ − θ̈ (rad/s²)",
          "ylim": _range(cut(ae["algobs"]), cut(ae["sg"])),
          "series": [
-             err("savgol_filter", ae["sg"], SAVGOL, "rad/s\u00b2"),
-             err("algobs", ae["algobs"], ALGOBS, "rad/s\u00b2")]},
-        {"title": "(e) Disturbance \u0393 = \u03bc sign \u03b8\u0307 (no baseline estimates it)",
-         "ylabel": "disturbance \u0393 (rad/s\u00b2)",
+             err("savgol_filter", ae["sg"], SAVGOL, "rad/s²"),
+             err("algobs", ae["algobs"], ALGOBS, "rad/s²")]},
+        {"title": "(e) Disturbance Γ = μ sign θ̇ (no baseline estimates it)",
+         "ylabel": "disturbance Γ (rad/s²)",
          "ylim": _range(cut(est.disturbance), [2.0]),
          "series": [
              {"label": "algobs", "y": est.disturbance, "color": ALGOBS},
-             {"label": "true \u03bc = 2", "y": np.full_like(t, 2.0), "color": TRUE, "style": "--"}]},
-        {"title": "(f) Disturbance error", "ylabel": "\u0393\u2091 \u2212 \u0393 (rad/s\u00b2)",
+             {"label": "true μ = 2", "y": np.full_like(t, 2.0), "color": TRUE, "style": "--"}]},
+        {"title": "(f) Disturbance error", "ylabel": "Γₑ − Γ (rad/s²)",
          "ylim": _range(cut(de)),
-         "series": [err("algobs", de, ALGOBS, "rad/s\u00b2")]},
+         "series": [err("algobs", de, ALGOBS, "rad/s²")]},
     ]
 
 
@@ -110,8 +113,8 @@ def figure_data(r):
     """The figure of `run`'s results as data: its title and its panels."""
     t, inside = r["t"], r["inside"]
     lo, hi = t[inside][0], t[inside][-1]
-    title = (f"algobs quickstart: the paper's motor (A = 61.14, B = 15.14, \u03bc = 2), "
-             f"1 kHz, position noise \u03c3 = {r['noise']:g} rad\n"
+    title = (f"algobs quickstart: the paper's motor (A = 61.14, B = 15.14, μ = 2), "
+             f"1 kHz, position noise σ = {r['noise']:g} rad\n"
              f"algobs: finite-memory observer, 0.1 s window; errors and their RMS on "
              f"[{lo:.2f}, {hi:.2f}] s, where algobs is ready and savgol's window inside the log")
     keys = ("sim", "est", "grad", "sg", "sg_acc", "inside", "rms")
