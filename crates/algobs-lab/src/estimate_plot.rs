@@ -21,10 +21,101 @@ pub enum FigureError {
     Write(#[from] WriteError),
 }
 
+/// What the figure says of the log's units: the columns' names and the scales that turn them
+/// into the model's units. The estimates are in the position column's unit times
+/// `--position-scale`, per second of the time column times `--time-scale`
+/// ([`algobs_io::pipeline`]): the figure draws the position and the time the same way, so
+/// that every panel is in the units its axis names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Units {
+    /// The log's name, for the title (none when empty).
+    pub source: String,
+    /// The position column's name: the unit of the log's positions.
+    pub position: String,
+    /// The time column's name.
+    pub time: String,
+    /// `--position-scale`.
+    pub position_scale: Option<f64>,
+    /// `--time-scale`.
+    pub time_scale: Option<f64>,
+}
+
+impl Default for Units {
+    /// The CLI's default columns (`t`, `position`), unscaled.
+    fn default() -> Self {
+        Self {
+            source: String::new(),
+            position: "position".into(),
+            time: "t".into(),
+            position_scale: None,
+            time_scale: None,
+        }
+    }
+}
+
+impl Units {
+    /// The position's unit: the column's name (bracketed when it is not a plain word), times
+    /// the scale: `qm`, `[data:2]`, `1.53×10⁻³ qm`.
+    pub fn position_unit(&self) -> String {
+        let plain = !self.position.is_empty()
+            && self
+                .position
+                .chars()
+                .all(|c| c.is_alphanumeric() || c == '_' || c == '.');
+        let name = if plain {
+            self.position.clone()
+        } else {
+            format!("[{}]", self.position)
+        };
+        match self.position_scale {
+            Some(k) if k != 1.0 => format!("{} {name}", crate::paper::num(k)),
+            _ => name,
+        }
+    }
+
+    /// The unit of the position's `n`-th time derivative: `qm`, `qm/s`, `qm/s²`.
+    pub fn per_second(&self, n: u8) -> String {
+        let u = self.position_unit();
+        match n {
+            0 => u,
+            1 => format!("{u}/s"),
+            _ => format!("{u}/s{}", if n == 2 { "²" } else { "³" }),
+        }
+    }
+
+    /// The title: the log, then what the units are.
+    fn title(&self) -> String {
+        let mut parts = Vec::new();
+        if !self.source.is_empty() {
+            parts.push(format!("Estimates from {}", self.source));
+        } else {
+            parts.push("Estimates from the log".into());
+        }
+        let col = &self.position;
+        parts.push(match self.position_scale {
+            Some(k) if k != 1.0 => format!(
+                "{}: the log's column {col} times --position-scale {k}",
+                self.position_unit()
+            ),
+            _ => format!("{col}: the unit of the log's column {col}"),
+        });
+        parts.push(match self.time_scale {
+            Some(k) if k != 1.0 => format!("time: the column {} times {k}, in s", self.time),
+            _ => format!("time: the column {}, in s", self.time),
+        });
+        parts.join(" · ")
+    }
+}
+
 /// The figure of a log's estimates (NaN where an estimate is not ready), drawn in the colour of
 /// the default estimator (the finite-memory observer); see [`estimate_figure_with`].
-pub fn estimate_figure(log: &Log, est: &[Estimate], friction: Option<&[Option<f64>]>) -> Figure {
-    estimate_figure_for(Role::FiniteMemory, log, est, friction)
+pub fn estimate_figure(
+    log: &Log,
+    est: &[Estimate],
+    friction: Option<&[Option<f64>]>,
+    units: &Units,
+) -> Figure {
+    estimate_figure_for(Role::FiniteMemory, log, est, friction, units)
 }
 
 /// The colour role of the estimator `kind` runs (the growing window for `--window inf`).
@@ -44,8 +135,9 @@ pub fn estimate_figure_for(
     log: &Log,
     est: &[Estimate],
     friction: Option<&[Option<f64>]>,
+    units: &Units,
 ) -> Figure {
-    estimate_figure_with(role, log, est, friction, Truth::default())
+    estimate_figure_with(role, log, est, friction, Truth::default(), units)
 }
 
 /// True values given with a log (a simulation's, or a reference sensor's), one per row.
@@ -59,17 +151,33 @@ pub struct Truth<'a> {
 
 /// The figure of a log's estimates made by the estimator `role`: position, velocity,
 /// acceleration, and the disturbance (with the identified friction when there is one), in the
-/// model's units (those of A and B: rad and V for the paper's motor). Where `truth` gives a
-/// true value, it is drawn dashed under the estimate and an error panel (estimate minus truth,
-/// log scale where it spans decades) follows.
+/// model's units, which `units` names (those of A and B). Where `truth` gives a true value, it
+/// is drawn dashed under the estimate and an error panel (estimate minus truth, log scale
+/// where it spans decades) follows. Time runs from the first row, in seconds.
 pub fn estimate_figure_with(
     role: Role,
     log: &Log,
     est: &[Estimate],
     friction: Option<&[Option<f64>]>,
     truth: Truth,
+    units: &Units,
 ) -> Figure {
-    let t = log.t.clone();
+    let ts = units.time_scale.unwrap_or(1.0);
+    let t: Vec<f64> = if log.t.is_empty() {
+        Vec::new()
+    } else {
+        let t0 = log.stamp(0);
+        (0..log.t.len())
+            .map(|k| log.stamp(k).since(&t0) * ts)
+            .collect()
+    };
+    let from_zero = log.t.first().is_none_or(|t| *t == 0.0);
+    let ps = units.position_scale.unwrap_or(1.0);
+    let (u0, u1, u2) = (
+        units.per_second(0),
+        units.per_second(1),
+        units.per_second(2),
+    );
     let ys = |f: &dyn Fn(&Estimate) -> f64| {
         est.iter()
             .map(|e| if e.ready { f(e) } else { f64::NAN })
@@ -77,28 +185,28 @@ pub fn estimate_figure_with(
     };
     let mut panels = vec![Panel::new(
         "Position, measured",
-        "position θ (unit)",
+        format!("position θ ({u0})"),
         vec![Series::new(
             Role::Measured,
             "",
             t.clone(),
-            log.position.clone(),
+            log.position.iter().map(|p| p * ps).collect(),
         )],
     )];
     let states = [
         (
             "Velocity",
-            "velocity θ̇ (unit/s)",
+            format!("velocity θ̇ ({u1})"),
             "θ̇ₑ − θ̇",
-            "unit/s",
+            &u1,
             truth.velocity,
             ys(&|e| e.velocity),
         ),
         (
             "Acceleration",
-            "acceleration θ̈ (unit/s²)",
+            format!("acceleration θ̈ ({u2})"),
             "θ̈ₑ − θ̈",
-            "unit/s²",
+            &u2,
             truth.acceleration,
             ys(&|e| e.acceleration),
         ),
@@ -138,17 +246,19 @@ pub fn estimate_figure_with(
     }
     panels.push(Panel::new(
         "Friction and disturbance, per unit of inertia",
-        "disturbance Γ (unit/s²)",
+        format!("disturbance Γ ({u2})"),
         dist,
     ));
+    let x_label = if from_zero {
+        crate::plot::TIME.to_string()
+    } else {
+        "time since the first row (s)".to_string()
+    };
     for (i, p) in panels.iter_mut().enumerate() {
         p.title = format!("({}) {}", (b'a' + i as u8) as char, p.title);
+        p.x_label = x_label.clone();
     }
-    Figure::new(
-        "estimate",
-        "Estimates from the log · unit: the position unit of the model's A and B (rad for the paper's motor)",
-        panels,
-    )
+    Figure::new("estimate", units.title(), panels)
 }
 
 /// Write a figure to `path`: PNG when the name ends in `.png`, SVG otherwise.
@@ -198,15 +308,76 @@ mod tests {
             .collect();
         let ones = vec![1.0; t.len()];
         let zeros = vec![0.0; t.len()];
-        let plain = estimate_figure(&log, &est, None);
+        let plain = estimate_figure(&log, &est, None, &Units::default());
         assert_eq!(plain.panels.len(), 4);
         let truth = Truth {
             velocity: Some(&ones),
             acceleration: Some(&zeros),
         };
-        let fig = estimate_figure_with(Role::Algebraic, &log, &est, None, truth);
+        let fig = estimate_figure_with(Role::Algebraic, &log, &est, None, truth, &Units::default());
         assert_eq!(fig.panels.len(), 6);
         assert!(fig.panels[2].title.starts_with("(c) Velocity error"));
         assert!(fig.to_svg().unwrap().contains("θ̇ₑ − θ̇"));
+    }
+
+    #[test]
+    fn axes_name_the_log_s_units() {
+        // A log in milliseconds and encoder counts, from t = 5000 ms.
+        let t: Vec<f64> = (0..100).map(|k| 5000.0 + k as f64).collect();
+        let counts: Vec<f64> = (0..100).map(|k| 10.0 * k as f64).collect();
+        let log = Log::from_columns(t, counts, vec![0.0; 100]);
+        let est: Vec<Estimate> = (0..100)
+            .map(|_| Estimate {
+                ready: true,
+                velocity: 1.0,
+                acceleration: 0.0,
+                disturbance: Some(0.0),
+            })
+            .collect();
+        let plain = Units {
+            source: "DATA_EMPS.mat".into(),
+            position: "qm".into(),
+            ..Units::default()
+        };
+        let fig = estimate_figure(&log, &est, None, &plain);
+        let labels: Vec<&str> = fig.panels.iter().map(|p| p.y_label.as_str()).collect();
+        assert_eq!(
+            labels,
+            [
+                "position θ (qm)",
+                "velocity θ̇ (qm/s)",
+                "acceleration θ̈ (qm/s²)",
+                "disturbance Γ (qm/s²)"
+            ]
+        );
+        assert!(
+            fig.title.starts_with("Estimates from DATA_EMPS.mat"),
+            "{}",
+            fig.title
+        );
+        assert!(fig.to_svg().unwrap().contains("(qm/s)"));
+        // Time from the first row, in seconds: what the estimates are per.
+        assert_eq!(fig.panels[0].x_label, "time since the first row (s)");
+        let scaled = Units {
+            position: "counts".into(),
+            position_scale: Some(0.001),
+            time_scale: Some(1e-3),
+            ..Units::default()
+        };
+        let fig = estimate_figure(&log, &est, None, &scaled);
+        assert_eq!(fig.panels[1].y_label, "velocity θ̇ (10⁻³ counts/s)");
+        let p = &fig.panels[0].series[0];
+        assert_eq!((p.x[0], p.y[99]), (0.0, 990.0 * 0.001));
+        assert!((p.x[99] - 0.099).abs() < 1e-12, "{}", p.x[99]);
+        assert!(
+            fig.title.contains("times --position-scale 0.001"),
+            "{}",
+            fig.title
+        );
+        let odd = Units {
+            position: "data:2".into(),
+            ..Units::default()
+        };
+        assert_eq!(odd.per_second(2), "[data:2]/s²");
     }
 }

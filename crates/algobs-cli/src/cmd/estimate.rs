@@ -10,7 +10,7 @@ use algobs_io::read::{self, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::two_sided;
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
-use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure};
+use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure, Units};
 use anyhow::{bail, Context, Result};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -127,7 +127,11 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         // A long log is drawn through the min and max of each pixel column.
         let (log, est, fr) = decimate::for_figure(&data, &estimates, friction.as_deref());
-        write_figure(&estimate_figure_for(role, &log, &est, fr.as_deref()), path)?;
+        let units = figure_units(args, prep);
+        write_figure(
+            &estimate_figure_for(role, &log, &est, fr.as_deref(), &units),
+            path,
+        )?;
     }
     match output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
@@ -252,13 +256,28 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
     bar.finish();
     if let (Some(path), Some(d)) = (&args.plot, figure) {
         let (log, est) = d.finish();
-        write_figure(&estimate_figure_for(role, &log, &est, None), path)?;
+        let units = figure_units(args, prep);
+        write_figure(&estimate_figure_for(role, &log, &est, None, &units), path)?;
     }
     let mut pipe = pipe;
     warn(pipe.take_warnings());
     warn(pipe.preprocessor().restart_summary());
     warn(pipe.missing_summary());
     Ok(())
+}
+
+/// The units the figure names: the log's position and time columns and their scales.
+fn figure_units(args: &EstimateArgs, prep: Prep) -> Units {
+    Units {
+        source: args
+            .input
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        position: args.columns.position_col.clone(),
+        time: args.columns.time_col.clone(),
+        position_scale: prep.position_scale,
+        time_scale: prep.time_scale,
+    }
 }
 
 /// A progress bar on stderr for a run over a second, only when stderr is a terminal.
