@@ -152,7 +152,13 @@ fn estimate_identify_on_emps_adds_friction_and_plots() {
         Some("t,position,input,velocity,acceleration,ready,disturbance,friction")
     );
     assert_eq!(lines.count(), 24841);
-    assert!(std::fs::read_to_string(&fig).unwrap().contains("<svg"));
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    assert!(svg.contains("<svg"));
+    // The axes name the log's units: the position column's, per second.
+    assert!(
+        svg.contains("(qm/s)") && svg.contains("(qm/s²)") && !svg.contains("(unit"),
+        "the figure's units"
+    );
 }
 
 fn stream_equals_estimate(extra: &[&str]) {
