@@ -26,6 +26,19 @@ fn figure_files_are_named_by_their_numbers() {
         assert_eq!(f.beyond, n.starts_with('B'), "{}", f.label);
     }
     assert_eq!(beyond, 2, "Figs. B1 and B2");
+    // A caption supports a claim exactly when the claim lists the figure.
+    let claims = paper::claims(&s);
+    for f in &figs {
+        for c in &claims {
+            assert_eq!(
+                f.claims.contains(&c.id),
+                c.figures.contains(&f.figure.name.as_str()),
+                "{} and claim {}",
+                f.label,
+                c.id
+            );
+        }
+    }
 }
 
 #[test]
@@ -94,6 +107,14 @@ fn the_algebraic_pds_drift_is_shown_and_explained() {
             f.caption
         );
     }
+    // Fig. 11's one-sample step: the observer's first estimate turns the voltage negative.
+    let e = &s.control.noiseless.algebraic_first_estimate;
+    assert!(
+        (e.t - cfg.startup).abs() < 1e-9 && e.voltage < 0.0 && e.voltage_before > 0.0,
+        "{e:?}"
+    );
+    let fig11 = figs.iter().find(|f| f.label == "Fig. 11").unwrap();
+    assert!(fig11.caption.contains(&num(e.voltage)), "{}", fig11.caption);
     // Without noise, the observer is exact until the motor first stops.
     let d = &s.control.noiseless.algebraic_drift;
     assert!(d.velocity_max_abs_error_before < 1e-6, "{d:?}");
@@ -101,4 +122,17 @@ fn the_algebraic_pds_drift_is_shown_and_explained() {
         d.friction_changes_early, 1,
         "only the first interval, at rest"
     );
+}
+
+#[test]
+fn the_beyond_table_names_the_run_s_noise_and_its_units() {
+    let cfg = PaperConfig {
+        noise: 1e-2,
+        ..PaperConfig::default()
+    };
+    let r = paper::run(&cfg, |_| {}).unwrap();
+    let md = algobs_lab::report::beyond_markdown(&Summary::of(&r));
+    assert!(md.contains("| position noise σ = 0.01 rad |"), "{md}");
+    assert!(!md.contains("1e-3") && !md.contains("^2"), "{md}");
+    assert!(md.contains("μ RMS error (rad/s²)"), "{md}");
 }

@@ -124,9 +124,10 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
             (head + &why, vec![4])
         }
         "11" => {
-            let d = &k.noiseless.algebraic_drift;
-            (format!("Control voltages without noise, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: alike (RMS {} and {} V). Near the target both chatter by the compensation's ±μ/A = ±{} V, from t = {} s (numerical) and {} s (algebraic): the velocity estimate's magnitude is below the compensation's threshold ({} rad/s) and the compensation takes the sign of the PD's output. The algebraic PD's chatter ends at t = {} s, where its drifting velocity estimate (Fig. 10) reaches {} rad/s, beyond the threshold.",
-                num(k.noiseless.voltage_rms.backward_difference), num(k.noiseless.voltage_rms.algebraic), num(k.compensation_mu / c.a), num(d.first_voltage_reversal.backward_difference), num(d.first_voltage_reversal.algebraic), num(PdConfig::DEFAULT_THRESHOLD), num(d.last_voltage_reversal.algebraic), num(d.velocity_estimate_at_last_reversal)),
+            let (d, e) = (&k.noiseless.algebraic_drift, &k.noiseless.algebraic_first_estimate);
+            (format!("Control voltages without noise, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: alike (RMS {} and {} V). Near the target both chatter by the compensation's ±μ/A = ±{} V, from t = {} s (numerical) and {} s (algebraic): the velocity estimate's magnitude is below the compensation's threshold ({} rad/s) and the compensation takes the sign of the PD's output. The algebraic PD's chatter ends at t = {} s, where its drifting velocity estimate (Fig. 10) reaches {} rad/s, beyond the threshold. Its one-sample step at t = {} s, from {} to {} V and back to {} V, is the observer's first estimate, {} rad/s, replacing the velocity 0 of its start-up: the PD's output turns negative, and the compensation with it.",
+                num(k.noiseless.voltage_rms.backward_difference), num(k.noiseless.voltage_rms.algebraic), num(k.compensation_mu / c.a), num(d.first_voltage_reversal.backward_difference), num(d.first_voltage_reversal.algebraic), num(PdConfig::DEFAULT_THRESHOLD), num(d.last_voltage_reversal.algebraic), num(d.velocity_estimate_at_last_reversal),
+                num(e.t), num(e.voltage_before), num(e.voltage), num(e.voltage_after), num(e.velocity_estimate)),
             vec![4])
         }
         "14" => (

@@ -235,7 +235,14 @@ fn checked(s: &Summary) -> Vec<Claim> {
             ],
             evaluated: true,
             explanation: None,
-            figures: vec!["fig09_tracking_noiseless", "fig11_voltage_noiseless", "fig13_tracking_error_noisy", "fig14_voltage_noisy"],
+            figures: vec![
+                "fig09_tracking_noiseless",
+                "fig10_tracking_error_noiseless",
+                "fig11_voltage_noiseless",
+                "fig12_tracking_noisy",
+                "fig13_tracking_error_noisy",
+                "fig14_voltage_noisy",
+            ],
         },
         Claim {
             id: 5,

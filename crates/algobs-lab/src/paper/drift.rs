@@ -1,7 +1,9 @@
-//! Why the algebraic PD's tracking error drifts after the move (Figs. 10 and 13): the sampling
-//! intervals where the motor's friction is not the constant `mu` of the observer's model (the
-//! motor stopped or reversed inside them), the observer's velocity error before and after,
-//! and the same loop on a motor without Coulomb friction.
+//! What the closed-loop figures show beyond the paper's claims. Why the algebraic PD's
+//! tracking error drifts after the move (Figs. 10 and 13): the sampling intervals where the
+//! motor's friction is not the constant `mu` of the observer's model (the motor stopped or
+//! reversed inside them), the observer's velocity error before and after, and the same loop
+//! on a motor without Coulomb friction. And the algebraic PD's voltage step at the observer's
+//! first estimate (Fig. 11).
 
 use super::runs::ControlRun;
 use super::summary::ByEstimator;
@@ -137,6 +139,46 @@ impl Drift {
             tracking_error_at_end: tracking(alg),
             backward_difference_tracking_error_at_end: tracking(bd),
             frictionless_tracking_error_at_end: tracking(frictionless),
+        }
+    }
+}
+
+/// `control.<noise level>.algebraic_first_estimate` of `summary.json`: the algebraic PD's
+/// voltage when the observer's first estimate replaces the velocity 0 of its start-up.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FirstEstimate {
+    /// Time of the first estimate (s; NaN when there is none).
+    pub t: f64,
+    /// The estimate (rad/s).
+    pub velocity_estimate: f64,
+    /// The voltage of the sample before (V).
+    pub voltage_before: f64,
+    /// The voltage at the first estimate (V).
+    pub voltage: f64,
+    /// The voltage of the sample after (V).
+    pub voltage_after: f64,
+}
+
+impl FirstEstimate {
+    /// The first estimate of the loop `r`.
+    pub fn of(r: &ControlRun) -> FirstEstimate {
+        let (t, v, e) = (&r.run.trajectory.t, &r.run.command, &r.run.estimates);
+        let at = |k: usize| v.get(k).copied().unwrap_or(f64::NAN);
+        match e.iter().position(|e| e.ready) {
+            Some(k) => FirstEstimate {
+                t: t[k],
+                velocity_estimate: e[k].velocity,
+                voltage_before: if k > 0 { at(k - 1) } else { f64::NAN },
+                voltage: at(k),
+                voltage_after: at(k + 1),
+            },
+            None => FirstEstimate {
+                t: f64::NAN,
+                velocity_estimate: f64::NAN,
+                voltage_before: f64::NAN,
+                voltage: f64::NAN,
+                voltage_after: f64::NAN,
+            },
         }
     }
 }

@@ -22,7 +22,7 @@ mod summary;
 
 pub use captions::num;
 pub use claims::{claims, half_step_explanation, Check, Claim, Status, NOT_EVALUATED};
-pub use drift::{interval_friction, Drift};
+pub use drift::{interval_friction, Drift, FirstEstimate};
 pub use figures::{figures, PaperFigure, PNG_FIGURES};
 pub use runs::{
     control_run, mu_errors, mu_values, open_loop_run, reversal_flagged_fraction, run, state_errors,

@@ -1,6 +1,6 @@
 //! The schema of `summary.json` and the numbers that fill it.
 
-use super::drift::Drift;
+use super::drift::{Drift, FirstEstimate};
 use super::runs::{
     mu_errors, reversal_flagged_fraction, state_errors, ControlMetrics, ControlRun,
     InitialConditionCase, OpenLoopRun, PaperConfig, PaperResults, FINITE_MEMORY_WINDOW,
@@ -132,6 +132,8 @@ pub struct ControlLevel {
     pub saturated_fraction: ByEstimator,
     /// Why the algebraic PD's tracking error drifts after the move.
     pub algebraic_drift: Drift,
+    /// The algebraic PD's voltage at the observer's first estimate.
+    pub algebraic_first_estimate: FirstEstimate,
 }
 
 /// `control` of `summary.json`.
@@ -209,6 +211,7 @@ fn level(runs: &[ControlRun; 2], frictionless: &ControlRun, params: MotorParams)
         voltage_total_variation: by(|m| m.voltage_total_variation),
         saturated_fraction: by(|m| m.saturated_fraction),
         algebraic_drift: Drift::of(&runs[0], &runs[1], frictionless, params),
+        algebraic_first_estimate: FirstEstimate::of(&runs[0]),
     }
 }
 

@@ -35,15 +35,16 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
 }
 
 /// The ticks of a linear axis over `[lo, hi]` (about `target` of them) for data spanning
-/// `data`: when the data cross zero by more than 1 % of the range on each side, ticks show
-/// both signs, with a finer step (up to `target + 4` ticks) or, failing that, the range
-/// extended to the next tick. Returns the ticks, their step and the (possibly extended) range.
+/// `data`: when the data reach beyond zero by more than 5 % of their span on each side, ticks
+/// show both signs, with a finer step (up to `target + 4` ticks) or, failing that, the range
+/// extended to the next tick (a shallower excursion, within a few pixels of the zero line,
+/// leaves the axis as it is). Returns the ticks, their step and the (possibly extended) range.
 pub fn signed_ticks(
     (lo, hi): (f64, f64),
     (data_lo, data_hi): (f64, f64),
     target: usize,
 ) -> (Vec<f64>, f64, (f64, f64)) {
-    let margin = 0.01 * (hi - lo).abs();
+    let margin = 0.05 * (data_hi - data_lo).abs();
     let below = data_lo < -margin;
     let above = data_hi > margin;
     let shows = |t: &[f64]| {
@@ -180,14 +181,14 @@ mod tests {
             r.0 <= -0.002 + 1e-12 && t[0] < 0.0 && t[0] >= r.0 - 1e-12,
             "{t:?} {r:?}"
         );
-        // The same above zero, and nothing changes for data of one sign or a dip under 1 %.
+        // The same above zero, and nothing changes for data of one sign or a dip under 5 %.
         let (t, _, _) = signed_ticks((-0.0109, 0.00185), (-0.0103, 0.00127), 6);
         assert!(t.iter().any(|v| *v > 0.0), "{t:?}");
         assert_eq!(
             signed_ticks((0.5, 2.1), (0.6, 2.0), 5).0,
             nice_ticks(0.5, 2.1, 5).0
         );
-        assert_eq!(signed_ticks((-0.03, 2.1), (-0.01, 2.0), 5).2, (-0.03, 2.1));
+        assert_eq!(signed_ticks((-0.3, 2.1), (-0.09, 2.0), 5).2, (-0.3, 2.1));
     }
 
     #[test]

@@ -163,8 +163,9 @@ pub fn beyond_markdown(s: &Summary) -> String {
     let mut md = format!(
         "\n## Beyond the paper: the finite-memory observer (window {} s)\n\n\
          Same samples, same experiments (`finite_memory` in `summary.json`; Figs. B1 and B2).\n\n\
-         | noise 1e-3 | finite memory | paper's algebraic | backward difference |\n|---|---|---|---|\n",
-        f.window
+         | position noise σ = {} rad | finite memory | paper's algebraic | backward difference |\n|---|---|---|---|\n",
+        f.window,
+        crate::paper::num(s.config.noise)
     );
     let row = |name: &str, a: f64, b: f64, c: f64| {
         format!("| {name} | {} | {} | {} |\n", fmt(a), fmt(b), fmt(c))
@@ -176,13 +177,13 @@ pub fn beyond_markdown(s: &Summary) -> String {
         o.velocity_rms_error.backward_difference,
     );
     md += &row(
-        "acceleration RMS error (rad/s^2), open loop",
+        "acceleration RMS error (rad/s²), open loop",
         f.noisy_acceleration_rms_error,
         o.acceleration_rms_error.algebraic,
         o.acceleration_rms_error.backward_difference,
     );
     md += &row(
-        "mu RMS error, open loop",
+        "μ RMS error (rad/s²), open loop",
         f.noisy_mu_rms_error,
         s.friction.noisy.mu_rms_error.algebraic,
         s.friction.noisy.mu_rms_error.backward_difference,
@@ -206,12 +207,12 @@ pub fn beyond_markdown(s: &Summary) -> String {
         c.saturated_fraction.backward_difference,
     );
     md += &format!(
-        "\nThe growing-window observer (all data since the start, the paper's observer made optimal) has velocity and acceleration RMS errors {} and {} on the same samples.\n",
+        "\nThe growing-window observer (all data since the start, the paper's observer made optimal) has velocity and acceleration RMS errors {} rad/s and {} rad/s² on the same samples.\n",
         fmt(f.growing_window_noisy_velocity_rms_error),
         fmt(f.growing_window_noisy_acceleration_rms_error)
     );
     md += &format!(
-        "\nThe finite-memory velocity RMS error is {:.2} times its Cramer-Rao bound ({}); without noise its velocity error after the first window is {}.\n",
+        "\nThe finite-memory velocity RMS error is {:.2} times its Cramér-Rao bound ({} rad/s); without noise its velocity error after the first window is {} rad/s.\n",
         f.noisy_velocity_rms_error / f.noisy_velocity_bound,
         fmt(f.noisy_velocity_bound),
         fmt(f.noiseless_velocity_max_abs_error)
