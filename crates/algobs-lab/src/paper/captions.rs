@@ -32,7 +32,8 @@ pub fn num(x: f64) -> String {
     format!("{m:.2}×{}", power_of_ten(e)).replace('-', "−")
 }
 
-fn rate(hz: f64) -> String {
+/// A sampling rate for prose: `1 kHz`, `2.5 kHz`, `800 Hz`.
+pub(crate) fn rate(hz: f64) -> String {
     if hz >= 1000.0 && (hz / 1000.0).fract() == 0.0 {
         format!("{} kHz", hz / 1000.0)
     } else {

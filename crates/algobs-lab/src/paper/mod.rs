@@ -21,6 +21,7 @@ mod runs;
 mod summary;
 
 pub use captions::num;
+pub(crate) use captions::rate;
 pub use claims::{claims, half_step_explanation, Check, Claim, Status, NOT_EVALUATED};
 pub use drift::{interval_friction, Drift, FirstEstimate};
 pub use figures::{figures, PaperFigure, PNG_FIGURES};

@@ -74,7 +74,7 @@ impl Svg {
 /// and the Coulomb estimate built on them.
 pub fn observer_scheme(c: &PaperConfig) -> String {
     let mut s = Svg::new(520);
-    s.text(24, 44, 30, "start", &format!("Open loop · motor θ̈ + B θ̇ + Γ = A V with A = {}, B = {}, Γ = μ sign(θ̇), μ = {} · samples at {} Hz", c.a, c.b, c.mu, c.rate()));
+    s.text(24, 44, 30, "start", &format!("Open loop · motor θ̈ + B θ̇ + Γ = A V with A = {}, B = {}, Γ = μ sign(θ̇), μ = {} · samples at {}", c.a, c.b, c.mu, crate::paper::rate(c.rate())));
     s.block(260, 200, 300, 110, &["DC motor and", "amplifier"]);
     s.arrow(&[(30, 200), (110, 200)], "V", -16);
     s.sum(520, 200);
@@ -141,8 +141,11 @@ pub fn closed_loop_scheme(c: &PaperConfig, kp: f64, kv: f64) -> String {
     s.text(1520, 96, 24, "middle", "position noise");
     s.arrow(&[(1542, 200), (1760, 200)], "θₘ (Figs. 9-14)", -16);
     s.block(1250, 470, 340, 100, &["algebraic observer", "(Fig. 5)"]);
-    s.arrow(&[(1660, 200), (1660, 470), (1420, 470)], "θₘ", -16);
-    s.arrow(&[(1080, 470), (390, 470), (390, 265)], "θ̇ₑ", -16);
+    // (The labels of the bent arrows sit on their horizontal runs, clear of the vertical ones.)
+    s.arrow(&[(1660, 200), (1660, 470), (1420, 470)], "", 0);
+    s.text(1590, 454, 26, "middle", "θₘ");
+    s.arrow(&[(1080, 470), (390, 470), (390, 265)], "", 0);
+    s.text(470, 454, 26, "middle", "θ̇ₑ");
     s.arrow(&[(920, 470), (920, 340), (867, 340)], "", 0);
     s.arrow(&[(1070, 200), (1070, 380), (1180, 380), (1180, 420)], "", 0);
     s.arrow(

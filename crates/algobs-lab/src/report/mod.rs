@@ -154,8 +154,8 @@ pub fn write_paper(
         .collect();
     let c = &results.config;
     for (after, name, svg, caption) in [
-        ("Fig. 4", "fig05_observer_scheme", diagrams::observer_scheme(c), "Scheme of the algebraic observers' implementation: the measured position θₘ and the input V enter iterated integrals (no derivative is taken), the states follow by a division by t³ once t exceeds the start-up time, and the Coulomb estimate of eq. (21) is built on them. A diagram: no claim rests on it."),
-        ("Fig. 7", "fig08_closed_loop", diagrams::closed_loop_scheme(c, summary.control.kp, summary.control.kv), "The PD loop with Coulomb compensation closed on the observer's velocity estimate θ̇ₑ (in Figs. 9-14 the numerical PD uses the backward difference in its place); the voltage is saturated at ±10 V and held between samples. A diagram: no claim rests on it."),
+        ("Fig. 4", "fig05_observer_scheme", diagrams::observer_scheme(c), "Scheme of the algebraic observers' implementation: the measured position θₘ and the input V enter iterated integrals (no derivative is taken), the states follow by a division by t³ once t exceeds the start-up time, and the Coulomb estimate of eq. (21) is built on them. A diagram: no claim rests on it.".to_string()),
+        ("Fig. 7", "fig08_closed_loop", diagrams::closed_loop_scheme(c, summary.control.kp, summary.control.kv), format!("The PD loop with Coulomb compensation closed on the observer's velocity estimate θ̇ₑ (in Figs. 9-14 the numerical PD uses the backward difference in its place); the compensation takes the sign of θ̇ₑ, or of the PD's output V_pd while |θ̇ₑ| is at most {} rad/s (eqs. 26-27); the voltage is saturated at ±10 V and held between samples. A diagram: no claim rests on it.", crate::paper::num(algobs::PdConfig::DEFAULT_THRESHOLD))),
     ] {
         write_bytes(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
         if crate::plot::PNG {
@@ -170,7 +170,7 @@ pub fn write_paper(
             Shown {
                 name: name.into(),
                 label: label.into(),
-                caption: caption.into(),
+                caption,
                 claims: vec![],
                 beyond: false,
                 svg,
