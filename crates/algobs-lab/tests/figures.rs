@@ -136,3 +136,25 @@ fn the_beyond_table_names_the_run_s_noise_and_its_units() {
     assert!(!md.contains("1e-3") && !md.contains("^2"), "{md}");
     assert!(md.contains("μ RMS error (rad/s²)"), "{md}");
 }
+
+#[test]
+fn a_motor_without_coulomb_friction_gets_no_drift_explanation() {
+    let cfg = PaperConfig {
+        mu: 0.0,
+        ..PaperConfig::default()
+    };
+    let r = paper::run(&cfg, |_| {}).unwrap();
+    let s = Summary::of(&r);
+    assert_eq!(
+        s.control.noiseless.algebraic_drift.friction_changes_later,
+        0
+    );
+    for f in paper::figures(&r, &s) {
+        assert!(!f.caption.contains("NaN"), "{}: {}", f.label, f.caption);
+        if ["Fig. 10", "Fig. 11", "Fig. 13"].contains(&f.label.as_str()) {
+            for words in ["drifts", "chatter", "stops inside"] {
+                assert!(!f.caption.contains(words), "{}: {}", f.label, f.caption);
+            }
+        }
+    }
+}

@@ -1,11 +1,10 @@
 //! The figures' captions (what each shows, which claim it supports, with the numbers) and the
 //! scenario line drawn above each figure.
 
-use super::drift::{EARLY, LAST};
+use super::captions_loop::{tracking_error, voltage_noiseless};
 use super::runs::{PaperResults, FINITE_MEMORY_WINDOW};
 use super::summary::{ByEstimator, Summary};
 use crate::plot::power_of_ten;
-use algobs::PdConfig;
 
 /// A number for prose: three significant digits, powers of ten as `10⁻³`.
 pub fn num(x: f64) -> String {
@@ -110,27 +109,9 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
             (format!("Trajectory tracking {what}: the reference θ* (a rest-to-rest Bézier move of {} rad over [0, 1] s, dashed), the response with the numerical PD and with the algebraic PD (kp = {}, kv = {}, Coulomb compensation with μ = {}), superimposed at this scale (their errors: Fig. {next}). Supports claim 4: tracking RMS error {} rad (numerical PD) and {} rad (algebraic PD).",
                 num(c.reference_amplitude), num(k.kp), num(k.kv), num(k.compensation_mu), num(lvl.tracking_rms_error.backward_difference), num(lvl.tracking_rms_error.algebraic)), vec![4])
         }
-        "10" | "13" => {
-            let (lvl, what) = if key == "10" { (&k.noiseless, "without noise".to_string()) } else { (&k.noisy, format!("with {noise}")) };
-            let d = &lvl.algebraic_drift;
-            let head = format!("Tracking errors θ* − θ {what}, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: the same in phase and magnitude during the move (max {} and {} rad). After it the algebraic PD's error drifts below zero, to {} rad over the last {} s (numerical PD: {} rad)",
-                num(lvl.tracking_max_error.backward_difference), num(lvl.tracking_max_error.algebraic), num(d.tracking_error_at_end), num(LAST), num(d.backward_difference_tracking_error_at_end));
-            let why = if key == "10" {
-                format!(": near the target the velocity estimate's magnitude is below the compensation's threshold ({} rad/s), the compensation takes the PD's sign and the voltage chatters (Fig. 11), and the motor stops inside {} sampling intervals from t = {} s on. Over those the friction is not the constant μ of the algebraic observer's model, which is exact only while the motor keeps its direction, and its integrals never forget: its velocity error, at most {} rad/s from {} s to then, is {} rad/s over the last {} s, and the PD, steering that estimate to zero, holds the motor off the target. Neither the compensation's μ ({} from the true one) nor the observer's start-up is the cause: on the same motor without Coulomb friction the algebraic PD's error over the last {} s is {} rad.",
-                    num(PdConfig::DEFAULT_THRESHOLD), d.friction_changes_later, num(d.first_friction_change), num(d.velocity_max_abs_error_before), num(EARLY), num(d.velocity_error_at_end), num(LAST), num(k.compensation_mu - c.mu), num(LAST), num(d.frictionless_tracking_error_at_end))
-            } else {
-                format!(", for the reason of Fig. 10: the motor stops or reverses inside {} sampling intervals from t = {} s on (and {} in the first {} s, turned by the noise while the observer starts), over which the friction is not the constant μ of the observer's model; its velocity error is {} rad/s over the last {} s. Without Coulomb friction the algebraic PD's error over the last {} s is {} rad.",
-                    d.friction_changes_later, num(d.first_friction_change), d.friction_changes_early, num(EARLY), num(d.velocity_error_at_end), num(LAST), num(LAST), num(d.frictionless_tracking_error_at_end))
-            };
-            (head + &why, vec![4])
-        }
-        "11" => {
-            let (d, e) = (&k.noiseless.algebraic_drift, &k.noiseless.algebraic_first_estimate);
-            (format!("Control voltages without noise, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: alike (RMS {} and {} V). Near the target both chatter by the compensation's ±μ/A = ±{} V, from t = {} s (numerical) and {} s (algebraic): the velocity estimate's magnitude is below the compensation's threshold ({} rad/s) and the compensation takes the sign of the PD's output. The algebraic PD's chatter ends at t = {} s, where its drifting velocity estimate (Fig. 10) reaches {} rad/s, beyond the threshold. Its one-sample step at t = {} s, from {} to {} V and back to {} V, is the observer's first estimate, {} rad/s, replacing the velocity 0 of its start-up: the PD's output turns negative, and the compensation with it.",
-                num(k.noiseless.voltage_rms.backward_difference), num(k.noiseless.voltage_rms.algebraic), num(k.compensation_mu / c.a), num(d.first_voltage_reversal.backward_difference), num(d.first_voltage_reversal.algebraic), num(PdConfig::DEFAULT_THRESHOLD), num(d.last_voltage_reversal.algebraic), num(d.velocity_estimate_at_last_reversal),
-                num(e.t), num(e.voltage_before), num(e.voltage), num(e.voltage_after), num(e.velocity_estimate)),
-            vec![4])
-        }
+        "10" => (tracking_error(&k.noiseless, c, k, None), vec![4]),
+        "13" => (tracking_error(&k.noisy, c, k, Some(&noise)), vec![4]),
+        "11" => (voltage_noiseless(k, c), vec![4]),
         "14" => (
             format!("Control voltages with {noise}, one scale for both, with the amplifier's limits (dashed): (a) numerical PD, rough, at the limit {} % of the time; (b) algebraic PD, smooth, never at the limit ({} % of the time). Supports claim 4: total variation {} V against {} V ({} times smaller).",
                 num(100.0 * k.noisy.saturated_fraction.backward_difference), num(100.0 * k.noisy.saturated_fraction.algebraic),

@@ -7,7 +7,7 @@
 
 use super::runs::ControlRun;
 use super::summary::ByEstimator;
-use algobs::MotorParams;
+use algobs::{MotorParams, PdConfig};
 use serde::Serialize;
 
 /// The start of the run (s) where position noise can turn the motor while the observer
@@ -38,20 +38,35 @@ pub struct Drift {
     pub backward_difference_tracking_error_at_end: f64,
     /// The same with the algebraic PD on the motor without Coulomb friction (rad).
     pub frictionless_tracking_error_at_end: f64,
-    /// The first sample after [`EARLY`] s where the voltage changes sign (s; NaN when none):
-    /// near the target the compensation takes the PD's sign and the voltage chatters.
-    pub first_voltage_reversal: ByEstimator,
+    /// The first sample after [`EARLY`] s where the voltage chatters: it changes sign, and
+    /// again within [`CHATTER`] samples (s; NaN when it never does). Near the target the
+    /// compensation takes the PD's sign, which flips from sample to sample.
+    pub chatter_from: ByEstimator,
     /// The last such sample (s; NaN when none).
-    pub last_voltage_reversal: ByEstimator,
-    /// The algebraic observer's velocity estimate at its loop's last voltage reversal (rad/s).
-    pub velocity_estimate_at_last_reversal: f64,
+    pub chatter_until: ByEstimator,
+    /// From when to the end the algebraic observer's velocity estimate stays beyond the
+    /// compensation's threshold, so that the compensation keeps its sign (s; NaN when the
+    /// last estimate is within the threshold).
+    pub estimate_beyond_threshold_from: f64,
 }
 
-/// The times after [`EARLY`] s where a loop's voltage changes sign.
-fn voltage_reversals(r: &ControlRun) -> Vec<usize> {
+/// Sign changes of the voltage at most this many samples apart are a chatter.
+pub const CHATTER: usize = 3;
+
+/// The samples after [`EARLY`] s where a loop's voltage changes sign within [`CHATTER`]
+/// samples of another change.
+fn chatter(r: &ControlRun) -> Vec<usize> {
     let (t, v) = (&r.run.trajectory.t, &r.run.command);
-    (1..v.len())
+    let flips: Vec<usize> = (1..v.len())
         .filter(|&k| t[k] >= EARLY && v[k] * v[k - 1] < 0.0)
+        .collect();
+    let near = |i: usize| {
+        (i > 0 && flips[i] - flips[i - 1] <= CHATTER)
+            || (i + 1 < flips.len() && flips[i + 1] - flips[i] <= CHATTER)
+    };
+    (0..flips.len())
+        .filter(|&i| near(i))
+        .map(|i| flips[i])
         .collect()
 }
 
@@ -115,20 +130,26 @@ impl Drift {
             let tr = &r.run.trajectory;
             mean_over_end(&tr.t, |k| r.run.reference[k] - tr.theta[k])
         };
-        let (ra, rb) = (voltage_reversals(alg), voltage_reversals(bd));
+        let (ra, rb) = (chatter(alg), chatter(bd));
         let at = |r: &ControlRun, k: Option<&usize>| k.map_or(f64::NAN, |&k| r.run.trajectory.t[k]);
         Drift {
-            first_voltage_reversal: ByEstimator {
+            chatter_from: ByEstimator {
                 algebraic: at(alg, ra.first()),
                 backward_difference: at(bd, rb.first()),
             },
-            last_voltage_reversal: ByEstimator {
+            chatter_until: ByEstimator {
                 algebraic: at(alg, ra.last()),
                 backward_difference: at(bd, rb.last()),
             },
-            velocity_estimate_at_last_reversal: ra
-                .last()
-                .map_or(f64::NAN, |&k| alg.run.estimates[k].velocity),
+            estimate_beyond_threshold_from: {
+                let beyond = |k: usize| {
+                    let e = &alg.run.estimates[k];
+                    e.ready && e.velocity.abs() > PdConfig::DEFAULT_THRESHOLD
+                };
+                let n = tr.t.len();
+                let from = (0..n).rev().take_while(|&k| beyond(k)).last();
+                from.map_or(f64::NAN, |k| tr.t[k])
+            },
             friction_changes_early: early,
             friction_changes_later: changed.len() - early,
             first_friction_change: first,

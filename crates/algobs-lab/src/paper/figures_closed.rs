@@ -71,7 +71,12 @@ pub(super) fn closed_loop(r: &PaperResults, s: &Summary, push: &mut Push) {
                     ),
                     Panel::new(
                         format!(
-                            "(b) Tracking error with the algebraic PD: drifts to {} rad (mean of the last {} s)",
+                            "(b) Tracking error with the algebraic PD: {} {} rad (mean of the last {} s)",
+                            if drift.friction_changes_later > 0 {
+                                "drifts to"
+                            } else {
+                                "ends at"
+                            },
                             num(drift.tracking_error_at_end),
                             num(LAST)
                         ),

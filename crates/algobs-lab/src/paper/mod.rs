@@ -13,6 +13,7 @@
 //! code, before any result is seen.
 
 mod captions;
+mod captions_loop;
 mod claims;
 mod drift;
 mod figures;
