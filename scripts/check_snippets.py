@@ -12,9 +12,9 @@ earlier block of the same page wrote; pages do not depend on each other).
 - `python`: the block alone, with the interpreter `--python` (default: this one). Shell
   blocks see that interpreter's directory first on PATH, so `python` and `pip` there are
   the same environment.
-Each block has `--timeout` seconds (default 300). A failure is reported as `FILE:LINE` (the
-line of the opening fence) with the exit code and the end of its output; the exit code is 1
-when any block failed.
+Each block has `--timeout` seconds (default 600: the first `cargo run` of a cold checkout
+builds the binary). A failure is reported as `FILE:LINE` (the line of the opening fence) with
+the exit code and the end of its output; the exit code is 1 when any block failed.
 
 What is skipped: a block that names a path under `../shared/` (the EMPS benchmark data,
 `../shared/data/emps/DATA_EMPS.mat`, beside a CI checkout; a fresh clone has none) is skipped
@@ -25,9 +25,8 @@ blocks of README.md are doctests of `crates/algobs` (`cargo test`). `text` is fo
 commands a CI machine cannot run, each kind said where it stands in the guide
 (docs/guide/reliability.md lists them): the test commands themselves (`scripts/test.sh` and
 `.ci/run` run this script), the firmware's rustup target and cross toolchain (CI builds the
-firmware with Debian's rustc in `scripts/firmware.sh`), the fuzzers (cargo-fuzz and a nightly
-toolchain), benchmarks (minutes each, numbers of a quiet machine) and the two-hour PyNumDiff
-comparison. A fence without an info string is an error: say what a block is.
+firmware with Debian's rustc in `scripts/firmware.sh`), criterion's benchmarks (minutes, and
+a build of their own) and the two-hour PyNumDiff comparison. A fence without an info string is an error: say what a block is.
 
 Outputs: snippets write under `out/` (ignored by git) or a temporary directory. After the
 run, a tracked file that changed, or a new file that git does not ignore, is an error; so is a relative link of the
@@ -126,16 +125,19 @@ def broken_links(pages: list[Path]) -> list[str]:
     bad = []
     for page in pages:
         rel = page.relative_to(ROOT).as_posix()
-        for n, s in prose(page):
-            for target in LINK.findall(s):
-                if re.match(r"[a-z]+:", target):
-                    continue
-                name, _, anchor = target.partition("#")
-                dest = (page.parent / name).resolve() if name else page
-                if not dest.exists():
-                    bad.append(f"{rel}:{n}: {target}: no such file")
-                elif anchor and dest.suffix == ".md" and anchor not in anchors(dest):
-                    bad.append(f"{rel}:{n}: {target}: no heading with that anchor in {dest.relative_to(ROOT).as_posix()}")
+        lines = dict(prose(page))
+        # The prose with the blocks blanked: a link's text may span lines.
+        text = "\n".join(lines.get(n, "") for n in range(1, max(lines, default=0) + 1))
+        for m in LINK.finditer(text):
+            target, n = m.group(1), text.count("\n", 0, m.start()) + 1
+            if re.match(r"[a-z]+:", target):
+                continue
+            name, _, anchor = target.partition("#")
+            dest = (page.parent / name).resolve() if name else page
+            if not dest.exists():
+                bad.append(f"{rel}:{n}: {target}: no such file")
+            elif anchor and dest.suffix == ".md" and anchor not in anchors(dest):
+                bad.append(f"{rel}:{n}: {target}: no heading with that anchor in {dest.relative_to(ROOT).as_posix()}")
     return bad
 
 
@@ -155,7 +157,8 @@ def console_script(text: str) -> str:
 
 def missing_shared(text: str) -> list[str]:
     """The `../shared/...` paths a block names that do not exist (from the root)."""
-    return sorted({p for p in SHARED.findall(text) if not (ROOT / p.rstrip(".,;:")).exists()})
+    paths = {p.rstrip(".,;:") for p in SHARED.findall(text)}
+    return sorted(p for p in paths if not (ROOT / p).exists())
 
 
 def git_state() -> set[str] | None:
@@ -199,7 +202,7 @@ def run(block: Block, python: str, timeout: float, env: dict[str, str]) -> tuple
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--python", default=sys.executable, help="interpreter of the python blocks (default: this one)")
-    p.add_argument("--timeout", type=float, default=300.0, help="seconds per block (default 300)")
+    p.add_argument("--timeout", type=float, default=600.0, help="seconds per block (default 600: a first block may build the binary)")
     p.add_argument("--list", action="store_true", help="list the blocks and what would happen to each; run none")
     p.add_argument("only", nargs="*", help="FILE or FILE:LINE (the fence's line) to run alone; default every page")
     args = p.parse_args(argv)
