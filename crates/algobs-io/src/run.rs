@@ -95,8 +95,9 @@ impl EstimateOptions {
         }
     }
 
-    /// The streaming estimator these options describe (`step` must be set for finite memory).
-    pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+    /// The streaming estimator these options describe (`step` must be set for finite memory);
+    /// `Send`, so that a pipeline can move between threads (the Python observers do).
+    pub fn build(&self) -> Result<Box<dyn StateEstimator + Send>, ParamError> {
         if let Some((threshold, min_step)) = self.detect_steps {
             return match self.kind {
                 EstimatorKind::FiniteMemory { window }

@@ -7,125 +7,40 @@
 //!   numbers are the CLI's for a log of the same numbers;
 //! - `identify` is `algobs identify` ([`algobs_io::pipeline::prepare`], then
 //!   [`algobs_io::identify::identify`]), its result the CLI's `--json` object;
-//! - `Streamer` is one [`algobs_io::pipeline::Pipeline`] fed row by row (the CLI's row
-//!   convention: the same row of a log goes in);
+//! - `Streamer` ([`observer`]) is one [`algobs_io::pipeline::Pipeline`] fed row by row (the
+//!   CLI's row convention: the same row of a log goes in), usable from any thread;
 //! - `read_log` is the CLI's reader, `simulate` the paper's motor ([`algobs_io::sim`]).
 //!
 //! Errors are `ValueError`s with the CLI's explanation, the flags named as the keyword
 //! arguments (`--max-gap` as `max_gap`) and, for arrays, a 0-based index instead of a line
-//! number. A panic (a bug) is caught and raised as `RuntimeError`, never an abort. Batch work
-//! runs with the GIL released.
+//! number ([`errors`]). A panic (a bug) is caught and raised as `RuntimeError`, never an
+//! abort. Batch work runs with the GIL released.
 
 use algobs::{InputModel, MotorParams};
 use algobs_io::identify::json::IdentifyJson;
 use algobs_io::identify::{check_gain, identify as identify_log, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::columns::{check_window_span, run_columns};
 use algobs_io::pipeline::{self, Output, Pipeline, Prep};
-use algobs_io::read::columns::{check_row, stamp_as_read};
 use algobs_io::read::{self, log_from_columns, BadSamples, Columns};
 use algobs_io::run::{Estimator, EstimatorSpec};
 use algobs_io::sim::{open_loop, Plant, RunSpec, Signal};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 mod batch;
+mod errors;
+mod observer;
+
+use errors::{detached, pythonic, value_error, PyErrLater};
 
 /// The name of the arrays in messages.
 pub(crate) const ARRAYS: &str = "arrays";
 /// The keyword arguments that name the three columns.
 pub(crate) const NAMES: [&str; 3] = ["t", "position", "input"];
 
-/// A message of the CLI in the words of the Python API: `--flag-name` as `flag_name`,
-/// `--on-bad-sample restart` as `on_bad_sample="restart"`, and with `index` the lines of an
-/// array log (numbered from 0) as indices.
-fn pythonic(message: &str, index: bool) -> String {
-    let mut s = message
-        .replace("--on-bad-sample restart", "on_bad_sample=\"restart\"")
-        .replace("--input-model hold", "input_model=\"hold\"");
-    if index {
-        s = s.replace(&format!("{ARRAYS}: "), "");
-        s = s
-            .replace(" line ", " index ")
-            .replace(" lines ", " indices ");
-        s = s
-            .replace("(line ", "(index ")
-            .replace("(lines ", "(indices ");
-        if let Some(rest) = s.strip_prefix("line ") {
-            s = format!("index {rest}");
-        }
-        s = s.replace(", column '", ", argument '");
-        s = s.replace("(previous row: ", "(previous: ");
-    }
-    let mut out = String::with_capacity(s.len());
-    let mut rest = s.as_str();
-    while let Some(i) = rest.find("--") {
-        out.push_str(&rest[..i]);
-        let after = &rest[i + 2..];
-        let n = after
-            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
-            .unwrap_or(after.len());
-        if n == 0 {
-            out.push_str("--");
-        } else {
-            out.push_str(&after[..n].replace('-', "_"));
-        }
-        rest = &after[n..];
-    }
-    out.push_str(rest);
-    out
-}
-
-fn value_error(message: impl std::fmt::Display, index: bool) -> PyErr {
-    PyValueError::new_err(pythonic(&message.to_string(), index))
-}
-
-/// Run `f` with the GIL released; a panic becomes a `RuntimeError`.
-fn detached<T: Send>(
-    py: Python<'_>,
-    f: impl FnOnce() -> Result<T, PyErrLater> + Send,
-) -> PyResult<T> {
-    let r = py.detach(move || catch_unwind(AssertUnwindSafe(f)));
-    match r {
-        Ok(Ok(v)) => Ok(v),
-        Ok(Err(e)) => Err(e.into_py()),
-        Err(p) => Err(panic_error(p)),
-    }
-}
-
-fn panic_error(p: Box<dyn std::any::Any + Send>) -> PyErr {
-    let what = p
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown".into());
-    PyRuntimeError::new_err(format!(
-        "internal error in algobs (a bug: please report it): {what}"
-    ))
-}
-
-/// An error made without the GIL, raised once it is held again.
-struct PyErrLater {
-    message: String,
-    index: bool,
-}
-
-impl PyErrLater {
-    fn new(message: impl std::fmt::Display, index: bool) -> Self {
-        Self {
-            message: message.to_string(),
-            index,
-        }
-    }
-
-    fn into_py(self) -> PyErr {
-        value_error(self.message, self.index)
-    }
-}
-
-fn input_model(name: &str) -> PyResult<InputModel> {
+pub(crate) fn input_model(name: &str) -> PyResult<InputModel> {
     match name {
         "smooth" => Ok(InputModel::Smooth),
         "hold" => Ok(InputModel::ZeroOrderHold),
@@ -158,7 +73,7 @@ fn estimator(name: &str) -> PyResult<Estimator> {
 
 /// The preprocessing options, checked (the CLI's `ColumnArgs::prep`).
 #[allow(clippy::too_many_arguments)]
-fn prep(
+pub(crate) fn prep(
     time_scale: Option<f64>,
     position_scale: Option<f64>,
     input_scale: Option<f64>,
@@ -183,7 +98,7 @@ fn prep(
 
 /// The estimator settings as the CLI's `EstimatorArgs::spec`.
 #[allow(clippy::too_many_arguments)]
-fn spec(
+pub(crate) fn spec(
     a: f64,
     b: f64,
     estimator_name: &str,
@@ -584,131 +499,6 @@ fn simulate<'py>(
     ])
 }
 
-/// One pipeline fed row by row (the streaming estimators of `algobs`): `update(t, position,
-/// input)` takes a log's row as `algobs estimate` reads it and returns (velocity,
-/// acceleration, disturbance, ready, restarted).
-#[pyclass(unsendable, module = "algobs._algobs")]
-struct Streamer {
-    options: algobs_io::run::EstimateOptions,
-    prep: Prep,
-    pipe: Pipeline,
-    row: u64,
-    last_t: Option<f64>,
-}
-
-#[pymethods]
-impl Streamer {
-    #[new]
-    #[pyo3(signature = (a, b, estimator_name, window, mu, input_model_name, direction_threshold, startup, step, time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        a: f64,
-        b: f64,
-        estimator_name: &str,
-        window: f64,
-        mu: Option<f64>,
-        input_model_name: &str,
-        direction_threshold: f64,
-        startup: Option<f64>,
-        step: Option<f64>,
-        time_scale: Option<f64>,
-        position_scale: Option<f64>,
-        input_scale: Option<f64>,
-        wrap: Option<f64>,
-        max_gap: Option<f64>,
-        on_bad_sample: &str,
-    ) -> PyResult<Self> {
-        let prep = prep(
-            time_scale,
-            position_scale,
-            input_scale,
-            wrap,
-            max_gap,
-            step,
-            on_bad_sample,
-        )?;
-        let spec = spec(
-            a,
-            b,
-            estimator_name,
-            window,
-            mu,
-            direction_threshold,
-            startup,
-        )?;
-        let options = spec
-            .options(input_model(input_model_name)?, None)
-            .map_err(|e| value_error(e, false))?;
-        Ok(Self {
-            options,
-            prep,
-            pipe: Pipeline::new(options, prep, ARRAYS),
-            row: 0,
-            last_t: None,
-        })
-    }
-
-    /// Feed one row; on an error the state is unchanged.
-    fn update(
-        &mut self,
-        t: f64,
-        position: f64,
-        input: f64,
-    ) -> PyResult<(f64, f64, f64, bool, bool)> {
-        let line = self.row;
-        let row = [t, position, input];
-        let pipe = &mut self.pipe;
-        let r = catch_unwind(AssertUnwindSafe(|| {
-            check_row(ARRAYS, NAMES, line, row, self.last_t, self.prep.policy)
-                .map_err(|e| e.to_string())?;
-            pipe.push(line, stamp_as_read(t), position, input)
-                .map_err(|e| e.to_string())
-        }));
-        let o = match r {
-            Ok(Ok(o)) => o,
-            Ok(Err(m)) => return Err(value_error(m, true)),
-            Err(p) => return Err(panic_error(p)),
-        };
-        self.row += 1;
-        self.last_t = Some(t);
-        let e = o.estimate;
-        let nan = f64::NAN;
-        Ok(if e.ready {
-            (
-                e.velocity,
-                e.acceleration,
-                e.disturbance.unwrap_or(nan),
-                true,
-                o.restarted,
-            )
-        } else {
-            (nan, nan, nan, false, o.restarted)
-        })
-    }
-
-    /// Forget every row: the next row starts afresh, as the first row of a log.
-    fn reset(&mut self) {
-        self.pipe = Pipeline::new(self.options, self.prep, ARRAYS);
-        self.row = 0;
-        self.last_t = None;
-    }
-
-    /// Rows fed since the start or the last reset.
-    #[getter]
-    fn rows(&self) -> u64 {
-        self.row
-    }
-
-    /// Warnings raised since the last call.
-    fn take_warnings(&mut self) -> Vec<String> {
-        self.pipe
-            .take_warnings()
-            .into_iter()
-            .map(|m| pythonic(&m, true))
-            .collect()
-    }
-}
-
 /// The native module of the `algobs` package (its API is `algobs`, `python/algobs/`).
 #[pymodule]
 fn _algobs(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -716,6 +506,6 @@ fn _algobs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(read_log, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
-    m.add_class::<Streamer>()?;
+    m.add_class::<observer::Streamer>()?;
     Ok(())
 }

@@ -150,25 +150,6 @@ def test_streaming_errors_leave_the_state_unchanged(sim):
         algobs.FiniteMemoryObserver(a=-1, b=B, window=0.1)
 
 
-def test_an_observer_used_from_another_thread_raises():
-    import threading
-
-    obs = algobs.FiniteMemoryObserver(a=A, b=B, window=0.1)
-    errors = []
-
-    def use():
-        try:
-            obs.update(0.0, 0.0, 0.0)
-        except RuntimeError as e:
-            errors.append(str(e))
-
-    th = threading.Thread(target=use)
-    th.start()
-    th.join()
-    assert errors and "created in another thread" in errors[0]
-    assert obs.update(0.0, 0.0, 0.0) is None
-
-
 def test_identify_refuses_what_the_data_does_not_support():
     # Noise 1.0 rad on the paper's motor: the CLI's identify exits non-zero; here a ValueError
     # that says why and what would help (the keyword, not the flag).

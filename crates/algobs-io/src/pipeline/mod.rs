@@ -69,7 +69,7 @@ pub struct Output {
 pub struct Pipeline {
     pre: Preprocessor,
     options: EstimateOptions,
-    estimator: Option<Box<dyn StateEstimator>>,
+    estimator: Option<Box<dyn StateEstimator + Send>>,
     pending: Option<Sample>,
     prev_input: Option<f64>,
     ready_since_start: bool,
@@ -196,7 +196,7 @@ impl Pipeline {
         ))
     }
 
-    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator>, PipelineError> {
+    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator + Send>, PipelineError> {
         let mut options = self.options;
         if let EstimatorKind::FiniteMemory { window } = options.kind {
             if window.is_finite() {

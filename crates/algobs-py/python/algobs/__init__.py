@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import json
 import math
-import threading
 import warnings
 from typing import Any, Dict, Optional
 
@@ -539,15 +538,6 @@ class _Streaming:
             _optional(position_scale, "position_scale"), _optional(input_scale, "input_scale"),
             _optional(wrap, "wrap"), _optional(max_gap, "max_gap"), str(on_bad_sample),
         )
-        self._thread = threading.get_ident()
-
-    def _check_thread(self) -> None:
-        # The native state is tied to its thread (a Rust panic otherwise): say so instead.
-        if threading.get_ident() != self._thread:
-            raise RuntimeError(
-                f"{type(self).__name__} was created in another thread: use it in the thread "
-                "that created it (one observer per thread or process)"
-            )
 
     def update(self, t: float, position: float, input: float) -> Optional[Estimate]:
         """Feed one row of the log (its time, position and input as the CLI reads a row;
@@ -556,17 +546,15 @@ class _Streaming:
         (and for a bad row under ``on_bad_sample="restart"``), then an :class:`Estimate`.
         Raises ValueError (the state unchanged) for a NaN, a time that does not increase, a
         gap, a wrap jump, with the row's 0-based index since the start or the last reset."""
-        if threading.get_ident() != self._thread:
-            self._check_thread()
-        v, acc, d, ready, restarted = self._native.update(float(t), float(position), float(input))
-        _warn(self._native.take_warnings())
+        v, acc, d, ready, restarted, warned = self._native.update(float(t), float(position), float(input))
+        if warned:
+            _warn(warned)
         if not ready:
             return None
         return Estimate(v, acc, d, restarted)
 
     def reset(self) -> None:
         """Forget every row: the next row starts afresh, as the first row of a log."""
-        self._check_thread()
         self._native.reset()
 
     @property
@@ -585,6 +573,9 @@ class FiniteMemoryObserver(_Streaming):
     interval, as ``estimate`` (the estimates use the rows' own times either way, uneven
     steps included). A loop of ``update`` over a log's rows gives the numbers of
     :func:`estimate` on it (with ``step=None``).
+
+    Any thread may create, use or drop an observer. Calls on one observer from two threads at
+    once are serialised: each is a whole row, in the order the calls come.
     """
 
     _estimator = "finite-memory"
