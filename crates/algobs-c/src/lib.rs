@@ -454,8 +454,9 @@ pub const ALGOBS_FM32_HEADER_BYTES: usize = 512;
 /// Bytes of one sample's slot in the single-precision ring.
 pub const ALGOBS_FM32_SLOT_BYTES: usize = 24;
 
-/// One single-precision estimate. When `ready` is 0 there is none yet (start-up, or a refused
-/// sample) and the numbers are 0.
+/// One single-precision estimate. When `ready` is 0 there is none yet (start-up, a refused
+/// sample, or up to two windows after a sample too large for single precision) and the numbers
+/// are 0; when it is 1 the three numbers are finite.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AlgobsEstimateF32 {
@@ -563,7 +564,10 @@ pub unsafe extern "C" fn algobs_fm32_init(
 /// whatever the wraps and the offset), `input` (V). No absolute time or position enters, so
 /// hours of running cost nothing. Writes the estimate to `out`; a sample with a non-finite
 /// value, or a `dt <= 0` after the first, is refused (its code, `out` not ready, the state
-/// unchanged).
+/// unchanged). A finite sample too large for single precision (an input near 3e38 / a, an
+/// increment from about 1e35) is taken (`ALGOBS_OK`), but no estimate is ready while it makes
+/// a number overflow, at most two windows; then the estimates are those of a run without it
+/// (`algobs::FiniteMemoryF32`'s docs). A ready estimate is always finite.
 ///
 /// # Safety
 /// As for `algobs_fm_update` (a state given to `algobs_fm32_init`).

@@ -230,3 +230,51 @@ fn single_precision_matches_the_core_and_refuses_bad_samples() {
         ALGOBS_ERR_CONFIG
     );
 }
+
+#[test]
+fn single_precision_is_never_ready_with_a_non_finite_estimate() {
+    // One finite sample too large for f32 (an input of 1e37: A u overflows; an increment of
+    // 3e35: the regression's coefficients do): `ready` only with finite numbers, and ready
+    // again within two windows (0.05 s at 1 ms: 51 samples).
+    let c = AlgobsFmConfig {
+        step: 1e-3,
+        ..config()
+    };
+    let n = algobs_fm32_size(c.window, c.step);
+    let mut buf = buffer(n);
+    let state = buf.as_mut_ptr() as *mut c_void;
+    for (dy, u) in [(0.0, 1e37), (0.0, -f32::MAX), (3e35, 0.0), (-f32::MAX, 0.0)] {
+        assert_eq!(unsafe { algobs_fm32_init(state, n, &c) }, ALGOBS_OK);
+        let mut e = AlgobsEstimateF32::default();
+        let (mut ready_before, mut not_ready_after) = (0, 0);
+        for k in 0..400 {
+            let t = k as f32 * 1e-3;
+            let (dy, u) = if k == 150 {
+                (dy, u)
+            } else {
+                (3.0 * (2.0 * t).cos() * 1e-3, 0.5 * (3.0 * t).sin())
+            };
+            assert_eq!(
+                unsafe { algobs_fm32_update(state, 1e-3, dy, u, &mut e) },
+                ALGOBS_OK
+            );
+            if e.ready != 0 {
+                assert!(
+                    e.velocity.is_finite()
+                        && e.acceleration.is_finite()
+                        && e.disturbance.is_finite(),
+                    "({dy}, {u}): sample {k}: {e:?}"
+                );
+            } else {
+                assert_eq!(e, AlgobsEstimateF32::default());
+            }
+            if k < 150 {
+                ready_before += e.ready;
+            } else if k > 150 + 2 * 51 + 2 && e.ready == 0 {
+                not_ready_after += 1;
+            }
+        }
+        assert!(ready_before > 90, "{ready_before}");
+        assert_eq!(not_ready_after, 0, "({dy}, {u})");
+    }
+}

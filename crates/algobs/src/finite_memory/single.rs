@@ -57,10 +57,20 @@
 //! with a non-finite value or a step that is not positive is rejected and leaves the state
 //! unchanged.
 //!
+//! ## Overflow
+//! A finite sample can still be too large for `f32`: an input near `3e38 / A` (`A u`
+//! overflows), or an increment from about `1e35` (the regression's coefficients, or the
+//! acceleration from them, overflow). It is taken (what overflows depends on the window's
+//! samples and the model, not on the sample alone), but no estimate is reported while a
+//! non-finite number is in play: an accumulator that holds one reports nothing until it
+//! restarts, at most two windows after the sample, and from then on the estimates are those of
+//! a run without it. An estimate is never reported with a non-finite value.
+//!
 //! ## Cost
 //! Per sample: two TwoSum updates of ten running sums, two `psi` series, the `2 x 2` solve
 //! with two divisions; on an uneven grid also the step's model (one `expf` when `B h >= 0.5`,
-//! else a short series). No branch depends on the data except the window's bookkeeping.
+//! else a short series). No branch depends on the data except the window's bookkeeping and
+//! the estimate's finiteness.
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -308,8 +318,10 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
     /// Feed one sample: `dt` the time since the previous sample (s; ignored for the first
     /// since a (re)start), `dy` the position's change since the previous sample (rad; the
     /// first sample's is ignored too), `input` the sample's input, in the same row convention
-    /// as [`crate::Sample`]. `None` until the samples span the window, and for a rejected
-    /// sample (a non-finite value, or `dt <= 0` after the first), which changes nothing.
+    /// as [`crate::Sample`]. `None` until the samples span the window, for a rejected sample
+    /// (a non-finite value, or `dt <= 0` after the first), which changes nothing, and while a
+    /// sample too large for `f32` is in play (at most two windows; see the module docs): a
+    /// returned estimate is always finite.
     pub fn update(&mut self, dt: f32, dy: f32, input: f32) -> Option<PerOutput<f32>> {
         if !(dt.is_finite() && dy.is_finite() && input.is_finite()) {
             return None;
@@ -381,6 +393,10 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         // The switch model's friction at this sample (the direction its input used), then the
         // direction for the next one.
         let disturbance = constant + self.coulomb * self.direction;
+        // An overflow in play (module docs): no estimate, and the direction stays.
+        if !(velocity.is_finite() && acceleration.is_finite() && disturbance.is_finite()) {
+            return None;
+        }
         self.direction = direction_of(velocity, self.threshold);
         Some(PerOutput {
             velocity,

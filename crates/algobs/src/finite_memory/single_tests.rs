@@ -299,3 +299,60 @@ fn friction_switch_through_reversals_matches_the_f64_observer() {
     assert!(r64 < 2e-4, "{r64}");
     assert!(r32 < 1.1 * r64 + 1e-5, "f32 {r32} vs f64 {r64}");
 }
+
+#[test]
+fn a_sample_too_large_for_f32_is_never_ready_non_finite_and_the_observer_recovers() {
+    // One finite sample whose input or increment overflows the products and sums in f32 (the
+    // input times A, the response, `w`'s squares and cross terms): no estimate is reported
+    // while a non-finite number is in play, and once both accumulators have restarted after
+    // it (at most two windows) the estimates are those of a clean run again.
+    let h = 1e-3;
+    let samples = uniform(&PAPERISH, h, 500);
+    let n = 51; // 0.05 s at 1 ms
+    let clean = run_f32(config(0.05, h), 110, &samples);
+    let huge = [
+        (0.0, 1e37),
+        (0.0, f32::MAX),
+        (0.0, -f32::MAX),
+        (3e35, 0.0),
+        (-3e35, 0.0),
+        (f32::MAX, 0.0),
+        (1e36, 1e36),
+        (1e20, 1e20),
+    ];
+    for (dy, u) in huge {
+        // Before, at and after an accumulator's hand-over.
+        for at in (120..190).step_by(7) {
+            let mut ring = vec![SlotF32::default(); 110];
+            let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
+            let mut prev = samples[0];
+            let mut last_none = 0;
+            for (k, s) in samples.iter().enumerate() {
+                let (step, inc, input) = if k == at {
+                    (h as f32, dy, u)
+                } else {
+                    ((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32)
+                };
+                prev = *s;
+                let out = obs.update(step, inc, input);
+                match out {
+                    None => last_none = k,
+                    Some(o) => assert!(
+                        o.velocity.is_finite()
+                            && o.acceleration.is_finite()
+                            && o.disturbance.is_finite(),
+                        "({dy}, {u}) at {at}: sample {k}: {o:?}"
+                    ),
+                }
+                if k > at + 2 * n + 2 {
+                    assert!(out.is_some(), "({dy}, {u}) at {at}: {k} not ready");
+                    assert_eq!(out, clean[k], "({dy}, {u}) at {at}: sample {k}");
+                }
+            }
+            assert!(
+                last_none <= at + 2 * n + 2,
+                "({dy}, {u}) at {at}: {last_none}"
+            );
+        }
+    }
+}
