@@ -240,7 +240,10 @@ int main(int argc, char **argv) {
             config.step = four_digits(r.tv - first.tv);
             if (config.step > config.window / 3.0) config.step = config.window / 3.0;
             char why[256];
-            if (algobs_fm_check(&config, why, sizeof why) != ALGOBS_OK) {
+            /* Each precision's own check: f32 also needs B times the window at most 3. */
+            int ok = single ? algobs_fm32_check(&config, why, sizeof why)
+                            : algobs_fm_check(&config, why, sizeof why);
+            if (ok != ALGOBS_OK) {
                 fprintf(stderr, "estimate: %s\n", why);
                 return 1;
             }

@@ -17,7 +17,8 @@
 #define ALGOBS_ERR_NULL -1
 
 /*
- The configuration is out of range (`algobs_fm_check` says which value and why).
+ The configuration is out of range (`algobs_fm_check`, or `algobs_fm32_check` for the
+ `algobs_fm32_` functions, says which value and why).
  */
 #define ALGOBS_ERR_CONFIG -2
 
@@ -196,14 +197,28 @@ extern "C" {
 size_t algobs_fm_size(double window, double step);
 
 /*
- Check a configuration: `ALGOBS_OK`, or `ALGOBS_ERR_CONFIG` with the reason written to
- `message` (NUL-terminated, cut to `len` bytes; `message` may be NULL), or `ALGOBS_ERR_NULL`.
+ Check a configuration for the double-precision observer (`algobs_fm_init`): `ALGOBS_OK`,
+ or `ALGOBS_ERR_CONFIG` with the reason written to `message` (NUL-terminated, cut to `len`
+ bytes; `message` may be NULL), or `ALGOBS_ERR_NULL`. A configuration it accepts inits with
+ a buffer of `algobs_fm_size` bytes; one it refuses never inits. For the single-precision
+ observer, `algobs_fm32_check`.
 
  # Safety
  `config` is NULL or points to a configuration; `message` is NULL or points to `len`
  writable bytes.
  */
 int32_t algobs_fm_check(const algobs_fm_config *config, char *message, size_t len);
+
+/*
+ Check a configuration for the single-precision observer (`algobs_fm32_init`), as
+ `algobs_fm_check` does for the double-precision one; besides its checks, B times the window
+ must be at most 3 (`algobs::finite_memory::F32_MAX_BT`). A configuration it accepts inits
+ with a buffer of `algobs_fm32_size` bytes; one it refuses never inits.
+
+ # Safety
+ As for `algobs_fm_check`.
+ */
+int32_t algobs_fm32_check(const algobs_fm_config *config, char *message, size_t len);
 
 /*
  Initialise the observer in `state` (`size` bytes, aligned to `ALGOBS_FM_ALIGN`, at least
@@ -255,7 +270,8 @@ size_t algobs_fm32_size(double window, double step);
  Initialise the single-precision observer in `state` (`size` bytes, aligned to
  `ALGOBS_FM_ALIGN`; its ring is every whole slot after the header, at least 5):
  `ALGOBS_OK` or an error code. The configuration's `step` is only checked (window / step in
- [3, 1e7]); B times the window must be at most 3 in single precision.
+ [3, 1e7]); B times the window must be at most 3 in single precision (`algobs_fm32_check`
+ says why a configuration is refused: it accepts exactly those this init takes).
 
  # Safety
  As for `algobs_fm_init`.

@@ -17,7 +17,7 @@
 //! `algobs_fm32_init`, `algobs_fm32_update(state, dt, dy, input, &e)` with the step and the
 //! position's increment since the previous sample (no absolute time or position: an hour at
 //! 8 kHz or a 1e4-turn offset costs nothing), `algobs_fm32_reset`; same configuration and
-//! codes.
+//! codes, checked by `algobs_fm32_check` (the f64 checks and B times the window at most 3).
 //!
 //! The state holds a pointer into itself (the observer's ring follows its header in the same
 //! buffer): it must not be moved or copied after `algobs_fm_init` (a moved or copied state is
@@ -43,7 +43,8 @@ use core::fmt::Write as _;
 pub const ALGOBS_OK: i32 = 0;
 /// A pointer argument is NULL or not aligned for its type.
 pub const ALGOBS_ERR_NULL: i32 = -1;
-/// The configuration is out of range (`algobs_fm_check` says which value and why).
+/// The configuration is out of range (`algobs_fm_check`, or `algobs_fm32_check` for the
+/// `algobs_fm32_` functions, says which value and why).
 pub const ALGOBS_ERR_CONFIG: i32 = -2;
 /// The state buffer is smaller than `algobs_fm_size(window, step)`.
 pub const ALGOBS_ERR_BUFFER_TOO_SMALL: i32 = -3;
@@ -300,8 +301,11 @@ pub extern "C" fn algobs_fm_size(window: f64, step: f64) -> usize {
     state_bytes(&config).unwrap_or(0)
 }
 
-/// Check a configuration: `ALGOBS_OK`, or `ALGOBS_ERR_CONFIG` with the reason written to
-/// `message` (NUL-terminated, cut to `len` bytes; `message` may be NULL), or `ALGOBS_ERR_NULL`.
+/// Check a configuration for the double-precision observer (`algobs_fm_init`): `ALGOBS_OK`,
+/// or `ALGOBS_ERR_CONFIG` with the reason written to `message` (NUL-terminated, cut to `len`
+/// bytes; `message` may be NULL), or `ALGOBS_ERR_NULL`. A configuration it accepts inits with
+/// a buffer of `algobs_fm_size` bytes; one it refuses never inits. For the single-precision
+/// observer, `algobs_fm32_check`.
 ///
 /// # Safety
 /// `config` is NULL or points to a configuration; `message` is NULL or points to `len`
@@ -313,25 +317,64 @@ pub unsafe extern "C" fn algobs_fm_check(
     message: *mut c_char,
     len: usize,
 ) -> i32 {
-    guard(|| {
-        // SAFETY: the function's contract.
-        let Some(c) = (unsafe { deref(config) }) else {
-            return ALGOBS_ERR_NULL;
-        };
-        let err = match core_config(c) {
-            Ok(_) => return ALGOBS_OK,
-            Err(e) => e,
-        };
-        if !message.is_null() && len > 0 {
-            // SAFETY: the contract: `message` points to `len` writable bytes.
-            let buf = unsafe { core::slice::from_raw_parts_mut(message as *mut u8, len) };
-            let mut w = Truncating { buf, n: 0 };
-            let _ = write!(w, "{err}");
-            let end = w.n;
-            w.buf[end] = 0;
-        }
-        ALGOBS_ERR_CONFIG
+    // SAFETY: the function's contract.
+    guard(|| unsafe { check(config, message, len, |_| Ok(())) })
+}
+
+/// Check a configuration for the single-precision observer (`algobs_fm32_init`), as
+/// `algobs_fm_check` does for the double-precision one; besides its checks, B times the window
+/// must be at most 3 (`algobs::finite_memory::F32_MAX_BT`). A configuration it accepts inits
+/// with a buffer of `algobs_fm32_size` bytes; one it refuses never inits.
+///
+/// # Safety
+/// As for `algobs_fm_check`.
+#[allow(unsafe_code)]
+#[no_mangle]
+pub unsafe extern "C" fn algobs_fm32_check(
+    config: *const AlgobsFmConfig,
+    message: *mut c_char,
+    len: usize,
+) -> i32 {
+    // SAFETY: the function's contract.
+    guard(|| unsafe {
+        check(
+            config,
+            message,
+            len,
+            algobs::finite_memory::check_config_f32,
+        )
     })
+}
+
+/// The checks of `algobs_fm_check` and `algobs_fm32_check`: the configuration, then `more`
+/// (the observer's own) on the core's configuration; the reason to `message`.
+///
+/// # Safety
+/// As for `algobs_fm_check`.
+#[allow(unsafe_code)]
+unsafe fn check(
+    config: *const AlgobsFmConfig,
+    message: *mut c_char,
+    len: usize,
+    more: impl FnOnce(&FiniteMemoryConfig) -> Result<(), ParamError>,
+) -> i32 {
+    // SAFETY: the function's contract.
+    let Some(c) = (unsafe { deref(config) }) else {
+        return ALGOBS_ERR_NULL;
+    };
+    let err = match core_config(c).and_then(|config| more(&config)) {
+        Ok(()) => return ALGOBS_OK,
+        Err(e) => e,
+    };
+    if !message.is_null() && len > 0 {
+        // SAFETY: the contract: `message` points to `len` writable bytes.
+        let buf = unsafe { core::slice::from_raw_parts_mut(message as *mut u8, len) };
+        let mut w = Truncating { buf, n: 0 };
+        let _ = write!(w, "{err}");
+        let end = w.n;
+        w.buf[end] = 0;
+    }
+    ALGOBS_ERR_CONFIG
 }
 
 /// Initialise the observer in `state` (`size` bytes, aligned to `ALGOBS_FM_ALIGN`, at least
@@ -520,7 +563,8 @@ pub extern "C" fn algobs_fm32_size(window: f64, step: f64) -> usize {
 /// Initialise the single-precision observer in `state` (`size` bytes, aligned to
 /// `ALGOBS_FM_ALIGN`; its ring is every whole slot after the header, at least 5):
 /// `ALGOBS_OK` or an error code. The configuration's `step` is only checked (window / step in
-/// [3, 1e7]); B times the window must be at most 3 in single precision.
+/// [3, 1e7]); B times the window must be at most 3 in single precision (`algobs_fm32_check`
+/// says why a configuration is refused: it accepts exactly those this init takes).
 ///
 /// # Safety
 /// As for `algobs_fm_init`.
@@ -645,7 +689,7 @@ fn message(code: i32) -> &'static core::ffi::CStr {
         ALGOBS_OK => c"ok",
         ALGOBS_ERR_NULL => c"a pointer argument is NULL or misaligned",
         ALGOBS_ERR_CONFIG => {
-            c"the configuration is out of range (algobs_fm_check says which value)"
+            c"the configuration is out of range (algobs_fm_check, or algobs_fm32_check in single precision, says which value)"
         }
         ALGOBS_ERR_BUFFER_TOO_SMALL => {
             c"the state buffer is smaller than algobs_fm_size(window, step)"

@@ -278,3 +278,81 @@ fn single_precision_is_never_ready_with_a_non_finite_estimate() {
         assert_eq!(not_ready_after, 0, "({dy}, {u})");
     }
 }
+
+#[test]
+fn each_check_accepts_exactly_the_configurations_its_init_takes() {
+    // A sweep across each bound: B T on both sides of the f32 limit (3) and far beyond (7.6),
+    // window / step at and beyond [3, 1e7], bad parameters and input models.
+    let mut configs = Vec::new();
+    for b in [0.0, 1.0, 15.14, 15.2, 60.0, -1.0, f64::NAN] {
+        for window in [0.01, 0.05, 0.19, 0.198, 0.2, 0.5, 1.0, 0.0, f64::INFINITY] {
+            for per in [2.9, 3.0, 50.0, 1e5] {
+                for (mu, input_model) in [(0.0, ALGOBS_INPUT_SMOOTH), (2.0, ALGOBS_INPUT_HOLD)] {
+                    configs.push(AlgobsFmConfig {
+                        b,
+                        window,
+                        step: window / per,
+                        mu,
+                        input_model,
+                        ..config()
+                    });
+                }
+            }
+        }
+    }
+    configs.push(AlgobsFmConfig { a: 0.0, ..config() });
+    configs.push(AlgobsFmConfig {
+        mu: -1.0,
+        ..config()
+    });
+    configs.push(AlgobsFmConfig {
+        input_model: 2,
+        ..config()
+    });
+    let (mut ok32, mut ok64, mut refused32) = (0, 0, 0);
+    for c in &configs {
+        let mut msg = [0u8; 300];
+        let check32 = unsafe { algobs_fm32_check(c, msg.as_mut_ptr().cast(), msg.len()) };
+        let n = algobs_fm32_size(c.window, c.step).max(ALGOBS_FM32_HEADER_BYTES + 24 * 8);
+        let mut buf = buffer(n);
+        let init32 = unsafe { algobs_fm32_init(buf.as_mut_ptr().cast(), n, c) };
+        assert_eq!(check32, init32, "{c:?}");
+        if check32 == ALGOBS_OK {
+            ok32 += 1;
+        } else {
+            refused32 += 1;
+            let text = CStr::from_bytes_until_nul(&msg).unwrap().to_str().unwrap();
+            assert!(!text.is_empty(), "{c:?}");
+        }
+        let check64 = unsafe { algobs_fm_check(c, std::ptr::null_mut(), 0) };
+        let n = algobs_fm_size(c.window, c.step).max(ALGOBS_FM_HEADER_BYTES + 72 * 8);
+        let mut buf = buffer(n);
+        let init64 = unsafe { algobs_fm_init(buf.as_mut_ptr().cast(), n, c) };
+        assert_eq!(check64, init64, "{c:?}");
+        ok64 += (check64 == ALGOBS_OK) as usize;
+    }
+    assert!(
+        ok32 > 50 && refused32 > 50 && ok64 > ok32,
+        "{ok32} {refused32} {ok64}"
+    );
+    // B T = 15.14 * 0.5 = 7.6: the f64 observer takes it, the f32 one refuses it and says why.
+    let long = AlgobsFmConfig {
+        window: 0.5,
+        ..config()
+    };
+    assert_eq!(
+        unsafe { algobs_fm_check(&long, std::ptr::null_mut(), 0) },
+        ALGOBS_OK
+    );
+    let mut msg = [0u8; 300];
+    assert_eq!(
+        unsafe { algobs_fm32_check(&long, msg.as_mut_ptr().cast(), msg.len()) },
+        ALGOBS_ERR_CONFIG
+    );
+    let text = CStr::from_bytes_until_nul(&msg).unwrap().to_str().unwrap();
+    assert!(text.contains("B T") && text.contains("7.5"), "{text}");
+    assert_eq!(
+        unsafe { algobs_fm32_check(std::ptr::null(), std::ptr::null_mut(), 0) },
+        ALGOBS_ERR_NULL
+    );
+}

@@ -102,7 +102,7 @@ pub use config::FiniteMemoryConfig;
 pub use kernels::FiniteMemoryKernels;
 #[cfg(feature = "alloc")]
 pub use observer::FiniteMemoryObserver;
-pub use single::{FiniteMemoryF32, SlotF32, F32_MAX_BT};
+pub use single::{check_config_f32, FiniteMemoryF32, SlotF32, F32_MAX_BT};
 #[cfg(feature = "alloc")]
 pub use steps::{LoadStepObserver, CONFIRM, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};

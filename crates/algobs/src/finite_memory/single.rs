@@ -261,15 +261,9 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
     /// and `max_samples` are not used) on the ring `ring`, whose length is the most samples a
     /// window holds (at least [`MIN_SAMPLES`] + 1; `T/h + 1` for a grid at step `h`, plus a
     /// few for jitter). The configuration must be causal (`lag = 0`) with `B T <=`
-    /// [`F32_MAX_BT`].
+    /// [`F32_MAX_BT`] ([`check_config_f32`] checks it alone).
     pub fn new(config: FiniteMemoryConfig, ring: S) -> Result<Self, ParamError> {
-        config.validate()?;
-        in_range(
-            "lag (the f32 observer is causal)",
-            config.lag() as f64,
-            0.0,
-            0.0,
-        )?;
+        check_config_f32(&config)?;
         in_range(
             "ring length (samples a window can hold)",
             ring.as_ref().len() as f64,
@@ -278,12 +272,6 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         )?;
         let p = config.params();
         let window = config.window();
-        in_range(
-            "B T (viscous coefficient times window; f32 needs at most 3: a shorter window, or the f64 observer)",
-            p.b() * window,
-            0.0,
-            F32_MAX_BT,
-        )?;
         let cap = ring.as_ref().len();
         Ok(Self {
             a: p.a() as f32,
@@ -505,6 +493,25 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         self.g0 = [ah * h * p2, ah * p1];
         self.g1 = [ah * h * p3, ah * p2];
     }
+}
+
+/// What [`FiniteMemoryF32::new`] asks of a configuration (all but the ring): a valid one
+/// ([`FiniteMemoryConfig::validate`]), causal (`lag = 0`), with `B T <=` [`F32_MAX_BT`].
+pub fn check_config_f32(config: &FiniteMemoryConfig) -> Result<(), ParamError> {
+    config.validate()?;
+    in_range(
+        "lag (the f32 observer is causal)",
+        config.lag() as f64,
+        0.0,
+        0.0,
+    )?;
+    in_range(
+        "B T (viscous coefficient times window; f32 needs at most 3: a shorter window, or the f64 observer)",
+        config.params().b() * config.window(),
+        0.0,
+        F32_MAX_BT,
+    )
+    .map(|_| ())
 }
 
 /// `1/(j + 2)!`, `j = 0..9`: `psi = tau^2 sum_j (-x)^j/(j + 2)!` to `f32` precision for

@@ -259,6 +259,12 @@ fn long_windows_against_the_time_constant_are_refused() {
     let err = FiniteMemoryF32::new(config(0.25, 1e-3), &mut ring[..]).unwrap_err();
     assert!(matches!(err, ParamError::OutOfRange { .. }), "{err}");
     assert!(FiniteMemoryF32::new(config(0.19, 1e-3), &mut ring[..]).is_ok());
+    // The check alone says the same, whatever the ring.
+    assert_eq!(check_config_f32(&config(0.25, 1e-3)), Err(err));
+    assert!(check_config_f32(&config(0.19, 1e-3)).is_ok());
+    let lagged = config(0.1, 1e-3).with_lag(10);
+    assert!(check_config_f32(&lagged).is_err());
+    assert!(FiniteMemoryF32::new(lagged, &mut ring[..]).is_err());
 }
 
 #[test]
