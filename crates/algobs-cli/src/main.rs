@@ -54,7 +54,7 @@ enum Command {
     Response(cmd::response::ResponseArgs),
     /// Batch throughput of every estimator on one synthetic log (best of several runs).
     Bench {
-        /// Samples in the log.
+        /// Samples in the log: 1000 to 10000000 (64 bytes each).
         #[arg(long, default_value_t = 1_000_000)]
         samples: usize,
         /// Print JSON.

@@ -222,3 +222,25 @@ fn outputs_never_replace_the_input() {
     ]);
     assert!(!o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("panicked"));
 }
+
+#[test]
+fn bench_sizes_beyond_the_limit_are_refused_before_allocating() {
+    // 2^32 samples would need hundreds of GB, usize::MAX overflows any size: a refusal
+    // naming --samples and the limit, exit code 1, never a signal (an abort) or a panic.
+    for n in ["10000001", "4294967296", "18446744073709551615"] {
+        let start = std::time::Instant::now();
+        let o = run(&["bench", "--samples", n]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{n}: {:?}: {err}", o.status);
+        assert!(
+            err.contains(&format!("--samples {n}"))
+                && err.contains("at most 10000000")
+                && err.contains("64 bytes a sample")
+                && err.contains("640 MB at the limit")
+                && !err.contains("panicked"),
+            "{n}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{n}");
+        assert!(start.elapsed().as_secs() < 10, "{n}: refused late");
+    }
+}
