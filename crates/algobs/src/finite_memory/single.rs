@@ -381,8 +381,9 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         // The switch model's friction at this sample (the direction its input used), then the
         // direction for the next one.
         let disturbance = constant + self.coulomb * self.direction;
-        // An overflow in play (module docs): no estimate, and the direction stays.
-        if !(velocity.is_finite() && acceleration.is_finite() && disturbance.is_finite()) {
+        // An overflow in play (module docs): no estimate, and the direction stays. (`x * 0` is
+        // a zero for a finite `x` and NaN for an infinite or NaN one: one test for the three.)
+        if velocity * 0.0 + acceleration * 0.0 + disturbance * 0.0 != 0.0 {
             return None;
         }
         self.direction = direction_of(velocity, self.threshold);
