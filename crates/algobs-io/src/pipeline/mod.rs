@@ -72,7 +72,7 @@ pub struct Output {
 pub struct Pipeline {
     pre: Preprocessor,
     options: EstimateOptions,
-    estimator: Option<Box<dyn StateEstimator>>,
+    estimator: Option<Box<dyn StateEstimator + Send>>,
     /// The good samples since the (re)start, before the nominal step is known.
     pending: Vec<Sample>,
     prev_input: Option<f64>,
@@ -250,7 +250,7 @@ impl Pipeline {
         ))
     }
 
-    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator>, PipelineError> {
+    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator + Send>, PipelineError> {
         let mut options = self.options;
         if let EstimatorKind::FiniteMemory { window } = options.kind {
             if window.is_finite() {

@@ -57,10 +57,20 @@
 //! with a non-finite value or a step that is not positive is rejected and leaves the state
 //! unchanged.
 //!
+//! ## Overflow
+//! A finite sample can still be too large for `f32`: an input near `3e38 / A` (`A u`
+//! overflows), or an increment from about `1e35` (the regression's coefficients, or the
+//! acceleration from them, overflow). It is taken (what overflows depends on the window's
+//! samples and the model, not on the sample alone), but no estimate is reported while a
+//! non-finite number is in play: an accumulator that holds one reports nothing until it
+//! restarts, at most two windows after the sample, and from then on the estimates are those of
+//! a run without it. An estimate is never reported with a non-finite value.
+//!
 //! ## Cost
 //! Per sample: two TwoSum updates of ten running sums, two `psi` series, the `2 x 2` solve
 //! with two divisions; on an uneven grid also the step's model (one `expf` when `B h >= 0.5`,
-//! else a short series). No branch depends on the data except the window's bookkeeping.
+//! else a short series). No branch depends on the data except the window's bookkeeping and
+//! the estimate's finiteness.
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -251,15 +261,9 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
     /// and `max_samples` are not used) on the ring `ring`, whose length is the most samples a
     /// window holds (at least [`MIN_SAMPLES`] + 1; `T/h + 1` for a grid at step `h`, plus a
     /// few for jitter). The configuration must be causal (`lag = 0`) with `B T <=`
-    /// [`F32_MAX_BT`].
+    /// [`F32_MAX_BT`] ([`check_config_f32`] checks it alone).
     pub fn new(config: FiniteMemoryConfig, ring: S) -> Result<Self, ParamError> {
-        config.validate()?;
-        in_range(
-            "lag (the f32 observer is causal)",
-            config.lag() as f64,
-            0.0,
-            0.0,
-        )?;
+        check_config_f32(&config)?;
         in_range(
             "ring length (samples a window can hold)",
             ring.as_ref().len() as f64,
@@ -268,12 +272,6 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         )?;
         let p = config.params();
         let window = config.window();
-        in_range(
-            "B T (viscous coefficient times window; f32 needs at most 3: a shorter window, or the f64 observer)",
-            p.b() * window,
-            0.0,
-            F32_MAX_BT,
-        )?;
         let cap = ring.as_ref().len();
         Ok(Self {
             a: p.a() as f32,
@@ -308,8 +306,10 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
     /// Feed one sample: `dt` the time since the previous sample (s; ignored for the first
     /// since a (re)start), `dy` the position's change since the previous sample (rad; the
     /// first sample's is ignored too), `input` the sample's input, in the same row convention
-    /// as [`crate::Sample`]. `None` until the samples span the window, and for a rejected
-    /// sample (a non-finite value, or `dt <= 0` after the first), which changes nothing.
+    /// as [`crate::Sample`]. `None` until the samples span the window, for a rejected sample
+    /// (a non-finite value, or `dt <= 0` after the first), which changes nothing, and while a
+    /// sample too large for `f32` is in play (at most two windows; see the module docs): a
+    /// returned estimate is always finite.
     pub fn update(&mut self, dt: f32, dy: f32, input: f32) -> Option<PerOutput<f32>> {
         if !(dt.is_finite() && dy.is_finite() && input.is_finite()) {
             return None;
@@ -381,6 +381,11 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         // The switch model's friction at this sample (the direction its input used), then the
         // direction for the next one.
         let disturbance = constant + self.coulomb * self.direction;
+        // An overflow in play (module docs): no estimate, and the direction stays. (`x * 0` is
+        // a zero for a finite `x` and NaN for an infinite or NaN one: one test for the three.)
+        if velocity * 0.0 + acceleration * 0.0 + disturbance * 0.0 != 0.0 {
+            return None;
+        }
         self.direction = direction_of(velocity, self.threshold);
         Some(PerOutput {
             velocity,
@@ -489,6 +494,25 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         self.g0 = [ah * h * p2, ah * p1];
         self.g1 = [ah * h * p3, ah * p2];
     }
+}
+
+/// What [`FiniteMemoryF32::new`] asks of a configuration (all but the ring): a valid one
+/// ([`FiniteMemoryConfig::validate`]), causal (`lag = 0`), with `B T <=` [`F32_MAX_BT`].
+pub fn check_config_f32(config: &FiniteMemoryConfig) -> Result<(), ParamError> {
+    config.validate()?;
+    in_range(
+        "lag (the f32 observer is causal)",
+        config.lag() as f64,
+        0.0,
+        0.0,
+    )?;
+    in_range(
+        "B T (viscous coefficient times window; f32 needs at most 3: a shorter window, or the f64 observer)",
+        config.params().b() * config.window(),
+        0.0,
+        F32_MAX_BT,
+    )
+    .map(|_| ())
 }
 
 /// `1/(j + 2)!`, `j = 0..9`: `psi = tau^2 sum_j (-x)^j/(j + 2)!` to `f32` precision for
