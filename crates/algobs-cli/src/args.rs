@@ -151,20 +151,21 @@ pub struct EstimatorArgs {
     /// Which estimator.
     #[arg(long, value_enum, default_value = "finite-memory")]
     pub estimator: EstimatorArg,
-    /// Window of the finite-memory observer (s); `inf`: the growing window (all data since the
-    /// last restart, which happens at each reversal).
-    #[arg(long, default_value_t = 0.1)]
-    pub window: f64,
+    /// Window of the finite-memory observer (s; default 0.1); `inf`: the growing window (all
+    /// data since the last restart, which happens at each reversal).
+    #[arg(long, value_name = "SECONDS")]
+    pub window: Option<f64>,
     /// Coulomb coefficient mu (rad/s^2) for the finite-memory observer's friction-switch
-    /// model; 0 leaves the friction to the constant disturbance term.
-    #[arg(long, default_value_t = 0.0)]
-    pub mu: f64,
-    /// Velocity below which the finite-memory observer takes the motor as at rest.
-    #[arg(long, default_value_t = 0.0)]
-    pub direction_threshold: f64,
-    /// Start-up time of the algebraic observer (s), >= 0.
-    #[arg(long, default_value_t = algobs::AlgebraicConfig::DEFAULT_STARTUP)]
-    pub startup: f64,
+    /// model; 0 (the default) leaves the friction to the constant disturbance term.
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// With --mu: the velocity below which the finite-memory observer takes the motor as at
+    /// rest (default 0).
+    #[arg(long)]
+    pub direction_threshold: Option<f64>,
+    /// Start-up time of the algebraic observer and of --window inf (s, >= 0; default 0.05).
+    #[arg(long, value_name = "SECONDS")]
+    pub startup: Option<f64>,
     /// Arithmetic of the finite-memory observer: `f32` runs the single-precision core on the
     /// steps and position increments, as a microcontroller computes it (finite --window only).
     #[arg(long, value_enum, default_value = "f64")]
@@ -201,6 +202,7 @@ impl EstimatorArgs {
         input_model: algobs::InputModel,
         id: Option<&algobs_io::identify::Identification>,
     ) -> anyhow::Result<algobs_io::run::EstimateOptions> {
+        self.refuse_unused()?;
         let mut options = self.spec().options(input_model, id)?;
         if self.precision == PrecisionArg::F32 {
             options
@@ -215,6 +217,33 @@ impl EstimatorArgs {
         Ok(options)
     }
 
+    /// An option given for an estimator that has no use for it is refused (it would change
+    /// nothing in silence).
+    fn refuse_unused(&self) -> anyhow::Result<()> {
+        let name = match self.estimator {
+            EstimatorArg::FiniteMemory => "finite-memory",
+            EstimatorArg::Algebraic => "algebraic",
+            EstimatorArg::BackwardDifference => "backward-difference",
+        };
+        let fm = self.estimator == EstimatorArg::FiniteMemory;
+        if !fm && self.window.is_some() {
+            anyhow::bail!("--window is the finite-memory observer's window: --estimator {name} has none (leave --window out)");
+        }
+        if !fm && self.mu.is_some() {
+            anyhow::bail!("--mu is the finite-memory observer's friction-switch model: --estimator {name} has none (leave --mu out)");
+        }
+        if self.direction_threshold.is_some() && !(fm && self.mu.is_some_and(|m| m > 0.0)) {
+            anyhow::bail!("--direction-threshold is the standstill of the friction switch: it applies with --mu > 0 and the finite-memory observer");
+        }
+        let growing = self.window == Some(f64::INFINITY);
+        if self.startup.is_some()
+            && (self.estimator == EstimatorArg::BackwardDifference || (fm && !growing))
+        {
+            anyhow::bail!("--startup is the start-up of --estimator algebraic and of --window inf: --estimator {name} with a finite window reports once its window is full (leave --startup out)");
+        }
+        Ok(())
+    }
+
     /// The estimator as the user gave it (checked by [`EstimatorSpec::options`]).
     pub fn spec(&self) -> EstimatorSpec {
         EstimatorSpec {
@@ -225,10 +254,12 @@ impl EstimatorArgs {
             },
             a: self.a,
             b: self.b,
-            window: self.window,
-            mu: self.mu,
-            direction_threshold: self.direction_threshold,
-            startup: self.startup,
+            window: self.window.unwrap_or(0.1),
+            mu: self.mu.unwrap_or(0.0),
+            direction_threshold: self.direction_threshold.unwrap_or(0.0),
+            startup: self
+                .startup
+                .unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
         }
     }
 }
@@ -285,14 +316,15 @@ impl EstimateArgs {
             None if self.identify => 0.0,
             None => anyhow::bail!("--bandwidth needs the model's --b (or --identify)"),
         };
-        e.window = algobs_lab::response::window_for_bandwidth(b, hz).ok_or_else(|| {
+        let window = algobs_lab::response::window_for_bandwidth(b, hz).ok_or_else(|| {
             anyhow::anyhow!(
                 "--bandwidth {hz} must be a number of Hz > 0 (and --b {b} finite and >= 0)"
             )
         })?;
         if note {
-            eprintln!("--bandwidth {hz} Hz: window {:.6} s (B = {b})", e.window);
+            eprintln!("--bandwidth {hz} Hz: window {window:.6} s (B = {b})");
         }
+        e.window = Some(window);
         Ok(e)
     }
 }

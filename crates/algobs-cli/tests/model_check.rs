@@ -33,7 +33,7 @@ fn model_words(p: &Path) -> String {
         String::from_utf8_lossy(&o.stderr)
             .lines()
             .filter(|l| l.contains("does not fit the model"))
-            .map(|l| l.split(", or").next().unwrap_or(l).to_string())
+            .map(|l| l.split(": the ").next().unwrap_or(l).to_string())
             .collect()
     };
     assert_eq!(pick(&e), pick(&s));

@@ -335,13 +335,13 @@ pub enum SpecError {
     #[error("invalid model parameters: {0}")]
     Params(ParamError),
     /// A bad start-up time.
-    #[error("--startup {0} must be a finite number of seconds >= 0")]
+    #[error("--startup {} must be a finite number of seconds >= 0", algobs::params::Num(*_0))]
     Startup(f64),
     /// A bad window.
-    #[error("--window {0} must be a number of seconds > 0, or inf for the growing window")]
+    #[error("--window {} must be a number of seconds > 0, or inf for the growing window", algobs::params::Num(*_0))]
     Window(f64),
     /// A bad friction setting.
-    #[error("--mu {0} and --direction-threshold {1} must be finite and >= 0")]
+    #[error("--mu {} and --direction-threshold {} must be finite and >= 0", algobs::params::Num(*_0), algobs::params::Num(*_1))]
     Friction(f64, f64),
 }
 
@@ -417,7 +417,7 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
 
 /// A finite window longer than the log.
 #[derive(Debug, thiserror::Error)]
-#[error("--window {window} s is longer than {}", if *two_sided {
+#[error("--window {} s is longer than {}", algobs::params::Num(*window), if *two_sided {
     format!("twice the log's span of {span} s, the longest window --two-sided can use (each row's window then covers the whole log): use --window <= {}", 2.0 * span)
 } else {
     format!("the log ({span} s): use a shorter --window")

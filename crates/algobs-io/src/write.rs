@@ -5,16 +5,23 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
-/// A file-writing failure, naming the file.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {source}")]
+/// A file-writing failure, naming the file and the reason (in its message, and not again as
+/// the error's source, so that a chain of errors says it once).
+#[derive(Debug)]
 pub struct WriteError {
     /// The file.
     pub path: PathBuf,
     /// What went wrong.
-    #[source]
     pub source: io::Error,
 }
+
+impl std::fmt::Display for WriteError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write {}: {}", self.path.display(), self.source)
+    }
+}
+
+impl std::error::Error for WriteError {}
 
 impl WriteError {
     /// A closure that names `path` in an I/O error.
@@ -55,7 +62,8 @@ pub fn is_special(path: &Path) -> bool {
 /// Write `path` atomically: `fill` writes into a temporary file in the same directory, which
 /// replaces `path` only when everything succeeded. On any error `path` is left as it was (absent
 /// or with its old content) and the temporary file is removed (by [`remove_temporary_files`] on
-/// a signal). The directory is created if needed. A `path` that is not a regular file
+/// a signal). The directory is created if needed (and removed again, with the directories made
+/// for it, when the file is not written). A `path` that is not a regular file
 /// ([`is_special`]: a FIFO, a device) is written in place: it stays what it is, and its reader
 /// gets the bytes as they come (on an error, those written so far).
 pub fn write_atomically<E>(
@@ -76,18 +84,41 @@ where
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    fs::create_dir_all(&dir).map_err(err)?;
-    let tmp = tempfile::Builder::new()
+    // The directories made for the file, removed again if it is not written.
+    let made: Vec<PathBuf> = dir
+        .ancestors()
+        .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    let unmake = || {
+        for d in &made {
+            let _ = fs::remove_dir(d);
+        }
+    };
+    fs::create_dir_all(&dir).map_err(|e| {
+        unmake();
+        err(e)
+    })?;
+    let tmp = match tempfile::Builder::new()
         .prefix(".algobs-")
         .suffix(".tmp")
         .tempfile_in(&dir)
-        .map_err(err)?;
+    {
+        Ok(t) => t,
+        Err(e) => {
+            unmake();
+            return Err(err(e).into());
+        }
+    };
     let tmp_path = tmp.path().to_path_buf();
     pending().push(tmp_path.clone());
     let result = fill_and_persist(path, tmp, fill);
     let mut guard = pending();
     guard.retain(|p| p != &tmp_path);
     drop(guard);
+    if result.is_err() {
+        unmake();
+    }
     result
 }
 
@@ -256,7 +287,8 @@ mod tests {
         });
         assert!(r.is_err());
         assert!(!p.exists());
-        assert_eq!(fs::read_dir(p.parent().unwrap()).unwrap().count(), 0);
+        // (The directory made for it is gone too.)
+        assert!(!p.parent().unwrap().exists());
         write_bytes(&p, b"ok").unwrap();
         assert_eq!(fs::read(&p).unwrap(), b"ok");
     }

@@ -311,7 +311,7 @@ fn identify<'py>(
     position: PyReadonlyArray1<'py, f64>,
     input: PyReadonlyArray1<'py, f64>,
     gain: Option<f64>,
-    mf_window: f64,
+    mf_window: Option<f64>,
     input_model_name: &str,
     time_scale: Option<f64>,
     position_scale: Option<f64>,
@@ -343,17 +343,20 @@ fn identify<'py>(
         let (data, max_gap, mut warnings) =
             pipeline::prepare(&raw, prep, ARRAYS, None).map_err(|e| later(&e))?;
         let opts = IdentifyOptions {
-            window: mf_window,
+            window: mf_window.unwrap_or_else(|| algobs_io::identify::window_for(&data)),
             input_model: model,
             max_gap,
             ..IdentifyOptions::default()
         };
         let id = match identify_log(&data, &opts) {
             Ok(id) => id,
-            Err(e @ IdentifyError::TooShort { .. }) => {
-                return Err(later(&format!(
-                    "{e}; use a shorter --mf-window or a longer log"
-                )))
+            Err(e @ IdentifyError::TooShort { samples, .. }) => {
+                let hint = if samples < algobs_io::identify::MIN_WINDOW_SAMPLES {
+                    "give a longer --mf-window"
+                } else {
+                    "a longer log, or a shorter --mf-window"
+                };
+                return Err(later(&format!("{e}; {hint}")));
             }
             Err(e) => return Err(later(&e)),
         };

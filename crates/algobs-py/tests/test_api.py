@@ -84,3 +84,30 @@ def test_the_gil_is_released_during_estimate():
     during = [x for x in ticks if t0 < x < t1]
     # The other thread kept running while the estimate ran (no tick while the GIL was held).
     assert t1 - t0 > 0.02 and len(during) >= 3, (t1 - t0, len(during))
+
+
+def test_the_namespace_is_the_api():
+    public = {n for n in dir(algobs) if not n.startswith("_")}
+    assert public == set(algobs.__all__), public ^ set(algobs.__all__)
+    for name in ("np", "json", "math", "threading", "warnings", "annotations", "Any", "Dict", "Optional"):
+        assert not hasattr(algobs, name), name
+    assert algobs.Log.__module__ == "algobs"
+
+
+def test_a_simulation_writes_a_log_the_cli_reads(tmp_path):
+    sim = algobs.simulate(duration=10.0, noise=1e-3, sine_frequency=0.5, amplitude=3.0)
+    path = tmp_path / "log.csv"
+    sim.to_csv(path)
+    log = algobs.read_log(str(path))
+    assert np.array_equal(log.t, sim.t) and np.array_equal(log.position, sim.measured)
+    assert np.array_equal(log.input, sim.input)
+    sim.to_csv(tmp_path / "truth.csv", truth=True)
+    header = (tmp_path / "truth.csv").read_text().splitlines()[0]
+    assert header == "t,position,input,theta,velocity,acceleration"
+
+
+def test_identify_on_two_seconds():
+    # The window follows a short log (a tenth of it), as the CLI's.
+    sim = algobs.simulate(duration=2.0, noise=1e-3, sine_frequency=0.5, amplitude=3.0)
+    model = algobs.identify(sim.t, sim.measured, sim.input)
+    assert abs(model.a / 61.14 - 1) < 0.05

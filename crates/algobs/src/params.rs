@@ -33,15 +33,34 @@ pub enum ParamError {
     },
 }
 
+/// A number for a message: plain where that is short, in exponent form for very large or
+/// small magnitudes (`1e308`, not its 309 digits).
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ParamError::NotFinite(name, v) => write!(f, "parameter {name} = {v} is not finite"),
             ParamError::NotPositive(name, v) => {
-                write!(f, "parameter {name} = {v} must be strictly positive")
+                write!(
+                    f,
+                    "parameter {name} = {} must be strictly positive",
+                    Num(*v)
+                )
             }
             ParamError::Negative(name, v) => {
-                write!(f, "parameter {name} = {v} must not be negative")
+                write!(f, "parameter {name} = {} must not be negative", Num(*v))
             }
             ParamError::OutOfRange {
                 name,
@@ -51,7 +70,10 @@ impl fmt::Display for ParamError {
             } => {
                 write!(
                     f,
-                    "{name} = {value} is out of range: it must be in [{min}, {max}]"
+                    "{name} = {} is out of range: it must be in [{}, {}]",
+                    Num(*value),
+                    Num(*min),
+                    Num(*max)
                 )
             }
             ParamError::Singular { what } => write!(f, "singular: {what}"),
@@ -130,12 +152,20 @@ impl MotorParams {
         mu: 2.0,
     };
 
-    /// Normalised parameters, validated: `A > 0`, `B >= 0`, `mu >= 0`, all finite.
+    /// The largest `A` and `mu` a model may have (far beyond any motor in any unit: `A` of
+    /// `1e6` rad/(V s^2) in counts of a 2^24-count encoder is `3e12`); beyond, the exact step
+    /// models overflow and nothing could be estimated.
+    pub const MAX_GAIN: f64 = 1e15;
+    /// The largest `B` (a time constant of a nanosecond).
+    pub const MAX_VISCOUS: f64 = 1e9;
+
+    /// Normalised parameters, validated: `0 < A <= MAX_GAIN`, `0 <= B <= MAX_VISCOUS`,
+    /// `0 <= mu <= MAX_GAIN`.
     pub fn new(a: f64, b: f64, mu: f64) -> Result<Self, ParamError> {
         Ok(Self {
-            a: positive("A", a)?,
-            b: non_negative("B", b)?,
-            mu: non_negative("mu", mu)?,
+            a: in_range("A", positive("A", a)?, 0.0, Self::MAX_GAIN)?,
+            b: in_range("B", non_negative("B", b)?, 0.0, Self::MAX_VISCOUS)?,
+            mu: in_range("mu", non_negative("mu", mu)?, 0.0, Self::MAX_GAIN)?,
         })
     }
 

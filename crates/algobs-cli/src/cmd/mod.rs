@@ -56,24 +56,29 @@ fn model_warning(m: Mismatch, span: f64, identify: bool) -> String {
     let head = format!("the log does not fit the model: identified on its first {span:.3} s");
     match m {
         Mismatch::InputSign { a, given } => format!(
-            "{head}, A = {} against --a {given}: the input acts the other way; if its sign is flipped, give --input-scale -1; or {instead}",
-            short(a)
+            "{head}, A = {} against --a {}: the input acts the other way; if its sign is flipped, give --input-scale -1; or {instead}",
+            short(a),
+            short(given)
         ),
         Mismatch::Degrees { a, given, degrees: true } => format!(
-            "{head}, A = {} against --a {given}, 57.3 times it: the position looks like degrees where the model is per radian; give --position-scale 0.017453292519943295 (pi/180), or {instead}",
-            short(a)
+            "{head}, A = {} against --a {}, 57.3 times it: the position looks like degrees where the model is per radian; give --position-scale 0.017453292519943295 (pi/180), or {instead}",
+            short(a),
+            short(given)
         ),
         Mismatch::Degrees { a, given, degrees: false } => format!(
-            "{head}, A = {} against --a {given}, 1/57.3 of it: the position looks like radians where the model is per degree; give --position-scale 57.29577951308232 (180/pi), or {instead}",
-            short(a)
+            "{head}, A = {} against --a {}, 1/57.3 of it: the position looks like radians where the model is per degree; give --position-scale 57.29577951308232 (180/pi), or {instead}",
+            short(a),
+            short(given)
         ),
         Mismatch::Scale { a, given } => format!(
-            "{head}, A = {} against --a {given}: the position or the input is on another scale than the model's (--position-scale, --input-scale), or the model is another motor's; or {instead}",
-            short(a)
+            "{head}, A = {} against --a {}: the position or the input is on another scale than the model's (--position-scale, --input-scale), or the model is another motor's; or {instead}",
+            short(a),
+            short(given)
         ),
         Mismatch::Viscous { b, given } => format!(
-            "{head}, B = {} against --b {given}: the model is another motor's (or the time is on another scale: --time-scale); or {instead}",
-            short(b)
+            "{head}, B = {} against --b {}: the model is another motor's (or the time is on another scale: --time-scale); or {instead}",
+            short(b),
+            short(given)
         ),
     }
 }

@@ -151,7 +151,7 @@ impl ModelCheck {
             return None;
         }
         let r = id.a / self.a;
-        let near = |x: f64, y: f64| (x / y - 1.0).abs() < 0.2;
+        let near = |x: f64, y: f64| (x / y - 1.0).abs() < 0.05;
         let deg = 180.0 / std::f64::consts::PI;
         let (a, given) = (id.a, self.a);
         if r < 0.0 {

@@ -256,22 +256,27 @@ impl Pipeline {
             if window.is_finite() {
                 let n = window / step;
                 let ms = if self.pre.prep.time_scale.is_none() && step >= MS_STEP {
-                    " (if the time is in milliseconds: --time-scale 1e-3)"
+                    let (unit, scale) = time_unit(step);
+                    format!(" (if the time is in {unit}: --time-scale {scale})")
                 } else {
-                    ""
+                    String::new()
                 };
                 if n < 3.0 * (1.0 - 1e-9) {
                     let holds = (n + 1e-9).floor() as u64 + 1;
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {window} s holds {holds} sample(s) at this log's step {step} s; it needs at least 4: use --window >= {}{ms}",
+                        "{}: --window {} s holds {holds} sample(s) at this log's step {} s; it needs at least 4: use --window >= {}{ms}",
                         self.pre.source_name,
+                        algobs::params::Num(window),
+                        algobs::params::Num(step),
                         round_digits(round_digits(3.0 * step, 12, f64::round), 6, f64::ceil)
                     )));
                 }
                 if n > 1e7 {
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {window} s holds more than 1e7 samples at this log's step {step} s: use --window <= {}",
+                        "{}: --window {} s holds more than 1e7 samples at this log's step {} s: use --window <= {}",
                         self.pre.source_name,
+                        algobs::params::Num(window),
+                        algobs::params::Num(step),
                         round_digits(round_digits(1e7 * step, 12, f64::round), 6, f64::floor)
                     )));
                 }

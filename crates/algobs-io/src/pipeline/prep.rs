@@ -34,7 +34,7 @@ pub struct Prep {
 #[derive(Debug, thiserror::Error)]
 pub enum PrepError {
     /// A scale, period or gap that must be positive.
-    #[error("{name} {value}: must be a finite number > 0")]
+    #[error("{name} {}: must be a finite number > 0", algobs::params::Num(*value))]
     NotPositive {
         /// The flag.
         name: &'static str,
@@ -42,7 +42,7 @@ pub enum PrepError {
         value: f64,
     },
     /// A scale that must not be 0.
-    #[error("{name} {value}: must be a finite number other than 0")]
+    #[error("{name} {}: must be a finite number other than 0", algobs::params::Num(*value))]
     Zero {
         /// The flag.
         name: &'static str,
@@ -50,7 +50,7 @@ pub enum PrepError {
         value: f64,
     },
     /// A bad nominal step.
-    #[error("--step {0} must be a finite number of seconds > 0")]
+    #[error("--step {} must be a finite number of seconds > 0", algobs::params::Num(*_0))]
     Step(f64),
 }
 
@@ -95,8 +95,10 @@ pub const MS_STEP: f64 = 0.5;
 pub const GAP_STEPS: f64 = 50.0;
 /// A wrap jump is larger than this many times the largest step so far...
 pub const JUMP_FACTOR: f64 = 20.0;
-/// ... and larger than this fraction of the period it suggests.
+/// ... and larger than this fraction of the period it suggests, ...
 pub const JUMP_FRACTION: f64 = 0.4;
+/// ... and no larger than this many periods (a counter's jump is less than one).
+pub const WRAP_SLACK: f64 = 1.05;
 
 /// The periods a wrap jump is matched against (the log's unit), with their names.
 pub const PERIODS: [(f64, &str); 10] = [
@@ -111,6 +113,19 @@ pub const PERIODS: [(f64, &str); 10] = [
     (16777216.0, "2^24"),
     (4294967296.0, "2^32"),
 ];
+
+/// The unit a log's time seems to be in, from a step of `step` of it (at least [`MS_STEP`]),
+/// and the time scale that makes it seconds: a motor's log steps by 10 us to 100 ms, so a
+/// step under 100 reads as milliseconds, under 1e5 as microseconds, else as nanoseconds.
+pub fn time_unit(step: f64) -> (&'static str, &'static str) {
+    if step < 100.0 {
+        ("milliseconds", "1e-3")
+    } else if step < 1e5 {
+        ("microseconds", "1e-6")
+    } else {
+        ("nanoseconds", "1e-9")
+    }
+}
 
 /// The nominal step from measured intervals: the median of the first [`STEP_INTERVALS`],
 /// rounded to 4 significant digits (it sizes the finite-memory observer's first buffers and
@@ -151,7 +166,7 @@ pub(super) fn round_digits(x: f64, digits: i32, rule: fn(f64) -> f64) -> f64 {
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     /// A step over the maximum gap (with [`BadSamples::Error`]).
-    #[error("{source_name}: line {line}: a gap in time: the step before this row is {step} s, more than --max-gap {max_gap} s; use --on-bad-sample restart to restart the estimators there, or a larger --max-gap to take it as an uneven step")]
+    #[error("{source_name}: line {line}: a gap in time: the step before this row is {} s, more than --max-gap {} s; use --on-bad-sample restart to restart the estimators there, or a larger --max-gap to take it as an uneven step", algobs::params::Num(*step), algobs::params::Num(*max_gap))]
     Gap {
         /// The log.
         source_name: String,
@@ -162,8 +177,21 @@ pub enum PipelineError {
         /// The limit (s).
         max_gap: f64,
     },
+    /// A jump of the position far beyond the motion so far, larger than any counter's period
+    /// (so no wrap).
+    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: larger than the period of any counter (2^32 at most), so not a wrap: check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
+    Jump {
+        /// The log.
+        source_name: String,
+        /// The row.
+        line: u64,
+        /// The jump (log's unit).
+        jump: f64,
+        /// The largest step before it.
+        largest: f64,
+    },
     /// A jump of the position that looks like a wrapping counter.
-    #[error("{source_name}: line {line}: the position jumps by {jump} in one step, where the largest step so far was {largest}: it looks like a counter that wraps; use --wrap {period} (period {name}) to unwrap it, or check the position column")]
+    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: it looks like a counter that wraps; use --wrap {period} (period {name}) to unwrap it, or check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
     Wrap {
         /// The log.
         source_name: String,
@@ -380,9 +408,11 @@ impl Preprocessor {
             && self.min_step >= MS_STEP
             && self.min_step.is_finite()
         {
+            let (unit, scale) = time_unit(self.min_step);
             self.warnings.push(format!(
-                "{}: every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like milliseconds: use --time-scale 1e-3",
-                self.source_name, self.min_step
+                "{}: every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like {unit}: use --time-scale {scale}",
+                self.source_name,
+                algobs::params::Num(self.min_step)
             ));
         }
         let restart = gap || voids_previous || (self.prev_bad && !bad);
@@ -432,6 +462,15 @@ impl Preprocessor {
                 };
                 if jump > JUMP_FACTOR * self.largest && jump > JUMP_FRACTION * likely().0 {
                     let (period, name) = likely();
+                    // (A counter's jump is less than its period.)
+                    if jump > WRAP_SLACK * period {
+                        return Err(PipelineError::Jump {
+                            source_name: self.source_name.clone(),
+                            line,
+                            jump: d,
+                            largest: self.largest,
+                        });
+                    }
                     return Err(PipelineError::Wrap {
                         source_name: self.source_name.clone(),
                         line,

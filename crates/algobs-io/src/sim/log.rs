@@ -88,7 +88,7 @@ impl Default for LogSpec {
 /// A setting of [`LogSpec`] out of range (its name and value; the front ends say which of
 /// their options it is).
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-#[error("{name} {value}: {rule}")]
+#[error("{name} {}: {rule}", algobs::params::Num(*value))]
 pub struct LogSpecError {
     /// The setting's name (`rate`, `duration`, ...).
     pub name: &'static str,

@@ -45,7 +45,7 @@ pub(super) fn open_loop_csv(path: &Path, r: &OpenLoopRun) -> Result<(), WriteErr
     let tr = &r.trajectory;
     csv_file(
         path,
-        "t,input,theta,omega,alpha,measured,velocity_algebraic,acceleration_algebraic,velocity_backward_difference,acceleration_backward_difference,mu_algebraic,mu_backward_difference",
+        "t,input,theta,omega,alpha,position,velocity_algebraic,acceleration_algebraic,velocity_backward_difference,acceleration_backward_difference,mu_algebraic,mu_backward_difference",
         (0..tr.t.len()).map(|k| {
             let (a, b) = (r.algebraic[k], r.backward[k]);
             let mu = |c: Option<algobs::CoulombEstimate>| c.map_or(f64::NAN, |c| c.disturbance);

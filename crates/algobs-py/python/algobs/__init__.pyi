@@ -86,7 +86,7 @@ def identify(
     input: ArrayLike,
     *,
     gain: Optional[float] = ...,
-    mf_window: float = ...,
+    mf_window: Optional[float] = ...
     input_model: InputModelName = ...,
     time_scale: Optional[float] = ...,
     position_scale: Optional[float] = ...,
@@ -124,6 +124,7 @@ class Simulation:
     measured: F64
     def __len__(self) -> int: ...
     def to_dict(self) -> Dict[str, F64]: ...
+    def to_csv(self, path: Any, truth: bool = ...) -> None: ...
 
 def simulate(
     *,

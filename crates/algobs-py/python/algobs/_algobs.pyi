@@ -16,7 +16,7 @@ def estimate(
     two_sided: bool,
 ) -> Tuple[Tuple[F64, F64, F64, B, B], List[str]]: ...
 def identify(
-    t: F64, position: F64, input: F64, gain: Optional[float], mf_window: float, input_model_name: str,
+    t: F64, position: F64, input: F64, gain: Optional[float], mf_window: Optional[float], input_model_name: str,
     time_scale: Optional[float], position_scale: Optional[float], input_scale: Optional[float],
     wrap: Optional[float], max_gap: Optional[float], on_bad_sample: str,
 ) -> Tuple[str, List[str]]: ...
