@@ -88,7 +88,8 @@
 
 /*
  Bytes of the single-precision state's header; its ring of slots follows. For a static
- buffer: `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * capacity`.
+ buffer: `ALGOBS_FM32_HEADER_BYTES + ALGOBS_FM32_SLOT_BYTES * capacity`; as for
+ `algobs_fm_size`, an estimate whose window misses a sample for lack of slots has `ready` 0.
  */
 #define ALGOBS_FM32_HEADER_BYTES 512
 
@@ -192,7 +193,10 @@ extern "C" {
 /*
  Bytes the state buffer needs for a window of `window` s at the nominal step `step` s
  (the ring holds any steps down to half the nominal one); 0 when window / step is out of
- [3, 1e7] or either is not a positive number.
+ [3, 1e7] or either is not a positive number. The ring is the contract: where samples come
+ denser than it holds (more within one window than it has slots), the oldest leave early
+ and every estimate whose window misses one has `ready` 0, until the window holds all of its
+ span again; never a shorter window in silence.
  */
 size_t algobs_fm_size(double window, double step);
 

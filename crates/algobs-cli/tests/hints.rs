@@ -154,3 +154,14 @@ fn an_os_error_is_said_once_and_a_failed_write_leaves_no_directory() {
     assert!(!o.status.success());
     assert!(!dir.path().join("made").exists(), "{}", err_of(&o));
 }
+
+#[test]
+fn stream_without_a_model_points_to_what_it_has() {
+    let o = run_stdin(&["stream"], b"t,position,input\n0,0,0\n");
+    let err = err_of(&o);
+    assert!(
+        !o.status.success() && err.contains("--a and --b") && !err.contains("--identify"),
+        "{err}"
+    );
+    assert!(err.contains("algobs identify"), "{err}");
+}

@@ -125,7 +125,7 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("line 2002"));
     for est in ["finite-memory", "algebraic", "backward-difference"] {
         let out = dir.path().join(format!("{est}.csv"));
-        let o = run(&[
+        let mut args = vec![
             "estimate",
             "--input",
             p,
@@ -133,8 +133,6 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
             "61.14",
             "--b",
             "15.14",
-            "--mu",
-            "2",
             "--estimator",
             est,
             "--on-bad-sample",
@@ -143,7 +141,12 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
             "0.01",
             "--output",
             out.to_str().unwrap(),
-        ]);
+        ];
+        // (The friction switch is the finite-memory observer's.)
+        if est == "finite-memory" {
+            args.extend(["--mu", "2"]);
+        }
+        let o = run(&args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{est}: {err}");
         assert!(

@@ -260,7 +260,7 @@ mod tests {
         let e = in_range("window samples", 2.0, 4.0, 1e7).unwrap_err();
         assert_eq!(
             std::format!("{e}"),
-            "window samples = 2 is out of range: it must be in [4, 10000000]"
+            "window samples = 2 is out of range: it must be in [4, 1e7]"
         );
         assert!(in_range("x", f64::NAN, 0.0, 1.0).is_err());
         assert!(MotorParams::from_physical(0.0, 1.0, 1.0, 1.0, 0.0).is_err());

@@ -3,6 +3,7 @@
 use super::{model_warning, warn};
 use crate::args::StreamArgs;
 use algobs_io::read::source;
+use algobs_io::run::SpecError;
 use algobs_io::stream::{Stream, StreamError};
 use algobs_io::two_sided;
 use anyhow::{bail, Context, Result};
@@ -23,7 +24,14 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     let mut prep = args.columns.prep()?;
     let mut options = args
         .estimator
-        .options(args.columns.input_model.model(), None)?;
+        .options(args.columns.input_model.model(), None)
+        .map_err(|e| match e.downcast_ref::<SpecError>() {
+            // (stream cannot identify: it has only the rows seen so far.)
+            Some(SpecError::NoModel) => anyhow::anyhow!(
+                "give the model with --a and --b: `algobs identify --input LOG` on a log of the motor gives them"
+            ),
+            _ => e,
+        })?;
     if args.offline.two_sided {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }

@@ -53,7 +53,9 @@
 //! window: it would need the raw samples in every slot, and a motor that starts at rest needs
 //! none). Nothing is reported until the samples since the (re)start span the window; a step
 //! longer than the window starts a fill afresh; a full ring pushes its oldest sample out early
-//! (the window is shorter, still exact; [`FiniteMemoryF32::shortened`] counts them). A sample
+//! ([`FiniteMemoryF32::shortened`] counts them), and no window that misses one is reported
+//! (a ring too small for the samples gives no estimate there, never a shorter window in
+//! silence). A sample
 //! with a non-finite value or a step that is not positive is rejected and leaves the state
 //! unchanged.
 //!
@@ -254,6 +256,9 @@ pub struct FiniteMemoryF32<S> {
     serving: usize,
     direction: f32,
     shortened: u64,
+    /// The time (s) for which the windows still lack a sample pushed out early for room: no
+    /// estimate until it has passed.
+    short_for: f32,
 }
 
 impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
@@ -300,6 +305,7 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
             serving: 0,
             direction: 0.0,
             shortened: 0,
+            short_for: 0.0,
         })
     }
 
@@ -328,9 +334,11 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
             self.ready = false;
             self.serving = 0;
             self.acc[1].active = false;
+            self.short_for = 0.0;
             self.start(0, index);
         } else {
             self.advance(dt, dy, u_eff);
+            self.short_for -= dt;
             self.evict(index);
             let filling = &self.acc[self.serving];
             // (During the first fill the serving accumulator started with it, one span
@@ -370,7 +378,8 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         self.ring.as_mut()[hs] = slot;
         self.head_slot = if hs + 1 == self.cap { 0 } else { hs + 1 };
         self.count = index + 1;
-        if !self.ready || ((self.count - self.tail) as usize) < MIN_SAMPLES {
+        if !self.ready || ((self.count - self.tail) as usize) < MIN_SAMPLES || self.short_for > 0.0
+        {
             return None;
         }
         let acc = &self.acc[self.serving];
@@ -404,6 +413,7 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         self.serving = 0;
         self.ready = false;
         self.direction = 0.0;
+        self.short_for = 0.0;
         self.h = f32::NAN;
     }
 
@@ -470,7 +480,9 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
                 break;
             }
             if !late {
+                // (Every window that should still hold it is short: none is reported.)
                 self.shortened += 1;
+                self.short_for = self.short_for.max(old.tau[s] - keep_from);
             }
             for j in 0..2 {
                 let acc = &mut self.acc[j];

@@ -218,23 +218,47 @@ fn rejected_samples_change_nothing() {
 }
 
 #[test]
-fn a_full_ring_shortens_and_a_long_gap_restarts() {
+fn a_full_ring_reports_nothing_and_a_long_gap_restarts() {
     let h = 1e-3;
     let samples = uniform(&PAPERISH, h, 600);
-    // 0.05 s holds 51 samples; a ring of 30 keeps the newest 30, still exact.
+    // 0.05 s holds 51 samples; a ring of 30 cannot hold a window: no estimate, ever (never
+    // a shorter window in silence).
     let mut ring = vec![SlotF32::default(); 30];
     let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
     let mut prev = samples[0];
-    let mut worst = 0.0f64;
     for s in &samples {
-        if let Some(o) = obs.update((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32) {
-            worst = worst.max((o.velocity as f64 - PAPERISH.state(s.0).1).abs());
-            assert_eq!(obs.window_samples(), 30);
-        }
+        let o = obs.update((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32);
+        assert!(o.is_none(), "at {}", s.0);
         prev = *s;
     }
     assert!(obs.shortened() > 500, "{}", obs.shortened());
-    assert!(worst < 1e-3, "{worst}");
+    // Samples twice as dense for 0.1 s in a ring for the nominal step: nothing while a window
+    // misses a sample, then the estimates of a ring large enough.
+    let mut times: Vec<f64> = (0..300).map(|k| k as f64 * h).collect();
+    times.extend((1..=200).map(|k| 0.299 + k as f64 * h / 2.0));
+    times.extend((1..300).map(|k| 0.399 + k as f64 * h));
+    let (mut small, mut large) = (vec![SlotF32::default(); 60], vec![SlotF32::default(); 200]);
+    let mut a = FiniteMemoryF32::new(config(0.05, h), &mut small[..]).unwrap();
+    let mut b = FiniteMemoryF32::new(config(0.05, h), &mut large[..]).unwrap();
+    let (mut prev, mut gaps) = (0.0f64, 0);
+    for &t in &times {
+        let (y, u) = (PAPERISH.state(t).0, PAPERISH.input(t));
+        let (dt, dy) = ((t - prev) as f32, (y - PAPERISH.state(prev).0) as f32);
+        let (oa, ob) = (a.update(dt, dy, u as f32), b.update(dt, dy, u as f32));
+        match (oa, ob) {
+            (Some(x), Some(y)) => {
+                let d = (x.velocity - y.velocity).abs();
+                assert!(d <= 1e-4 * y.velocity.abs().max(1.0), "at {t}: {x:?} {y:?}");
+            }
+            (None, Some(_)) => {
+                gaps += 1;
+                assert!(t > 0.3 && t < 0.46, "at {t}");
+            }
+            (o, _) => assert!(o.is_none() && t < 0.06, "at {t}"),
+        }
+        prev = t;
+    }
+    assert!(gaps > 50, "{gaps}");
     // A step longer than the window: nothing until the new samples span it again.
     let mut ring = vec![SlotF32::default(); 110];
     let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
