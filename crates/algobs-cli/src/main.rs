@@ -6,6 +6,7 @@
 mod args;
 mod cmd;
 mod manners;
+mod words;
 
 use args::{EstimateArgs, IdentifyArgs, StreamArgs};
 use clap::{Parser, Subcommand};
@@ -84,6 +85,7 @@ enum Command {
 
 fn main() {
     manners::install();
+    algobs_io::words::set(&words::Flags);
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cmd::paper::run(&args),

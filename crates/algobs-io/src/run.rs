@@ -2,7 +2,9 @@
 
 use crate::identify::Identification;
 use crate::read::Log;
+use crate::words::{self, Opt};
 use crate::write::push_number;
+use algobs::params::Num;
 use algobs::{
     AlgebraicConfig, AlgebraicObserver, BackwardDifference, Estimate, FiniteMemoryConfig,
     FiniteMemoryObserver, InputModel, MotorParams, ParamError, Sample, StateEstimator,
@@ -110,7 +112,7 @@ impl EstimateOptions {
                     )?))
                 }
                 _ => Err(ParamError::Singular {
-                    what: "--detect-steps runs only --estimator finite-memory with a finite --window in f64",
+                    what: "load-step detection runs only the finite-memory observer with a finite window in f64",
                 }),
             };
         }
@@ -121,7 +123,7 @@ impl EstimateOptions {
                 )),
                 _ => Err(ParamError::Singular {
                     what:
-                        "--precision f32 runs only --estimator finite-memory with a finite --window",
+                        "single precision runs only the finite-memory observer with a finite window",
                 }),
             };
         }
@@ -156,7 +158,13 @@ impl EstimateOptions {
     /// than the finite-memory one with a finite window).
     pub fn set_precision(&mut self, precision: Precision) -> Result<(), String> {
         if precision == Precision::F32 && !self.finite_window() {
-            return Err("--precision f32 runs only the finite-memory observer with a finite --window (--estimator finite-memory --window SECONDS)".into());
+            return Err(format!(
+                "{} runs only the finite-memory observer with a finite {} ({} {})",
+                words::choice(Opt::Precision, "f32"),
+                words::name(Opt::Window),
+                words::choice(Opt::Estimator, "finite-memory"),
+                words::value(Opt::Window, "SECONDS")
+            ));
         }
         self.precision = precision;
         Ok(())
@@ -167,16 +175,25 @@ impl EstimateOptions {
     /// out of range). Call after [`EstimateOptions::set_precision`].
     pub fn set_detect_steps(&mut self, threshold: f64, min_step: f64) -> Result<(), String> {
         if !self.finite_window() || self.precision == Precision::F32 {
-            return Err("--detect-steps runs only the finite-memory observer with a finite --window in f64 (--estimator finite-memory --window SECONDS --precision f64)".into());
+            return Err(format!(
+                "{} runs only the finite-memory observer with a finite {} in f64 ({} {} {})",
+                words::name(Opt::DetectSteps),
+                words::name(Opt::Window),
+                words::choice(Opt::Estimator, "finite-memory"),
+                words::value(Opt::Window, "SECONDS"),
+                words::choice(Opt::Precision, "f64")
+            ));
         }
         if !(threshold >= 1.0 && threshold.is_finite()) {
             return Err(format!(
-                "--step-threshold {threshold} must be a number >= 1"
+                "{} must be a number >= 1",
+                words::value(Opt::StepThreshold, Num(threshold))
             ));
         }
         if !(min_step >= 0.0 && min_step.is_finite()) {
             return Err(format!(
-                "--min-step {min_step} must be a number of rad/s^2 >= 0"
+                "{} must be a number of rad/s^2 >= 0",
+                words::value(Opt::MinStep, Num(min_step))
             ));
         }
         self.detect_steps = Some((threshold, min_step));
@@ -325,23 +342,28 @@ pub struct EstimatorSpec {
     pub startup: f64,
 }
 
-/// Why an [`EstimatorSpec`] is refused (the messages name the CLI's flags).
+/// Why an [`EstimatorSpec`] is refused (the options in the front end's words).
 #[derive(Debug, thiserror::Error)]
 pub enum SpecError {
     /// Neither a model nor an identification.
-    #[error("give the model with --a and --b, or --identify to identify it from the log")]
+    #[error(
+        "give the model with {} and {}, or {} to identify it from the log",
+        words::name(Opt::A),
+        words::name(Opt::B),
+        words::name(Opt::Identify)
+    )]
     NoModel,
     /// A or B out of range.
     #[error("invalid model parameters: {0}")]
     Params(ParamError),
     /// A bad start-up time.
-    #[error("--startup {} must be a finite number of seconds >= 0", algobs::params::Num(*_0))]
+    #[error("{} must be a finite number of seconds >= 0", words::value(Opt::Startup, Num(*_0)))]
     Startup(f64),
     /// A bad window.
-    #[error("--window {} must be a number of seconds > 0, or inf for the growing window", algobs::params::Num(*_0))]
+    #[error("{} must be a number of seconds > 0, or inf for the growing window", words::value(Opt::Window, Num(*_0)))]
     Window(f64),
     /// A bad friction setting.
-    #[error("--mu {} and --direction-threshold {} must be finite and >= 0", algobs::params::Num(*_0), algobs::params::Num(*_1))]
+    #[error("{} and {} must be finite and >= 0", words::value(Opt::Mu, Num(*_0)), words::value(Opt::DirectionThreshold, Num(*_1)))]
     Friction(f64, f64),
 }
 
@@ -417,10 +439,10 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
 
 /// A finite window longer than the log.
 #[derive(Debug, thiserror::Error)]
-#[error("--window {} s is longer than {}", algobs::params::Num(*window), if *two_sided {
-    format!("twice the log's span of {span} s, the longest window --two-sided can use (each row's window then covers the whole log): use --window <= {}", 2.0 * span)
+#[error("{} s is longer than {}", words::value(Opt::Window, Num(*window)), if *two_sided {
+    format!("twice the log's span of {} s, the longest window {} can use (each row's window then covers the whole log): use {} <= {}", Num(*span), words::name(Opt::TwoSided), words::name(Opt::Window), Num(2.0 * span))
 } else {
-    format!("the log ({span} s): use a shorter --window")
+    format!("the log ({} s): use a shorter {}", Num(*span), words::name(Opt::Window))
 })]
 pub struct WindowTooLong {
     /// The window (s).

@@ -35,7 +35,7 @@ pub enum StreamError {
         /// The header's columns.
         found: String,
         /// What may be meant ([`row::MissingColumn::hint`]).
-        hint: String,
+        hint: row::ColumnHint,
     },
     /// The header line cannot be used (an ambiguous delimiter, text that is not UTF-8).
     #[error("stdin: line {line}: {reason}")]

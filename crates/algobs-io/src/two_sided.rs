@@ -20,6 +20,7 @@ use std::collections::VecDeque;
 
 use crate::pipeline::Output;
 use crate::run::{EstimateOptions, EstimatorKind, Precision};
+use crate::words::{self, Opt};
 use crate::write::number;
 use algobs::finite_memory::{direction_of, two_sided_refined, TwoSidedEstimate, TwoSidedLag};
 use algobs::{Estimate, FiniteMemoryConfig, ParamError};
@@ -29,7 +30,7 @@ pub const REFINE_PASSES: usize = 2;
 
 /// The window of the two-sided estimate these options describe, or why they cannot have one
 /// (the message names the options).
-pub fn check(options: &EstimateOptions) -> Result<f64, &'static str> {
+pub fn check(options: &EstimateOptions) -> Result<f64, String> {
     match options.kind {
         EstimatorKind::FiniteMemory { window }
             if window.is_finite()
@@ -38,7 +39,12 @@ pub fn check(options: &EstimateOptions) -> Result<f64, &'static str> {
         {
             Ok(window)
         }
-        _ => Err("--two-sided runs the finite-memory observer with a finite --window in f64 (without --detect-steps)"),
+        _ => Err(format!(
+            "{} runs the finite-memory observer with a finite {} in f64 (without {})",
+            words::name(Opt::TwoSided),
+            words::name(Opt::Window),
+            words::name(Opt::DetectSteps)
+        )),
     }
 }
 
@@ -82,7 +88,9 @@ pub fn apply(
 
 /// The two-sided estimate's configuration for these options (see [`check`]).
 fn config(options: &EstimateOptions) -> Result<FiniteMemoryConfig, ParamError> {
-    let window = check(options).map_err(|what| ParamError::Singular { what })?;
+    let window = check(options).map_err(|_| ParamError::Singular {
+        what: "the two-sided estimate runs the finite-memory observer with a finite window in f64, without load-step detection",
+    })?;
     // (The step is only the causal observer's buffer size: any valid one.)
     Ok(
         FiniteMemoryConfig::new(options.params, window, window / 4.0)
@@ -130,9 +138,15 @@ pub fn velocity_std_text(
 pub fn check_std(noise: Option<f64>, two_sided: bool) -> Result<(), String> {
     match noise {
         Some(sigma) if !(sigma.is_finite() && sigma >= 0.0) => Err(format!(
-            "--noise {sigma} must be a number of the position's unit >= 0"
+            "{} must be a number of the position's unit >= 0",
+            words::value(Opt::Noise, algobs::params::Num(sigma))
         )),
-        None if !two_sided => Err("--std needs the position noise for the causal estimate: --noise SIGMA (or --two-sided, which takes it from each window's residuals)".into()),
+        None if !two_sided => Err(format!(
+            "{} needs the position noise for the causal estimate: {} (or {}, which takes it from each window's residuals)",
+            words::name(Opt::Std),
+            words::value(Opt::Noise, "SIGMA"),
+            words::name(Opt::TwoSided)
+        )),
         _ => Ok(()),
     }
 }

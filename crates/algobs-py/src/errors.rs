@@ -1,54 +1,35 @@
-//! Errors in the words of the Python API: the CLI's messages with the flags named as the
-//! keyword arguments, `ValueError`s made without the GIL and raised once it is held again, and
-//! a panic (a bug) as a `RuntimeError`.
+//! Errors in the words of the Python API: the library's messages name its options as the
+//! keyword arguments ([`Keywords`]), `ValueError`s made without the GIL are raised once it is
+//! held again, and a panic (a bug) is a `RuntimeError`.
 
-use crate::ARRAYS;
+use algobs_io::words::{Opt, Words};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// A message of the CLI in the words of the Python API: `--flag-name` as `flag_name`,
-/// `--on-bad-sample restart` as `on_bad_sample="restart"`, and with `index` the lines of an
-/// array log (numbered from 0) as indices.
-pub(crate) fn pythonic(message: &str, index: bool) -> String {
-    let mut s = message
-        .replace("--on-bad-sample restart", "on_bad_sample=\"restart\"")
-        .replace("--input-model hold", "input_model=\"hold\"");
-    if index {
-        s = s.replace(&format!("{ARRAYS}: "), "");
-        s = s
-            .replace(" line ", " index ")
-            .replace(" lines ", " indices ");
-        s = s
-            .replace("(line ", "(index ")
-            .replace("(lines ", "(indices ");
-        if let Some(rest) = s.strip_prefix("line ") {
-            s = format!("index {rest}");
-        }
-        s = s.replace(", column '", ", argument '");
-        s = s.replace("(previous row: ", "(previous: ");
+/// The Python API's words for the library's options: the keyword arguments
+/// (`time_scale=1e-3`, `on_bad_sample="restart"`), set when the module is imported.
+pub(crate) struct Keywords;
+
+impl Words for Keywords {
+    fn name(&self, o: Opt) -> String {
+        o.field().to_string()
     }
-    let mut out = String::with_capacity(s.len());
-    let mut rest = s.as_str();
-    while let Some(i) = rest.find("--") {
-        out.push_str(&rest[..i]);
-        let after = &rest[i + 2..];
-        let n = after
-            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
-            .unwrap_or(after.len());
-        if n == 0 {
-            out.push_str("--");
+
+    fn value(&self, o: Opt, v: &str) -> String {
+        // (A number as it is, a text quoted.)
+        if v.parse::<f64>().is_ok() {
+            format!("{}={v}", o.field())
         } else {
-            out.push_str(&after[..n].replace('-', "_"));
+            format!("{}=\"{v}\"", o.field())
         }
-        rest = &after[n..];
     }
-    out.push_str(rest);
-    out
 }
 
-pub(crate) fn value_error(message: impl std::fmt::Display, index: bool) -> PyErr {
-    PyValueError::new_err(pythonic(&message.to_string(), index))
+/// A `ValueError` with the library's message (which names the keywords, and the rows of
+/// arrays as indices).
+pub(crate) fn value_error(message: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(message.to_string())
 }
 
 /// Run `f` with the GIL released; a panic becomes a `RuntimeError`.
@@ -78,18 +59,16 @@ pub(crate) fn panic_error(p: Box<dyn std::any::Any + Send>) -> PyErr {
 /// An error made without the GIL, raised once it is held again.
 pub(crate) struct PyErrLater {
     message: String,
-    index: bool,
 }
 
 impl PyErrLater {
-    pub(crate) fn new(message: impl std::fmt::Display, index: bool) -> Self {
+    pub(crate) fn new(message: impl std::fmt::Display) -> Self {
         Self {
             message: message.to_string(),
-            index,
         }
     }
 
     fn into_py(self) -> PyErr {
-        value_error(self.message, self.index)
+        value_error(self.message)
     }
 }

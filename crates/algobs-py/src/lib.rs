@@ -33,10 +33,10 @@ mod batch;
 mod errors;
 mod observer;
 
-use errors::{detached, pythonic, value_error, PyErrLater};
+use errors::{detached, value_error, PyErrLater};
 
 /// The name of the arrays in messages.
-pub(crate) const ARRAYS: &str = "arrays";
+pub(crate) const ARRAYS: &str = algobs_io::words::ARRAYS;
 /// The keyword arguments that name the three columns.
 pub(crate) const NAMES: [&str; 3] = ["t", "position", "input"];
 
@@ -91,8 +91,8 @@ pub(crate) fn prep(
         step,
         policy: policy(on_bad_sample)?,
     };
-    prep.check().map_err(|e| value_error(e, false))?;
-    prep.check_step().map_err(|e| value_error(e, false))?;
+    prep.check().map_err(|e| value_error(e))?;
+    prep.check_step().map_err(|e| value_error(e))?;
     Ok(prep)
 }
 
@@ -151,7 +151,7 @@ impl Out<'_> {
 pub(crate) fn warnings_of(pipe: &mut Pipeline) -> Vec<String> {
     let mut w = pipe.take_warnings();
     w.extend(pipe.preprocessor().restart_summary());
-    w.into_iter().map(|m| pythonic(&m, true)).collect()
+    w
 }
 
 /// `algobs estimate` on arrays: (velocity, acceleration, disturbance, ready, restarted),
@@ -206,13 +206,13 @@ fn estimate<'py>(
     )?;
     let mut options = spec
         .options(input_model(input_model_name)?, None)
-        .map_err(|e| value_error(e, false))?;
+        .map_err(|e| value_error(e))?;
     // The CLI's --precision, --detect-steps and --two-sided (their checks are the CLI's).
     match precision {
         "f64" => {}
         "f32" => options
             .set_precision(algobs_io::run::Precision::F32)
-            .map_err(|e| value_error(e, false))?,
+            .map_err(|e| value_error(e))?,
         other => {
             return Err(PyValueError::new_err(format!(
                 "precision={other:?}: it is \"f64\" or \"f32\""
@@ -223,14 +223,14 @@ fn estimate<'py>(
         let threshold = step_threshold.unwrap_or(algobs::finite_memory::DEFAULT_STEP_THRESHOLD);
         options
             .set_detect_steps(threshold, min_step)
-            .map_err(|e| value_error(e, false))?;
+            .map_err(|e| value_error(e))?;
     } else if step_threshold.is_some() || min_step != 0.0 {
         return Err(PyValueError::new_err(
             "step_threshold and min_step go with detect_steps=True",
         ));
     }
     if two_sided {
-        algobs_io::two_sided::check(&options).map_err(|e| value_error(e, false))?;
+        algobs_io::two_sided::check(&options).map_err(|e| value_error(e))?;
     }
     // The batch form is the plain f64 observer's: anything else takes the per-sample path.
     let exact = exact
@@ -265,7 +265,7 @@ fn estimate<'py>(
         detached(py, move || {
             if !exact {
                 if let Some(r) = batch::estimate(t, x, u, &options, prep, &mut out) {
-                    return r.map_err(|e| PyErrLater::new(e, true));
+                    return r.map_err(|e| PyErrLater::new(e));
                 }
             }
             let window = spec.finite_memory_window();
@@ -276,14 +276,12 @@ fn estimate<'py>(
                 // (Its window may be up to twice the log: checked here, not by the causal pass,
                 // which checks the arrays' lengths first.)
                 if x.len() == t.len() && u.len() == t.len() {
-                    check_window_span(t, window, &prep, true)
-                        .map_err(|e| PyErrLater::new(e, true))?;
+                    check_window_span(t, window, &prep, true).map_err(|e| PyErrLater::new(e))?;
                 }
                 let mut pipe =
                     run_columns(t, x, u, NAMES, 0, options, prep, None, ARRAYS, &mut each)
-                        .map_err(|e| PyErrLater::new(e, true))?;
-                algobs_io::two_sided::apply(&mut rows, &options)
-                    .map_err(|e| PyErrLater::new(e, false))?;
+                        .map_err(|e| PyErrLater::new(e))?;
+                algobs_io::two_sided::apply(&mut rows, &options).map_err(|e| PyErrLater::new(e))?;
                 for (k, o) in rows.iter().enumerate() {
                     out.set(k, o);
                 }
@@ -295,7 +293,7 @@ fn estimate<'py>(
                 k += 1;
             };
             let mut pipe = run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
-                .map_err(|e| PyErrLater::new(e, true))?;
+                .map_err(|e| PyErrLater::new(e))?;
             Ok(warnings_of(&mut pipe))
         })?
     };
@@ -320,7 +318,7 @@ fn identify<'py>(
     max_gap: Option<f64>,
     on_bad_sample: &str,
 ) -> PyResult<(String, Vec<String>)> {
-    check_gain(gain).map_err(|e| value_error(e, false))?;
+    check_gain(gain).map_err(|e| value_error(e))?;
     let prep = prep(
         time_scale,
         position_scale,
@@ -337,7 +335,7 @@ fn identify<'py>(
         input.as_slice()?.to_vec(),
     );
     detached(py, move || {
-        let later = |e: &dyn std::fmt::Display| PyErrLater::new(e, true);
+        let later = |e: &dyn std::fmt::Display| PyErrLater::new(e);
         let raw =
             log_from_columns(ARRAYS, t, x, u, NAMES, prep.policy, 0).map_err(|e| later(&e))?;
         let (data, max_gap, mut warnings) =
@@ -352,9 +350,9 @@ fn identify<'py>(
             Ok(id) => id,
             Err(e @ IdentifyError::TooShort { samples, .. }) => {
                 let hint = if samples < algobs_io::identify::MIN_WINDOW_SAMPLES {
-                    "give a longer --mf-window"
+                    "give a longer mf_window"
                 } else {
-                    "a longer log, or a shorter --mf-window"
+                    "a longer log, or a shorter mf_window"
                 };
                 return Err(later(&format!("{e}; {hint}")));
             }
@@ -364,7 +362,7 @@ fn identify<'py>(
         // the CLI (a ValueError saying why and what data would help).
         if let Err(e) = id.plausible() {
             return Err(later(&format!(
-                "{e}; or a longer --mf-window (fewer, less noisy equations)"
+                "{e}; or a longer mf_window (fewer, less noisy equations)"
             )));
         }
         if prep.policy == BadSamples::Restart {
@@ -373,7 +371,6 @@ fn identify<'py>(
             ));
         }
         let json = serde_json::to_string(&IdentifyJson::new(&id, gain)).map_err(|e| later(&e))?;
-        let warnings = warnings.into_iter().map(|m| pythonic(&m, true)).collect();
         Ok((json, warnings))
     })
 }
@@ -414,7 +411,7 @@ fn read_log<'py>(
         delimiter,
     };
     let log = detached(py, move || {
-        read::read_log_with(&path, &columns, policy).map_err(|e| PyErrLater::new(e, false))
+        read::read_log_with(&path, &columns, policy).map_err(|e| PyErrLater::new(e))
     })?;
     Ok((
         log.t.into_pyarray(py),
@@ -442,10 +439,10 @@ fn simulate<'py>(
     amplitude: f64,
     sine_frequency: Option<f64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
-    let params = MotorParams::new(a, b, mu).map_err(|e| value_error(e, false))?;
+    let params = MotorParams::new(a, b, mu).map_err(|e| value_error(e))?;
     let mut plant = Plant::new(params);
     plant.offset = offset;
-    plant.validate().map_err(|e| value_error(e, false))?;
+    plant.validate().map_err(|e| value_error(e))?;
     let finite_positive = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -505,6 +502,8 @@ fn simulate<'py>(
 /// The native module of the `algobs` package (its API is `algobs`, `python/algobs/`).
 #[pymodule]
 fn _algobs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // (Every message of the library names the options as this API's keywords.)
+    algobs_io::words::set(&errors::Keywords);
     m.add_function(wrap_pyfunction!(estimate, m)?)?;
     m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(read_log, m)?)?;

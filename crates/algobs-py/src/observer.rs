@@ -8,7 +8,7 @@
 //! the order the calls take the lock (a thread waiting for it lets go of the interpreter
 //! meanwhile).
 
-use crate::errors::{panic_error, pythonic, value_error};
+use crate::errors::{panic_error, value_error};
 use crate::{input_model, prep, spec, ARRAYS, NAMES};
 use algobs_io::pipeline::{Pipeline, Prep};
 use algobs_io::read::columns::{check_row, stamp_as_read};
@@ -53,9 +53,6 @@ impl Streamer {
 
 fn warnings(pipe: &mut Pipeline) -> Vec<String> {
     pipe.take_warnings()
-        .into_iter()
-        .map(|m| pythonic(&m, true))
-        .collect()
 }
 
 #[pymethods]
@@ -100,7 +97,7 @@ impl Streamer {
         )?;
         let options = spec
             .options(input_model(input_model_name)?, None)
-            .map_err(|e| value_error(e, false))?;
+            .map_err(|e| value_error(e))?;
         Ok(Self {
             state: Mutex::new(State {
                 options,
@@ -126,7 +123,7 @@ impl Streamer {
         }));
         let o = match r {
             Ok(Ok(o)) => o,
-            Ok(Err(m)) => return Err(value_error(m, true)),
+            Ok(Err(m)) => return Err(value_error(m)),
             Err(p) => return Err(panic_error(p)),
         };
         s.row += 1;

@@ -30,7 +30,7 @@ CASES = [
 
 
 @pytest.mark.parametrize("kw,says", [
-    ({"precision": "f32", "window": float("inf")}, "precision f32 runs only"),
+    ({"precision": "f32", "window": float("inf")}, 'precision="f32" runs only'),
     ({"detect_steps": True, "estimator": "algebraic"}, "detect_steps runs only"),
     ({"two_sided": True, "window": float("inf")}, "two_sided runs"),
     ({"two_sided": True, "window": 12.5}, "twice the log"),

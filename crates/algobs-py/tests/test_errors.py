@@ -70,12 +70,12 @@ def test_unsorted_and_repeated_time(sim):
 
 def test_options_name_keywords(sim):
     cases = [
-        (dict(window=0.002), "window 0.002 s holds 3 sample.* use window >= 0.003"),
-        (dict(window=5.0), "window 5 s is longer than the log"),
-        (dict(window=-1.0), "window -1 must be"),
-        (dict(mu=-1.0), "mu -1 and direction_threshold 0 must be finite"),
-        (dict(time_scale=0.0), "time_scale 0: must be a finite number > 0"),
-        (dict(max_gap=-1.0), "max_gap -1"),
+        (dict(window=0.002), "window=0.002 s holds 3 sample.* use window >= 0.003"),
+        (dict(window=5.0), "window=5 s is longer than the log"),
+        (dict(window=-1.0), "window=-1 must be"),
+        (dict(mu=-1.0), "mu=-1 and direction_threshold=0 must be finite"),
+        (dict(time_scale=0.0), "time_scale=0: must be a finite number > 0"),
+        (dict(max_gap=-1.0), "max_gap=-1"),
         (dict(estimator="kalman"), "estimator='kalman'|estimator=\"kalman\""),
         (dict(input_model="linear"), "input_model"),
         (dict(on_bad_sample="skip"), "on_bad_sample"),
@@ -89,14 +89,14 @@ def test_options_name_keywords(sim):
 def test_a_gap_names_its_index_and_the_fix(sim):
     t = sim.t.copy()
     t[600:] += 0.1
-    with pytest.raises(ValueError, match=r'index 600: a gap in time.*max_gap 0.025 s; use on_bad_sample="restart"') as e:
+    with pytest.raises(ValueError, match=r'index 600: a gap in time.*max_gap=0.025 s; use on_bad_sample="restart"') as e:
         est(sim, t=t)
     no_flags(str(e.value))
 
 
 def test_a_wrap_jump_suggests_wrap(sim):
     x = np.mod(np.linspace(0, 60, len(sim.t)), 2 * np.pi)
-    with pytest.raises(ValueError, match="use wrap 6.28318530717958"):
+    with pytest.raises(ValueError, match="use wrap=6.28318530717958"):
         est(sim, x=x)
 
 
@@ -114,8 +114,11 @@ def test_shapes_and_types(sim):
 
 
 def test_identify_errors(sim):
-    with pytest.raises(ValueError, match="too short for identification.*mf_window"):
-        algobs.identify(sim.t, sim.measured, sim.input)
+    # (A tenth of 49 ms holds 5 samples: too few for a modulating window.)
+    with pytest.raises(ValueError, match="too short for identification.*longer mf_window"):
+        algobs.identify(sim.t[:50], sim.measured[:50], sim.input[:50])
+    with pytest.raises(ValueError, match="too short for identification.*longer log"):
+        algobs.identify(sim.t[:500], sim.measured[:500], sim.input[:500], mf_window=0.1)
     with pytest.raises(ValueError, match="gain"):
         algobs.identify(sim.t, sim.measured, sim.input, gain=-1.0)
 

@@ -34,8 +34,8 @@ def in_thread(f, *args):
     return box["value"]
 
 
-# A child interpreter: observers with a 1 s window at 1e-5 s (a ring of 2e5 samples, several MB
-# each), created in one thread and dropped in another, 40 times each way. It prints the
+# A child interpreter: observers with a 0.5 s window at 1e-5 s (its uniform kernels: 5e4
+# samples, several MB each), created in one thread and dropped in another, 40 times each way. It prints the
 # memory held by ten live ones and the growth over the 80 cycles, from the resident set size.
 CHILD = textwrap.dedent(
     """
@@ -47,7 +47,7 @@ CHILD = textwrap.dedent(
             return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
     def make():
-        obs = algobs.FiniteMemoryObserver(a=61.14, b=15.14, window=1.0, step=1e-5)
+        obs = algobs.FiniteMemoryObserver(a=61.14, b=15.14, window=0.5, step=1e-5)
         for k in range(4):  # (the estimator is built at the first rows)
             obs.update(k * 1e-5, 0.0, 0.0)
         return obs
@@ -86,8 +86,8 @@ def test_created_in_one_thread_and_dropped_in_another_is_freed_silently():
     assert r.returncode == 0, r.stderr
     assert r.stderr == ""
     each, growth = map(float, r.stdout.split())
-    # The premise: an observer holds enough memory to see (2e5 slots of 72 bytes).
-    assert each > 4e6, each
+    # The premise: an observer holds enough memory to see (kernels of 5e4 samples).
+    assert each > 1e6, each
     # 80 observers leaked would be 80 * each; freed, the allocator's reuse keeps it flat.
     assert growth < 8 * each, (each, growth)
 

@@ -143,14 +143,14 @@ mod tests {
             .unwrap_or_default()
         };
         let e = run(&t, &x, 0.1);
-        assert!(e.contains("line 200, column 'position'"), "{e}");
+        assert!(e.contains("index 200, argument 'position'"), "{e}");
         let e = run(&t, &x, 1.0);
-        assert!(e.contains("--window 1 s is longer than the log"), "{e}");
+        assert!(e.contains("window 1 s is longer than the log"), "{e}");
         let mut t2 = t.clone();
         t2[10] = t2[9];
         let e = run(&t2, &u, 0.1);
         assert!(
-            e.contains("line 10") && e.contains("does not increase"),
+            e.contains("index 10") && e.contains("does not increase"),
             "{e}"
         );
     }

@@ -31,7 +31,9 @@ pub use self::prep::*;
 
 use crate::read::{BadSamples, Log, Stamp};
 use crate::run::{push_estimates, EstimateOptions, EstimatorKind, ESTIMATE_HEADER};
+use crate::words::{self, Opt};
 use crate::write::push_number;
+use algobs::params::Num;
 use algobs::{Estimate, InputModel, Sample, StateEstimator};
 
 /// Why rows lack an estimate, counted as they go.
@@ -257,26 +259,31 @@ impl Pipeline {
                 let n = window / step;
                 let ms = if self.pre.prep.time_scale.is_none() && step >= MS_STEP {
                     let (unit, scale) = time_unit(step);
-                    format!(" (if the time is in {unit}: --time-scale {scale})")
+                    format!(
+                        " (if the time is in {unit}: {})",
+                        words::value(Opt::TimeScale, scale)
+                    )
                 } else {
                     String::new()
                 };
                 if n < 3.0 * (1.0 - 1e-9) {
                     let holds = (n + 1e-9).floor() as u64 + 1;
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {} s holds {holds} sample(s) at this log's step {} s; it needs at least 4: use --window >= {}{ms}",
-                        self.pre.source_name,
-                        algobs::params::Num(window),
-                        algobs::params::Num(step),
+                        "{}{} s holds {holds} sample(s) at this log's step {} s; it needs at least 4: use {} >= {}{ms}",
+                        words::of(&self.pre.source_name),
+                        words::value(Opt::Window, Num(window)),
+                        Num(step),
+                        words::name(Opt::Window),
                         round_digits(round_digits(3.0 * step, 12, f64::round), 6, f64::ceil)
                     )));
                 }
                 if n > 1e7 {
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {} s holds more than 1e7 samples at this log's step {} s: use --window <= {}",
-                        self.pre.source_name,
-                        algobs::params::Num(window),
-                        algobs::params::Num(step),
+                        "{}{} s holds more than 1e7 samples at this log's step {} s: use {} <= {}",
+                        words::of(&self.pre.source_name),
+                        words::value(Opt::Window, Num(window)),
+                        Num(step),
+                        words::name(Opt::Window),
                         round_digits(round_digits(1e7 * step, 12, f64::round), 6, f64::floor)
                     )));
                 }
@@ -481,7 +488,7 @@ mod tests {
         }
         let e = err.expect("a wrap error");
         assert!(
-            e.contains("--wrap 6.28318530717958") && e.contains("line 65"),
+            e.contains("wrap 6.28318530717958") && e.contains("line 65"),
             "{e}"
         );
     }

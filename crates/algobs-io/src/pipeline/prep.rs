@@ -3,6 +3,8 @@
 //! ([`prepare`]).
 
 use crate::read::{BadSamples, Log, Stamp};
+use crate::words::{self, Opt};
+use algobs::params::Num;
 use std::f64::consts::PI;
 
 /// Preprocessing options (all `None`: the log's values as they are).
@@ -30,50 +32,50 @@ pub struct Prep {
     pub policy: BadSamples,
 }
 
-/// A preprocessing option out of range (the messages name the CLI's flags).
+/// A preprocessing option out of range (the option, in the front end's words, and its value).
 #[derive(Debug, thiserror::Error)]
 pub enum PrepError {
     /// A scale, period or gap that must be positive.
-    #[error("{name} {}: must be a finite number > 0", algobs::params::Num(*value))]
+    #[error("{}: must be a finite number > 0", words::value(*name, Num(*value)))]
     NotPositive {
-        /// The flag.
-        name: &'static str,
+        /// The option.
+        name: Opt,
         /// Its value.
         value: f64,
     },
     /// A scale that must not be 0.
-    #[error("{name} {}: must be a finite number other than 0", algobs::params::Num(*value))]
+    #[error("{}: must be a finite number other than 0", words::value(*name, Num(*value)))]
     Zero {
-        /// The flag.
-        name: &'static str,
+        /// The option.
+        name: Opt,
         /// Its value.
         value: f64,
     },
     /// A bad nominal step.
-    #[error("--step {} must be a finite number of seconds > 0", algobs::params::Num(*_0))]
+    #[error("{} must be a finite number of seconds > 0", words::value(Opt::Step, Num(*_0)))]
     Step(f64),
 }
 
 impl Prep {
     /// Check the options (the nominal step is checked by [`Prep::check_step`]).
     pub fn check(&self) -> Result<(), PrepError> {
-        let positive = |name: &'static str, v: Option<f64>| match v {
+        let positive = |name: Opt, v: Option<f64>| match v {
             Some(value) if !(value.is_finite() && value > 0.0) => {
                 Err(PrepError::NotPositive { name, value })
             }
             _ => Ok(()),
         };
-        let non_zero = |name: &'static str, v: Option<f64>| match v {
+        let non_zero = |name: Opt, v: Option<f64>| match v {
             Some(value) if !(value.is_finite() && value != 0.0) => {
                 Err(PrepError::Zero { name, value })
             }
             _ => Ok(()),
         };
-        positive("--time-scale", self.time_scale)?;
-        non_zero("--position-scale", self.position_scale)?;
-        non_zero("--input-scale", self.input_scale)?;
-        positive("--wrap", self.wrap)?;
-        positive("--max-gap", self.max_gap)
+        positive(Opt::TimeScale, self.time_scale)?;
+        non_zero(Opt::PositionScale, self.position_scale)?;
+        non_zero(Opt::InputScale, self.input_scale)?;
+        positive(Opt::Wrap, self.wrap)?;
+        positive(Opt::MaxGap, self.max_gap)
     }
 
     /// Check the nominal step, when given.
@@ -166,7 +168,7 @@ pub(super) fn round_digits(x: f64, digits: i32, rule: fn(f64) -> f64) -> f64 {
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     /// A step over the maximum gap (with [`BadSamples::Error`]).
-    #[error("{source_name}: line {line}: a gap in time: the step before this row is {} s, more than --max-gap {} s; use --on-bad-sample restart to restart the estimators there, or a larger --max-gap to take it as an uneven step", algobs::params::Num(*step), algobs::params::Num(*max_gap))]
+    #[error("{}: a gap in time: the step before this row is {} s, more than {} s; use {} to restart the estimators there, or a larger {} to take it as an uneven step", words::at(source_name, *line), Num(*step), words::value(Opt::MaxGap, Num(*max_gap)), words::choice(Opt::OnBadSample, "restart"), words::name(Opt::MaxGap))]
     Gap {
         /// The log.
         source_name: String,
@@ -179,7 +181,7 @@ pub enum PipelineError {
     },
     /// A jump of the position far beyond the motion so far, larger than any counter's period
     /// (so no wrap).
-    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: larger than the period of any counter (2^32 at most), so not a wrap: check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
+    #[error("{}: the position jumps by {} in one step, where the largest step so far was {}: larger than the period of any counter (2^32 at most), so not a wrap: check the position column", words::at(source_name, *line), Num(*jump), Num(*largest))]
     Jump {
         /// The log.
         source_name: String,
@@ -191,7 +193,7 @@ pub enum PipelineError {
         largest: f64,
     },
     /// A jump of the position that looks like a wrapping counter.
-    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: it looks like a counter that wraps; use --wrap {period} (period {name}) to unwrap it, or check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
+    #[error("{}: the position jumps by {} in one step, where the largest step so far was {}: it looks like a counter that wraps; use {} (period {name}) to unwrap it, or check the position column", words::at(source_name, *line), Num(*jump), Num(*largest), words::value(Opt::Wrap, period))]
     Wrap {
         /// The log.
         source_name: String,
@@ -337,11 +339,12 @@ impl Preprocessor {
             ""
         };
         Some(format!(
-            "{}: {} bad sample(s) and {} gap(s); the estimators restart at {} place(s) (lines {}{more})",
-            self.source_name,
+            "{}{} bad sample(s) and {} gap(s); the estimators restart at {} place(s) ({} {}{more})",
+            words::of(&self.source_name),
             self.bad,
             self.gaps,
             self.restarts,
+            words::rows(&self.source_name),
             shown.join(", ")
         ))
     }
@@ -410,9 +413,10 @@ impl Preprocessor {
         {
             let (unit, scale) = time_unit(self.min_step);
             self.warnings.push(format!(
-                "{}: every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like {unit}: use --time-scale {scale}",
-                self.source_name,
-                algobs::params::Num(self.min_step)
+                "{}every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like {unit}: use {}",
+                words::of(&self.source_name),
+                Num(self.min_step),
+                words::value(Opt::TimeScale, scale)
             ));
         }
         let restart = gap || voids_previous || (self.prev_bad && !bad);
@@ -497,8 +501,10 @@ impl Preprocessor {
             && position != first
         {
             self.warnings.push(format!(
-                "{}: the first {INTEGER_ROWS} positions are all integers: if they are encoder counts, give --position-scale (the model's unit per count, e.g. 0.0015339807878856412 = 2 pi/4096 rad for a 4096-count encoder); the estimates are in the unit of the position times the scale",
-                self.source_name
+                "{}the first {INTEGER_ROWS} positions are all integers: if they are encoder counts, give {} (the model's unit per count, e.g. {} = 2 pi/4096 rad for a 4096-count encoder); the estimates are in the unit of the position times the scale",
+                words::of(&self.source_name),
+                words::name(Opt::PositionScale),
+                words::value(Opt::PositionScale, "0.0015339807878856412")
             ));
         }
         Ok(Prepared {

@@ -156,12 +156,12 @@ mod tests {
         )
         .unwrap_err();
         assert!(
-            e.contains("line 1, column 'position'") && e.contains("finite"),
+            e.contains("index 1, argument 'position'") && e.contains("finite"),
             "{e}"
         );
         let e = check(&[0.0, 1.0, 0.5], &[0.0; 3], &[0.0; 3], BadSamples::Error).unwrap_err();
         assert!(
-            e.contains("line 2") && e.contains("does not increase"),
+            e.contains("index 2") && e.contains("does not increase"),
             "{e}"
         );
         let e = check(&[0.0, 1.0], &[0.0; 3], &[0.0; 2], BadSamples::Error).unwrap_err();
@@ -169,7 +169,7 @@ mod tests {
         let e = check(&[], &[], &[], BadSamples::Error).unwrap_err();
         assert!(e.contains("no data rows"), "{e}");
         let e = check(&[0.0, f64::NAN], &[0.0; 2], &[0.0; 2], BadSamples::Restart).unwrap_err();
-        assert!(e.contains("column 't'"), "{e}");
+        assert!(e.contains("argument 't'"), "{e}");
         let log = check(
             &[0.0, 1.0],
             &[0.0, f64::NAN],

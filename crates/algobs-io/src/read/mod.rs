@@ -9,6 +9,7 @@
 //! The time column is the truth: any sampling rate, any (increasing) spacing; each stamp is
 //! also kept as read ([`Stamp`]), so that subtracting the first loses no digit.
 
+use crate::words;
 use std::io;
 use std::path::Path;
 
@@ -266,7 +267,7 @@ pub enum LogError {
         error: io::Error,
     },
     /// The CSV itself is malformed.
-    #[error("{source_name}: line {line}: malformed CSV: {message}")]
+    #[error("{}: malformed CSV: {message}", words::at(source_name, *line))]
     Csv {
         /// The file.
         source_name: String,
@@ -286,14 +287,15 @@ pub enum LogError {
         expected: String,
     },
     /// A header but no data.
-    #[error("{source_name}: the file has a header but no data rows")]
+    #[error("{}the file has a header but no data rows", words::of(source_name))]
     NoRows {
         /// The file.
         source_name: String,
     },
     /// A requested column is not in the header.
     #[error(
-        "{source_name}: no column named '{column}' ({role}); the columns found are: {found}{hint}"
+        "{}no column named '{column}' ({role}); the columns found are: {found}{hint}",
+        words::of(source_name)
     )]
     MissingColumn {
         /// The file.
@@ -305,11 +307,12 @@ pub enum LogError {
         /// The header's columns, comma-separated.
         found: String,
         /// What may be meant ([`row::MissingColumn::hint`]).
-        hint: String,
+        hint: row::ColumnHint,
     },
     /// A requested variable is not in a MAT-file.
     #[error(
-        "{source_name}: no variable named '{variable}' ({role}); the variables found are: {found} (a struct's field as s.t, a matrix's column as data:1); give its name with --{role}-col"
+        "{source_name}: no variable named '{variable}' ({role}); the variables found are: {found} (a struct's field as s.t, a matrix's column as data:1); give its name with {}",
+        words::name(words::Opt::column_for(role))
     )]
     MissingVariable {
         /// The file.
@@ -323,7 +326,7 @@ pub enum LogError {
     },
     /// A row refused as a whole (more fields than the header, text that is not UTF-8, the
     /// data ending inside it): the same words as `stream`'s.
-    #[error("{source_name}: line {line}: {reason}")]
+    #[error("{}: {reason}", words::at(source_name, *line))]
     BadRow {
         /// The file.
         source_name: String,
@@ -341,7 +344,7 @@ pub enum LogError {
         reason: String,
     },
     /// A row has fewer fields than the header.
-    #[error("{source_name}: line {line}: the row has {found} fields, the header has {expected} (column '{column}' is missing)")]
+    #[error("{}: the row has {found} fields, the header has {expected} ({} is missing)", words::at(source_name, *line), words::column(source_name, column))]
     ShortRow {
         /// The file.
         source_name: String,
@@ -356,7 +359,9 @@ pub enum LogError {
     },
     /// A field is not a number.
     #[error(
-        "{source_name}: line {line}, column '{column}': '{text}' is not a number{}",
+        "{}, {}: '{text}' is not a number{}",
+        words::at(source_name, *line),
+        words::column(source_name, column),
         row::number_hint(text)
     )]
     NotANumber {
@@ -370,7 +375,7 @@ pub enum LogError {
         text: String,
     },
     /// A field is NaN or infinite (or overflows).
-    #[error("{source_name}: line {line}, column '{column}': '{text}' is not a finite number")]
+    #[error("{}, {}: '{text}' is not a finite number", words::at(source_name, *line), words::column(source_name, column))]
     NotFinite {
         /// The file.
         source_name: String,
@@ -408,7 +413,7 @@ pub enum LogError {
         variable: String,
     },
     /// Time does not increase strictly.
-    #[error("{source_name}: line {line}, column '{column}': time {value} does not increase (previous row: {previous}); times must be strictly increasing")]
+    #[error("{}, {}: time {value} does not increase (previous{}: {previous}); times must be strictly increasing", words::at(source_name, *line), words::column(source_name, column), if source_name == words::ARRAYS { "" } else { " row" })]
     TimeNotIncreasing {
         /// The file.
         source_name: String,

@@ -62,10 +62,16 @@ pub fn detect_delimiter(header: &[u8], given: Option<u8>) -> Result<u8, String> 
         [one] => Ok(one.0),
         several => {
             let names: Vec<_> = several.iter().map(|c| c.1).collect();
+            let example = if several[1].0 == b'\t' {
+                "tab".to_string()
+            } else {
+                format!("'{}'", several[1].0 as char)
+            };
             Err(format!(
-                "the header line holds {}: which one separates the columns is ambiguous; give it with --delimiter (e.g. --delimiter '{}')",
+                "the header line holds {}: which one separates the columns is ambiguous; give it with {} (e.g. {})",
                 names.join(" and "),
-                if several[1].0 == b'\t' { "tab".to_string() } else { (several[1].0 as char).to_string() }
+                crate::words::name(crate::words::Opt::Delimiter),
+                crate::words::value(crate::words::Opt::Delimiter, example)
             ))
         }
     }
@@ -277,10 +283,49 @@ pub struct MissingColumn {
     pub role: &'static str,
     /// The header's columns, comma-separated.
     pub found: String,
-    /// What may be meant, to append to the message (empty, or starting with a space or `;`):
-    /// a close name ("did you mean", with the option that picks it), or a header of numbers
-    /// (a file without a header line).
-    pub hint: String,
+    /// What may be meant ([`ColumnHint`]).
+    pub hint: ColumnHint,
+}
+
+/// What a missing column may mean, said after the message (with the option that names a
+/// column, in the front end's words).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ColumnHint {
+    /// The first line holds numbers: the file has no header line.
+    NoHeader,
+    /// A column of a close name (as read, for the message), for the role's column option.
+    Close {
+        /// The close name.
+        name: String,
+        /// Its role (time, position, input).
+        role: &'static str,
+    },
+    /// No close name: the role's column option names the column.
+    NameIt {
+        /// The role.
+        role: &'static str,
+    },
+}
+
+impl std::fmt::Display for ColumnHint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::words::{self, Opt};
+        match self {
+            ColumnHint::NoHeader => f.write_str("; the first line holds numbers, not column names: the file seems to have no header line (add one naming the columns)"),
+            ColumnHint::Close { name, role } => {
+                let shown = if name.contains(|c: char| c.is_whitespace() || c == '\'') {
+                    format!("\"{name}\"")
+                } else {
+                    name.clone()
+                };
+                let pick = words::value(Opt::column_for(role), shown);
+                write!(f, " (did you mean '{name}'? {pick})")
+            }
+            ColumnHint::NameIt { role } => {
+                write!(f, "; give its name with {}", words::name(Opt::column_for(role)))
+            }
+        }
+    }
 }
 
 impl Header {
@@ -326,10 +371,10 @@ impl Header {
         })
     }
 
-    fn hint(&self, name: &str, role: &str) -> String {
+    fn hint(&self, name: &str, role: &'static str) -> ColumnHint {
         let numeric = self.names.iter().all(|h| parse_number(h, true).is_ok());
         if numeric {
-            return "; the first line holds numbers, not column names: the file seems to have no header line (add one naming the columns)".into();
+            return ColumnHint::NoHeader;
         }
         let lower = name.to_ascii_lowercase();
         let close = |h: &String| {
@@ -342,16 +387,11 @@ impl Header {
             .filter(|h| !h.is_empty())
             .find(|h| close(h))
         {
-            Some(h) => {
-                let h = preview(h);
-                let shown = if h.contains(|c: char| c.is_whitespace() || c == '\'') {
-                    format!("\"{h}\"")
-                } else {
-                    h.clone()
-                };
-                format!(" (did you mean '{h}'? --{role}-col {shown})")
-            }
-            None => format!("; give its name with --{role}-col"),
+            Some(h) => ColumnHint::Close {
+                name: preview(h),
+                role,
+            },
+            None => ColumnHint::NameIt { role },
         }
     }
 }
