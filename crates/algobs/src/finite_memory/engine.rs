@@ -1,5 +1,6 @@
 //! The engine of the causal finite-memory estimate: the ring, the zero-state response, the two
-//! accumulators, the uniform fast path (the derivation is in `window.rs`).
+//! accumulators, the uniform fast path, the queue for long windows (`engine/queue.rs`; the
+//! derivation is in `window.rs`).
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -11,6 +12,7 @@ use super::sums::{
 pub(crate) use super::uniform::Uniform;
 use crate::estimator::InputModel;
 use crate::phi::{phi, phi_0123};
+use queue::Queue;
 
 /// The finite-memory estimator on actual time stamps (see the module documentation). Inputs
 /// enter as the effective input (after the friction-switch model's shift, done by the caller)
@@ -68,6 +70,8 @@ pub(crate) struct TimeWindow<S> {
     last_irregular: u64,
     /// Whether the accumulators are kept up to date (off while the fast path serves).
     live: bool,
+    /// The queue that slides the sums where the accumulators cannot (`B T > SLIDING_MAX_BT`).
+    queue: Queue,
 }
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
@@ -125,6 +129,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             uniform: None,
             last_irregular: 0,
             live: true,
+            queue: Queue::new(bt > SLIDING_MAX_BT),
         }
     }
 
@@ -166,9 +171,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         !self.live
     }
 
-    /// Whether the sums slide (else the window is re-summed at every sample).
+    /// Whether the sums slide, by the accumulators or the queue (else the window is re-summed
+    /// at every sample).
     pub(crate) fn is_sliding(&self) -> bool {
-        self.sliding
+        self.sliding || self.queue.on
     }
 
     /// Re-sum the window at every sample (the reference computation).
@@ -178,6 +184,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.rebuild();
         }
         self.sliding = false;
+        self.queue.on = false;
         self.uniform = None;
         self.live = true;
     }
@@ -218,7 +225,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             fast.reset();
         }
         self.last_irregular = self.count - 1;
-        self.rebuild();
+        if self.queue.on {
+            self.flip();
+        } else {
+            self.rebuild();
+        }
         let newest = self.ring.as_ref()[if self.head_slot == 0 {
             self.cap - 1
         } else {
@@ -293,6 +304,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
         let u_eff = u - self.coulomb_over_a * dir;
+        if self.queue.on {
+            return self.push_queue(t, y, u, dir, u_eff);
+        }
         if !self.live {
             if let Some(out) = self.push_fast(t, y, u, dir, u_eff) {
                 return out;
@@ -447,6 +461,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let (sums, tau_k, e_k) = if self.sliding {
             let acc = &self.acc[self.serving];
             (acc.sums, t - acc.anchor, acc.e)
+        } else if self.queue.on {
+            self.queue_sums(t)
         } else {
             self.direct_sums()
         };
@@ -569,6 +585,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     }
 }
 
+mod queue;
 mod rescan;
 
 #[cfg(test)]

@@ -78,6 +78,44 @@ impl Sums {
         self.spw -= psi * w;
     }
 
+    /// The same samples' sums relative to an anchor `d >= 0` earlier (`D = e^(-B d)`,
+    /// `p = psi'(d)`, `q = psi(d)`): with `tau = sigma + d`, `psi(tau) = D psi(sigma) + p sigma
+    /// + q` (derivation in `window.rs`, "The queue"); every coefficient is `>= 0`.
+    #[inline(always)]
+    pub(super) fn shifted(&self, d: f64, big_d: f64, p: f64, q: f64) -> Sums {
+        let sp = big_d * self.sp + p * self.st + q * self.n;
+        Sums {
+            n: self.n,
+            st: self.st + d * self.n,
+            stt: self.stt + d * (2.0 * self.st + d * self.n),
+            sp,
+            stp: big_d * self.stp + p * self.stt + q * self.st + d * sp,
+            spp: big_d * big_d * self.spp
+                + p * p * self.stt
+                + q * q * self.n
+                + 2.0 * (big_d * (p * self.stp + q * self.sp) + p * q * self.st),
+            sw: self.sw,
+            stw: self.stw + d * self.sw,
+            spw: big_d * self.spw + p * self.stw + q * self.sw,
+        }
+    }
+
+    /// The sums of both sample sets (relative to the same anchor).
+    #[inline(always)]
+    pub(super) fn merged(&self, o: &Sums) -> Sums {
+        Sums {
+            n: self.n + o.n,
+            st: self.st + o.st,
+            stt: self.stt + o.stt,
+            sp: self.sp + o.sp,
+            stp: self.stp + o.stp,
+            spp: self.spp + o.spp,
+            sw: self.sw + o.sw,
+            stw: self.stw + o.stw,
+            spw: self.spw + o.spw,
+        }
+    }
+
     /// The centred Gram matrix `(V_tt, V_tp, V_pp)` and its determinant.
     #[inline(always)]
     pub(super) fn gram(&self) -> ([f64; 3], f64) {

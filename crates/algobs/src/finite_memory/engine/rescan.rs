@@ -84,6 +84,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let (sums, tau_k, e_k) = if self.sliding && self.live {
             let acc = &self.acc[self.serving];
             (acc.sums, self.last_t - acc.anchor, acc.e)
+        } else if self.queue.on {
+            self.queue_sums(self.last_t)
         } else {
             // From the time stamps alone (the Gram matrix does not depend on the positions).
             let mut s = Sums::default();
