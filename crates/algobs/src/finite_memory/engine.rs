@@ -6,8 +6,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::sums::{
-    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, SERIES_BT, SERIES_TERMS,
-    SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
+    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, QUEUE_MAX_BT, SERIES_BT,
+    SERIES_TERMS, SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
 };
 pub(crate) use super::uniform::Uniform;
 use crate::estimator::InputModel;
@@ -129,7 +129,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             uniform: None,
             last_irregular: 0,
             live: true,
-            queue: Queue::new(bt > SLIDING_MAX_BT),
+            queue: Queue::new(bt > SLIDING_MAX_BT && bt <= QUEUE_MAX_BT),
         }
     }
 
@@ -183,6 +183,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             // (The fast path left `w` and the response behind.)
             self.rebuild();
         }
+        if self.queue.on && self.count > 0 {
+            // (The queue's front and back have `w` in two responses, and its checkpoints
+            // take the step factors' place.)
+            self.rescan_response();
+        }
         self.sliding = false;
         self.queue.on = false;
         self.uniform = None;
@@ -226,7 +231,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         }
         self.last_irregular = self.count - 1;
         if self.queue.on {
-            self.flip();
+            self.queue_rebuild();
         } else {
             self.rebuild();
         }
@@ -303,7 +308,13 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
 
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
-        let u_eff = u - self.coulomb_over_a * dir;
+        // (Without the switch model the direction does not enter: no wait for the previous
+        // estimate's direction.)
+        let u_eff = if self.coulomb_over_a == 0.0 {
+            u
+        } else {
+            u - self.coulomb_over_a * dir
+        };
         if self.queue.on {
             return self.push_queue(t, y, u, dir, u_eff);
         }
@@ -466,10 +477,20 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         } else {
             self.direct_sums()
         };
-        let (b1, b2) = sums.solve()?;
-        let p1 = self.psi_prime(tau_k, e_k);
-        let velocity = self.acc[self.serving].zv + b1 + b2 * p1;
-        let constant = -(b2 + self.b * b1);
+        let (b1, b2) = if self.queue.on {
+            sums.solve_scaled()?
+        } else {
+            sums.solve()?
+        };
+        // The second column's derivative at the newest sample, and `Gamma`: `psi` (from
+        // `b2 = -(B b1 + Gamma)`), or the queue's `E` (from `b1 = -Gamma/B`).
+        let (zv, p1, constant) = if self.queue.on {
+            (self.queue_zv(), -self.b * e_k, -self.b * b1)
+        } else {
+            let p1 = self.psi_prime(tau_k, e_k);
+            (self.acc[self.serving].zv, p1, -(b2 + self.b * b1))
+        };
+        let velocity = zv + b1 + b2 * p1;
         let acceleration = self.a * u_eff - self.b * velocity - constant;
         self.estimates += 1;
         Some([velocity, acceleration, constant])

@@ -92,3 +92,79 @@ fn exact_on_an_uneven_grid_with_a_linear_input() {
         assert!(worst < 1e-9, "direct {direct}: {worst}");
     }
 }
+
+/// Long windows (`B T` = 15 and 46): the queue against the window re-summed at every sample
+/// over a minute of +-30 % jittered steps with reversals, the friction-switch model on given
+/// directions, a step longer than the window and a reset; estimates and bounds to rounding.
+#[test]
+fn the_queue_equals_the_resum() {
+    use crate::finite_memory::test_motor::sine_log;
+    let h = 1e-3;
+    let times: std::vec::Vec<f64> = (0..60_000)
+        .map(|k| k as f64 * h + 0.3 * h * libm::sin(k as f64 * 1.7))
+        .collect();
+    for (b, model) in [
+        (15.14, InputModel::Smooth),
+        (46.0, InputModel::ZeroOrderHold),
+    ] {
+        let (samples, truth) = sine_log(61.14, b, &times, 0.0, 2.0, 0.0, 1e-3);
+        let mk = || {
+            TimeWindow::new(
+                61.14,
+                b,
+                1.0,
+                model,
+                2.0 / 61.14,
+                std::vec![WindowSlot::default(); 2100],
+            )
+        };
+        let (mut q, mut d) = (mk(), mk());
+        d.force_direct();
+        assert!(q.queue.on && !d.queue.on && !d.sliding);
+        let (mut worst, mut bound, mut ready) = ([0f64; 3], 0f64, 0usize);
+        for (k, s) in samples.iter().enumerate() {
+            if (30.0..31.5).contains(&s.t) {
+                // (A 1.5 s pause of the sampling; the motor runs on.)
+                continue;
+            }
+            if k == 45_000 {
+                q.reset();
+                d.reset();
+            }
+            let dir = if truth[k].abs() > 0.05 {
+                truth[k].signum()
+            } else {
+                0.0
+            };
+            let (a, c) = (
+                q.push(s.t, s.position, s.input, dir),
+                d.push(s.t, s.position, s.input, dir),
+            );
+            assert_eq!(a.is_some(), c.is_some(), "B = {b}, sample {k}");
+            let (Some(a), Some(c)) = (a, c) else { continue };
+            ready += 1;
+            for j in 0..3 {
+                worst[j] = worst[j].max((a[j] - c[j]).abs() / c[j].abs().max(1.0));
+            }
+            if k % 101 == 0 {
+                let (fa, fc) = (q.bound_factors().unwrap(), d.bound_factors().unwrap());
+                for j in 0..3 {
+                    bound = bound.max((fa[j] - fc[j]).abs() / fc[j]);
+                }
+            }
+        }
+        std::println!(
+            "B T = {b}: {ready} estimates, queue vs re-sum: velocity {:.1e}, acceleration \
+             {:.1e}, disturbance {:.1e}, bounds {bound:.1e}",
+            worst[0],
+            worst[1],
+            worst[2]
+        );
+        assert!(ready > 52_000, "{ready}");
+        assert!(
+            worst[0] < 1e-10 && worst[1] < 1e-10 && worst[2] < 1e-8,
+            "{worst:?}"
+        );
+        assert!(bound < 1e-8, "{bound}");
+    }
+}

@@ -17,6 +17,10 @@ pub(super) const UNIFORM_TOLERANCE: f64 = 1e-7;
 /// Largest `B T` for the sliding sums: their relative precision is about `eps e^(2 B T)`
 /// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here.
 pub(super) const SLIDING_MAX_BT: f64 = 4.6;
+/// Largest `B T` for the queue: its second column `E` spans `e^(-B T)` to `e^(B T)`, so its
+/// sums of `E^2` stay far from overflow and below normal range up to here; beyond, the window
+/// is re-summed at every sample.
+pub(super) const QUEUE_MAX_BT: f64 = 200.0;
 /// Below this `B T`, `psi` is computed by its series (the closed form cancels).
 pub(super) const SERIES_BT: f64 = 0.05;
 /// Terms of `psi`'s series: `(B tau)^12 / 14!` is below `1e-27` for `B tau <= 0.5`.
@@ -78,28 +82,6 @@ impl Sums {
         self.spw -= psi * w;
     }
 
-    /// The same samples' sums relative to an anchor `d >= 0` earlier (`D = e^(-B d)`,
-    /// `p = psi'(d)`, `q = psi(d)`): with `tau = sigma + d`, `psi(tau) = D psi(sigma) + p sigma
-    /// + q` (derivation in `window.rs`, "The queue"); every coefficient is `>= 0`.
-    #[inline(always)]
-    pub(super) fn shifted(&self, d: f64, big_d: f64, p: f64, q: f64) -> Sums {
-        let sp = big_d * self.sp + p * self.st + q * self.n;
-        Sums {
-            n: self.n,
-            st: self.st + d * self.n,
-            stt: self.stt + d * (2.0 * self.st + d * self.n),
-            sp,
-            stp: big_d * self.stp + p * self.stt + q * self.st + d * sp,
-            spp: big_d * big_d * self.spp
-                + p * p * self.stt
-                + q * q * self.n
-                + 2.0 * (big_d * (p * self.stp + q * self.sp) + p * q * self.st),
-            sw: self.sw,
-            stw: self.stw + d * self.sw,
-            spw: big_d * self.spw + p * self.stw + q * self.sw,
-        }
-    }
-
     /// The sums of both sample sets (relative to the same anchor).
     #[inline(always)]
     pub(super) fn merged(&self, o: &Sums) -> Sums {
@@ -114,6 +96,25 @@ impl Sums {
             stw: self.stw + o.stw,
             spw: self.spw + o.spw,
         }
+    }
+
+    /// [`Sums::solve`] with one division (its centred sums times `N`; for the queue, whose
+    /// estimate is the same to rounding).
+    #[inline(always)]
+    pub(super) fn solve_scaled(&self) -> Option<(f64, f64)> {
+        let n = self.n;
+        let vtt = n * self.stt - self.st * self.st;
+        let vtp = n * self.stp - self.st * self.sp;
+        let vpp = n * self.spp - self.sp * self.sp;
+        let vtw = n * self.stw - self.st * self.sw;
+        let vpw = n * self.spw - self.sp * self.sw;
+        let det = vtt * vpp - vtp * vtp;
+        // (NaN fails the comparison too.)
+        if !(det > 1e-13 * vtt * vpp) {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some(((vpp * vtw - vtp * vpw) * inv, (vtt * vpw - vtp * vtw) * inv))
     }
 
     /// The centred Gram matrix `(V_tt, V_tp, V_pp)` and its determinant.

@@ -1,24 +1,40 @@
-//! The window's sums where `B T > SLIDING_MAX_BT`: a queue of a front and a back, amortised
-//! O(1) per sample and free of subtraction (derivation in `window.rs`, "The queue").
+//! The window's sums where `SLIDING_MAX_BT < B T <= QUEUE_MAX_BT`: a queue of a front and a
+//! back in the basis `(1, tau, E)`, amortised O(1) per sample (derivation in `window.rs`,
+//! "The queue").
 
 use super::TimeWindow;
 use crate::finite_memory::sums::{Outputs, Sums, WindowSlot, MIN_SAMPLES};
 
-/// The queue's state (the zero-state response `z` is the first accumulator's, its reference
-/// `w` the accumulator's `w_ref`): the front is the window's samples from its oldest up to
-/// `front_end` (excluded), with their suffix sums at every third sample in the ring; the back
-/// is the samples from `front_end` on, summed relative to the first of them.
+/// The queue's state. The window's sums are relative to the back's first sample `t_b`:
+/// `tau = t - t_b`, `E = e^(-B tau)` (the second column, for `psi`), `w` in the front's
+/// response relative to `w_front`. The front is the window's samples from its oldest up to
+/// `front_end` (excluded), its suffix sums at every third sample in the ring; the back is the
+/// samples from `front_end` on. Each slot keeps its `w` in the response that was the back's
+/// when it arrived (the first accumulator's for the back, started at `t_b`; the previous one
+/// for the front) and its `E` relative to its back's first sample (`e[0]`), which is `E`
+/// here times `k_front` for the front.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct Queue {
     /// Whether the window's sums come from the queue.
     pub(super) on: bool,
     /// Index of the back's first sample.
     pub(super) front_end: u64,
-    /// The back's sums: `tau` from its first sample, `w` relative to the response's reference.
+    /// The back's sums, `w` in the front's response (see `c0`).
     back: Sums,
-    /// Time of the back's first sample, and `e^(-B tau)` at the newest.
+    /// `t_b`, and `E` at the newest sample.
     back_t: f64,
     back_e: f64,
+    /// The front's reference `w`, and `e^(B (t_b - t_a))` for its samples' stored `E`
+    /// (relative to `t_a`, the first sample of the back they were in).
+    w_front: f64,
+    k_front: f64,
+    /// The front's response less the back's is the free motion `zp + zv psi'(tau)` of the
+    /// front's state at `t_b`: the front's `w` (relative to `w_front`) is the back's (relative
+    /// to its reference, the first accumulator's `w_ref`) plus `c0 + c1 E`, `c1 = zv / B`; the
+    /// front's velocity is the back's plus `zv E`.
+    c0: f64,
+    c1: f64,
+    zv: f64,
 }
 
 impl Queue {
@@ -29,12 +45,19 @@ impl Queue {
         }
     }
 
-    /// A back of one sample (index `index`, time `t`, `w` relative to the reference `w`).
-    fn start_back(&mut self, index: u64, t: f64, w: f64) {
+    /// A back of one sample (index `index`, time `t`, `w` relative to the back's reference
+    /// `w`), the front's response less the back's being `(zp, zv)` at it (see the fields;
+    /// `c0` here `w_back_ref - w_front - zp`).
+    fn start_back(&mut self, index: u64, t: f64, w: f64, [c0, zv]: [f64; 2], inv_b: f64) {
         self.front_end = index;
+        (self.c0, self.c1, self.zv) = (c0 - zv * inv_b, zv * inv_b, zv);
+        let w = w + self.c0 + self.c1;
         self.back = Sums {
             n: 1.0,
+            sp: 1.0,
+            spp: 1.0,
             sw: w,
+            spw: w,
             ..Sums::default()
         };
         self.back_t = t;
@@ -61,42 +84,34 @@ fn prev(i: usize, cap: usize) -> usize {
     }
 }
 
-/// A checkpoint: a front sample's suffix sums (without their count) and `e^(-B d)`, `d` from it
-/// to the back's first sample, in the spare fields (`w[1]`, `e`) of its slot `s` and the next
-/// two.
+/// A checkpoint: a front sample's suffix sums (without their count) in the fields `w[1]`, `f`,
+/// `e[1]` of its slot `s` and the next two.
 #[inline(always)]
-fn put_checkpoint(ring: &mut [WindowSlot], s: usize, sums: &Sums, g: f64) {
+fn put_checkpoint(ring: &mut [WindowSlot], s: usize, sums: &Sums) {
     let cap = ring.len();
-    let v = [
-        sums.st, sums.stt, sums.sp, sums.stp, sums.spp, sums.sw, sums.stw, sums.spw, g,
-    ];
-    let mut i = s;
-    for k in 0..3 {
-        let slot = &mut ring[i];
-        slot.w[1] = v[3 * k];
-        slot.e = [v[3 * k + 1], v[3 * k + 2]];
-        i = next(i, cap);
-    }
+    let (a, b) = (next(s, cap), next(next(s, cap), cap));
+    (ring[s].w[1], ring[s].f, ring[s].e[1]) = (sums.st, sums.stt, sums.sp);
+    (ring[a].w[1], ring[a].f, ring[a].e[1]) = (sums.stp, sums.spp, sums.sw);
+    (ring[b].w[1], ring[b].f, ring[b].e[1]) = (sums.stw, sums.spw, 0.0);
 }
 
 /// The checkpoint at slot `s` ([`put_checkpoint`]), its sums for `n` samples.
 #[inline(always)]
-fn get_checkpoint(ring: &[WindowSlot], s: usize, n: f64) -> (Sums, f64) {
+fn get_checkpoint(ring: &[WindowSlot], s: usize, n: f64) -> Sums {
     let cap = ring.len();
     let (a, b) = (next(s, cap), next(next(s, cap), cap));
     let (x, y, z) = (&ring[s], &ring[a], &ring[b]);
-    let sums = Sums {
+    Sums {
         n,
         st: x.w[1],
-        stt: x.e[0],
+        stt: x.f,
         sp: x.e[1],
         stp: y.w[1],
-        spp: y.e[0],
+        spp: y.f,
         sw: y.e[1],
         stw: z.w[1],
-        spw: z.e[0],
-    };
-    (sums, z.e[1])
+        spw: z.f,
+    }
 }
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
@@ -127,32 +142,29 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.tail_slot = next(self.tail_slot, cap);
         }
         let hs = self.head_slot;
-        self.ring.as_mut()[hs] = WindowSlot {
-            t,
-            y,
-            u,
-            dir,
-            w: [y, 0.0],
-            f: 1.0,
-            e: [0.0; 2],
-        };
         self.head_slot = next(hs, cap);
         self.count = index + 1;
         if index == 0 || self.tail == index {
             // The start, or a step longer than the window emptied it: it fills afresh, the
             // response from this sample (where it is 0, so `w = y`).
+            self.ring.as_mut()[hs] = WindowSlot {
+                t,
+                y,
+                u,
+                dir,
+                w: [y, 0.0],
+                f: 0.0,
+                e: [1.0, 0.0],
+            };
             self.t_fill = t;
             self.last_irregular = index;
             self.acc[0].start(index, t, y);
             self.acc[1].active = false;
             self.serving = 0;
-            self.queue.start_back(index, t, 0.0);
+            self.queue.w_front = y;
+            self.queue.start_back(index, t, 0.0, [0.0; 2], self.inv_b);
             self.last_t = t;
             self.u_prev = u_eff;
-        } else if self.tail >= self.queue.front_end {
-            // The front is empty (and samples of the back may have left too): the window
-            // becomes the front.
-            self.flip();
         } else {
             let [f01, f11, wp, wv] = self.step_input(t - self.last_t, u_eff);
             let z = &mut self.acc[0];
@@ -162,14 +174,20 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             let (w, w_ref) = (y - z.zp, z.w_ref);
             self.last_t = t;
             self.u_prev = u_eff;
-            let slot = &mut self.ring.as_mut()[hs];
-            slot.w[0] = w;
-            slot.f = f11;
             let q = &mut self.queue;
-            q.back_e *= f11;
-            let sigma = t - q.back_t;
-            let psi = (q.back_e - 1.0 + self.b * sigma) * self.inv_b2;
-            q.back.add(sigma, psi, w - w_ref);
+            let e = q.back_e * f11;
+            let slot = &mut self.ring.as_mut()[hs];
+            (slot.t, slot.y, slot.u, slot.dir) = (t, y, u, dir);
+            slot.w[0] = w;
+            slot.e[0] = e;
+            if self.tail >= q.front_end {
+                // The front is empty (and samples of the back may have left too): the
+                // window but this sample becomes the front, this sample the back.
+                self.flip_at_newest(1.0 / e);
+            } else {
+                q.back_e = e;
+                q.back.add(t - q.back_t, e, w - w_ref + q.c0 + q.c1 * e);
+            }
         }
         if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES {
             return None;
@@ -177,13 +195,53 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.general_output(t, u_eff)
     }
 
-    /// Make the whole window but its newest sample the front and that sample the back: the
-    /// response `z` afresh from the window's oldest sample (a response from another start
-    /// differs by a free motion, which the regression absorbs), `w` and the step factors in
-    /// every slot, then the front's suffix sums from its last sample back to its oldest, kept
-    /// at every third (O(N), once per window span).
+    /// The flip of the queue at the newest sample `X` (in the ring, its `w` in the back's
+    /// response): the window but `X` becomes the front, in the back's response (`k_front`:
+    /// `E` at `X` relative to the back's first sample, inverted); `X` starts a new back, with a
+    /// response afresh from it (0 there, so its `w` is its `y`).
+    fn flip_at_newest(&mut self, k_front: f64) {
+        let newest = self.count - 1;
+        let z = self.acc[0];
+        self.queue.w_front = z.w_ref;
+        self.queue.k_front = k_front;
+        self.front_sums(newest);
+        let x = &mut self.ring.as_mut()[prev(self.head_slot, self.cap)];
+        x.w[0] = x.y;
+        x.e[0] = 1.0;
+        let (tx, yx) = (x.t, x.y);
+        self.acc[0].start(newest, tx, yx);
+        let c0 = yx - z.w_ref - z.zp;
+        self.queue
+            .start_back(newest, tx, 0.0, [c0, z.zv], self.inv_b);
+    }
+
+    /// The whole window afresh in one response (after its stored directions changed, or
+    /// before the re-summed reference takes over): the response `z` from the window's oldest
+    /// sample (a response from another start differs by a free motion, which the regression
+    /// absorbs), `w`, `e^(-B h)` and `E` from the oldest in every slot; then the window but its
+    /// newest sample is the front, the newest the back, in that response.
+    #[cold]
     #[inline(never)]
-    pub(super) fn flip(&mut self) {
+    pub(super) fn queue_rebuild(&mut self) {
+        let cap = self.cap;
+        let newest = self.count - 1;
+        let e = self.rescan_response();
+        let r = self.acc[0].w_ref;
+        self.queue.w_front = r;
+        self.queue.k_front = 1.0 / e;
+        if newest > self.tail {
+            self.front_sums(newest);
+        }
+        let x = &mut self.ring.as_mut()[prev(self.head_slot, cap)];
+        let w = x.w[0] - r;
+        x.e[0] = 1.0;
+        self.queue.start_back(newest, x.t, w, [0.0; 2], self.inv_b);
+    }
+
+    /// The response `z` afresh from the window's oldest sample through the newest, with `w`,
+    /// `e^(-B h)` and `E` from the oldest in every slot (the layout the re-summed reference
+    /// reads); returns `E` at the newest.
+    pub(super) fn rescan_response(&mut self) -> f64 {
         let cap = self.cap;
         let newest = self.count - 1;
         let mut i = self.tail_slot;
@@ -191,115 +249,94 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.acc[0].start(self.tail, first.t, first.y);
         self.acc[1].active = false;
         self.serving = 0;
-        // Forward: the response, `w`, and each step's `e^(-B h)`, `psi'(h)` and `psi(h)`
-        // (from the step model: accurate to rounding, as the suffix sums compound them
-        // over the front), the last two in the spare fields until the backward pass.
-        let mut prev_t = first.t;
+        let (mut prev_t, mut e) = (first.t, 1.0);
         for j in self.tail..=newest {
             let WindowSlot { t, y, u, dir, .. } = self.ring.as_ref()[i];
             let u_eff = u - self.coulomb_over_a * dir;
-            let (f, p, q) = if j == self.tail {
-                (1.0, 0.0, 0.0)
+            let f = if j == self.tail {
+                1.0
             } else {
-                let h = t - prev_t;
-                let [f01, f11, wp, wv] = self.step_input(h, u_eff);
+                let [f01, f11, wp, wv] = self.step_input(t - prev_t, u_eff);
                 let z = &mut self.acc[0];
                 let zv = z.zv;
                 z.zp += f01 * zv + wp;
                 z.zv = f11 * zv + wv;
-                (f11, f01, self.step_psi(h))
+                e *= f11;
+                f11
             };
             self.u_prev = u_eff;
             prev_t = t;
             let zp = self.acc[0].zp;
             let slot = &mut self.ring.as_mut()[i];
-            slot.w = [y - zp, p];
+            slot.w[0] = y - zp;
             slot.f = f;
-            slot.e[0] = q;
+            slot.e[0] = e;
             i = next(i, cap);
         }
         self.last_t = prev_t;
-        let r = self.acc[0].w_ref;
-        // Backward over the front: `sums` holds the samples from `j` to the front's end
-        // relative to `j`, `g = e^(-B (t_b - t_j))` with `t_b` the back's first sample.
+        e
+    }
+
+    /// The front's suffix sums, from its last sample (before `front_end`) back to the
+    /// window's oldest, kept at every third (O(N), once per window span): plain sums, since
+    /// every term is relative to the back's first sample (`tau < 0`, `E = e[0] k_front >= 1`).
+    #[inline(never)]
+    fn front_sums(&mut self, front_end: u64) {
+        let cap = self.cap;
+        let (r, k, tb) = (self.queue.w_front, self.queue.k_front, self.last_t);
         let ring = self.ring.as_mut();
-        let xs = prev(i, cap);
-        let x = ring[xs];
-        let (mut t_next, mut f_next, mut p_next, mut q_next) = (x.t, x.f, x.w[1], x.e[0]);
+        let mut s = self.tail_slot + (front_end - self.tail) as usize;
+        if s >= cap {
+            s -= cap;
+        }
         let mut sums = Sums::default();
-        let mut g = 1.0;
-        let mut s = prev(xs, cap);
         let mut to_checkpoint = 3;
-        for _ in self.tail..newest {
-            let slot = ring[s];
-            sums = sums.shifted(t_next - slot.t, f_next, p_next, q_next);
-            sums.n += 1.0;
-            sums.sw += slot.w[0] - r;
-            g *= f_next;
-            (t_next, f_next, p_next, q_next) = (slot.t, slot.f, slot.w[1], slot.e[0]);
+        for _ in self.tail..front_end {
+            s = prev(s, cap);
+            let slot = &ring[s];
+            sums.add(slot.t - tb, slot.e[0] * k, slot.w[0] - r);
             to_checkpoint -= 1;
             if to_checkpoint == 0 {
-                put_checkpoint(ring, s, &sums, g);
+                put_checkpoint(ring, s, &sums);
                 to_checkpoint = 3;
             }
-            s = prev(s, cap);
         }
-        self.queue.start_back(newest, x.t, x.w[0] - r);
     }
 
-    /// `psi(h)` over a step `h` from the step model just set for it (`h^2 phi_2(-B h) =
-    /// G0_0 / A`, corrected to first order like the model: `d psi / dh = psi'(h) = F_01`).
+    /// The velocity of the front's response at the newest sample.
     #[inline(always)]
-    fn step_psi(&self, h: f64) -> f64 {
-        (self.g0[0] + (h - self.h) * self.dg0[0]) / self.a
+    pub(super) fn queue_zv(&self) -> f64 {
+        self.acc[0].zv + self.queue.zv * self.queue.back_e
     }
 
-    /// The window's sums relative to its oldest sample, with `tau` and `e^(-B tau)` at the
-    /// newest (time `t_new`): the suffix sums of the front from the oldest's next checkpoint,
-    /// the back shifted to that checkpoint, and the (at most two) samples before it, one step
-    /// at a time.
-    #[inline(never)]
+    /// The window's sums in the basis `(1, tau, E)` relative to the back's first sample, with
+    /// `tau` and `E` at the newest (time `t_new`): the front's suffix sums from the oldest's
+    /// next checkpoint, the back's, and the (at most two) samples before the checkpoint.
+    #[inline(always)]
     pub(super) fn queue_sums(&self, t_new: f64) -> (Sums, f64, f64) {
         let q = &self.queue;
         let ring = self.ring.as_ref();
         let (tail, fe) = (self.tail, q.front_end);
+        let mut sums = q.back;
+        let out = (t_new - q.back_t, q.back_e);
         if tail >= fe {
-            return (q.back, t_new - q.back_t, q.back_e);
+            return (sums, out.0, out.1);
         }
-        let (b, inv_b, inv_b2) = (self.b, self.inv_b, self.inv_b2);
         // Samples before the checkpoint (or before the back's first sample).
         let k = (fe - tail) % 3;
-        let mut s = self.tail_slot + k as usize;
-        if s >= self.cap {
-            s -= self.cap;
-        }
-        let (mut sums, mut g) = if tail + k < fe {
-            let (front, gc) = get_checkpoint(ring, s, (fe - tail - k) as f64);
-            let d = q.back_t - ring[s].t;
-            let back = q
-                .back
-                .shifted(d, gc, (1.0 - gc) * inv_b, (gc - 1.0 + b * d) * inv_b2);
-            (front.merged(&back), gc)
-        } else {
-            (q.back, 1.0)
-        };
-        let r = self.acc[0].w_ref;
-        let (mut t_next, mut f_next) = (ring[s].t, ring[s].f);
+        let mut s = self.tail_slot;
         for _ in 0..k {
-            s = prev(s, self.cap);
             let slot = &ring[s];
-            let h = t_next - slot.t;
-            sums = sums.shifted(
-                h,
-                f_next,
-                (1.0 - f_next) * inv_b,
-                (f_next - 1.0 + b * h) * inv_b2,
+            sums.add(
+                slot.t - q.back_t,
+                slot.e[0] * q.k_front,
+                slot.w[0] - q.w_front,
             );
-            sums.n += 1.0;
-            sums.sw += slot.w[0] - r;
-            g *= f_next;
-            (t_next, f_next) = (slot.t, slot.f);
+            s = next(s, self.cap);
         }
-        (sums, t_new - t_next, g * q.back_e)
+        if tail + k < fe {
+            sums = sums.merged(&get_checkpoint(ring, s, (fe - tail - k) as f64));
+        }
+        (sums, out.0, out.1)
     }
 }

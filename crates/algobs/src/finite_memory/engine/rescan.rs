@@ -104,10 +104,16 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if !(det > 0.0) {
             return None;
         }
-        let p1 = self.psi_prime(tau_k, e_k);
         let b = self.b;
         let quad = |g0: f64, g1: f64| (g0 * g0 * vpp - 2.0 * g0 * g1 * vtp + g1 * g1 * vtt) / det;
-        let out = [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)];
+        let out = if self.queue.on {
+            // (The queue's second column is `E`: velocity `b1 - B E b2`, acceleration
+            // `B^2 E b2` beside the response, `Gamma = -B b1`.)
+            [quad(1.0, -b * e_k), quad(0.0, b * b * e_k), quad(b, 0.0)]
+        } else {
+            let p1 = self.psi_prime(tau_k, e_k);
+            [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)]
+        };
         // (A variance that rounding made negative or NaN: no bound, rather than 0.)
         if !out.iter().all(|v| *v >= 0.0 && v.is_finite()) {
             return None;
