@@ -184,8 +184,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.rebuild();
         }
         if self.queue.on && self.count > 0 {
-            // (The queue's front and back have `w` in two responses, and its checkpoints
-            // take the step factors' place.)
+            // (Its front and back have `w` in two responses; checkpoints in place of `f`.)
             self.rescan_response();
         }
         self.sliding = false;
@@ -230,11 +229,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             fast.reset();
         }
         self.last_irregular = self.count - 1;
-        if self.queue.on {
-            self.queue_rebuild();
-        } else {
-            self.rebuild();
-        }
+        self.rebuild();
         let newest = self.ring.as_ref()[if self.head_slot == 0 {
             self.cap - 1
         } else {
@@ -308,13 +303,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
 
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
-        // (Without the switch model the direction does not enter: no wait for the previous
-        // estimate's direction.)
-        let u_eff = if self.coulomb_over_a == 0.0 {
-            u
-        } else {
-            u - self.coulomb_over_a * dir
-        };
+        let u_eff = u - self.coulomb_over_a * dir;
         if self.queue.on {
             return self.push_queue(t, y, u, dir, u_eff);
         }
@@ -469,28 +458,19 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// accumulators (or the window re-summed).
     #[inline(always)]
     fn general_output(&mut self, t: f64, u_eff: f64) -> Option<Outputs> {
+        if self.queue.on {
+            return self.queue_output(t, u_eff);
+        }
         let (sums, tau_k, e_k) = if self.sliding {
             let acc = &self.acc[self.serving];
             (acc.sums, t - acc.anchor, acc.e)
-        } else if self.queue.on {
-            self.queue_sums(t)
         } else {
             self.direct_sums()
         };
-        let (b1, b2) = if self.queue.on {
-            sums.solve_scaled()?
-        } else {
-            sums.solve()?
-        };
-        // The second column's derivative at the newest sample, and `Gamma`: `psi` (from
-        // `b2 = -(B b1 + Gamma)`), or the queue's `E` (from `b1 = -Gamma/B`).
-        let (zv, p1, constant) = if self.queue.on {
-            (self.queue_zv(), -self.b * e_k, -self.b * b1)
-        } else {
-            let p1 = self.psi_prime(tau_k, e_k);
-            (self.acc[self.serving].zv, p1, -(b2 + self.b * b1))
-        };
-        let velocity = zv + b1 + b2 * p1;
+        let (b1, b2) = sums.solve()?;
+        let p1 = self.psi_prime(tau_k, e_k);
+        let velocity = self.acc[self.serving].zv + b1 + b2 * p1;
+        let constant = -(b2 + self.b * b1);
         let acceleration = self.a * u_eff - self.b * velocity - constant;
         self.estimates += 1;
         Some([velocity, acceleration, constant])

@@ -14,12 +14,13 @@ pub(super) const STEP_TOLERANCE: f64 = 1e-7;
 /// `delta <= 1e-7` of the nominal step moves the fast path's velocity by about `delta` of
 /// itself.
 pub(super) const UNIFORM_TOLERANCE: f64 = 1e-7;
-/// Largest `B T` for the sliding sums: their relative precision is about `eps e^(2 B T)`
-/// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here.
+/// Largest `B T` for the two accumulators: their relative precision is about `eps e^(2 B T)`
+/// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here;
+/// beyond, the queue (see `window.rs`).
 pub(super) const SLIDING_MAX_BT: f64 = 4.6;
-/// Largest `B T` for the queue: its second column `E` spans `e^(-B T)` to `e^(B T)`, so its
-/// sums of `E^2` stay far from overflow and below normal range up to here; beyond, the window
-/// is re-summed at every sample.
+/// Largest `B T` for the queue: its second column `E` spans `e^(-B T)` to `e^(B T)`, and up to
+/// here `E^2` stays in the normal range, its sums over `1e7` samples and the solve's products
+/// far from overflow; beyond, the window is re-summed at every sample.
 pub(super) const QUEUE_MAX_BT: f64 = 200.0;
 /// Below this `B T`, `psi` is computed by its series (the closed form cancels).
 pub(super) const SERIES_BT: f64 = 0.05;
@@ -196,11 +197,14 @@ pub struct WindowSlot {
     /// Raw input and the direction its switch-model shift used (for a replay).
     pub(super) u: f64,
     pub(super) dir: f64,
-    /// `w = y - z(t)` in each accumulator.
+    /// `w = y - z(t)` in each accumulator (the queue: `w[0]` in the response of the back the
+    /// sample entered).
     pub(super) w: [f64; 2],
     /// `e^(-B h)` of the step ending here.
     pub(super) f: f64,
-    /// `e^(-B tau)` in each accumulator.
+    /// `e^(-B tau)` in each accumulator (the queue: `e[0]` relative to the first sample of the
+    /// back the sample entered; `w[1]`, `f`, `e[1]` of every third front sample and the next
+    /// two hold the front's suffix sums, see `window.rs`).
     pub(super) e: [f64; 2],
 }
 

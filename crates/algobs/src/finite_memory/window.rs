@@ -57,10 +57,75 @@
 //! (a test: an input of 1e300 is forgotten two spans later). The solve is a centred `2 x 2`
 //! system (Cramer's rule): a few dozen flops and two divisions per sample. Where the window
 //! is very long against the motor's time constant (`B T > 4.6`) the exponential part of
-//! `psi` near the window's start sinks towards the rounding of the sums (their relative
-//! precision is about `eps e^(2 B T)`: `5e-10` in the bound at `B T = 3`), and the observer
-//! re-sums the window at every sample instead (O(N), anchored at the window's oldest sample;
-//! also the reference the tests compare the sliding sums with).
+//! `psi` near the window's start sinks towards the rounding of sums anchored before it
+//! (their relative precision is about `eps e^(2 B T)`: `5e-10` in the bound at `B T = 3`):
+//! there the queue below slides the sums. The window re-summed at every sample (O(N),
+//! anchored at the window's oldest sample: [`WindowObserver::force_direct`]) is the reference
+//! the tests compare both with, and serves beyond `B T = 200`.
+//!
+//! ## The queue (long windows)
+//! For `4.6 < B T <= 200` (`engine/queue.rs`) the sums slide in amortised O(1) per sample,
+//! with no term small against what it is added to.
+//!
+//! *The basis.* For any anchor `a`, `psi(t - a) = (e^(-B (t - a)) - 1 + B (t - a))/B^2`, so
+//! the columns `(1, tau_a, psi(tau_a))` span the same space as `(1, tau, E)` with
+//! `tau = t - t_b` and `E = e^(-B (t - t_b))`, for any `t_b`: the least-squares fit, its
+//! estimates and its bound are the same in either basis. Writing `w = c0 + c1 tau + c2 E`,
+//! the model above gives `c1 = b1 + b2/B = -Gamma/B` and `c2 = b2 e^(-B (t_b - a))/B^2`, so
+//!
+//! ```text
+//! theta'(t_k) = z'(t_k) + c1 - B c2 E_k,   Gamma = -B c1,   theta''(t_k) = A u_k - B theta'(t_k) - Gamma
+//! ```
+//!
+//! and the bound's `g` is `(1, -B E_k)` for the velocity, `(0, B^2 E_k)` for the acceleration
+//! and `(B, 0)` for `Gamma`, `V` the centred Gram matrix of `(tau, E)`. The solve is the same
+//! Cramer's rule on the sums times `N` (one division).
+//!
+//! *The anchor.* `t_b` is the first sample of the back (below), never before the window's
+//! oldest sample: on the window `E` runs from `e^(-B T)` at the newest up to `e^(B T)` at the
+//! oldest, largest where the exponential column carries its information (the window's first
+//! `1/B`). Anchored before the window, as the accumulators are, that part shrinks below the
+//! rounding of the rest; anchored after it, it dominates, and the centred Gram matrix of
+//! `(tau, E)` (two columns far from collinear) keeps the conditioning of the problem itself.
+//! The range of `E^2`, `e^(-2 B T)` to `e^(2 B T)`, stays within `f64` (its sums over `1e7`
+//! samples, and the solve's products) up to `B T = 200`.
+//!
+//! *Front and back.* The window is a front, the samples it held at the latest flip, followed
+//! by a back, the samples since (a queue of two stacks). The back's sums take one addition
+//! per sample. The front's terms (`tau < 0`, `E >= 1`, `w`) do not change between flips, so
+//! the sums from any front sample to the front's end (suffix sums) are plain sums: computed
+//! at the flip from the front's last sample back to its oldest, and kept at every third
+//! sample, in the spare fields of that slot and the next two (`w[1]`, `f`, `e[1]`: the slot
+//! stays 72 bytes). The window's sums are the back's, plus the suffix sums at the oldest
+//! sample's next checkpoint, plus the (at most two) samples before it. When the front is
+//! empty, the window but its newest sample becomes the front (`N` additions) and the newest
+//! starts a new back; the front it makes lasts until its samples have left, about one
+//! window span, so each sample enters one back and one flip's pass: O(1) amortised (per
+//! sample one addition to the back, at most two more, two merges and the solve).
+//!
+//! *The response.* `w = y - z` needs one `z` for all the window's samples. Each back starts a
+//! response of its own at its first sample (0 there, so `w = y`); the front's samples keep
+//! their `w` in the previous back's. At `t_b` the two differ by the front's state `(zp, zv)`,
+//! and after it by that state's free motion (`x'' + B x' = 0`, which the sampled model
+//! follows to rounding): `z_front = z_back + zp + zv (1 - E)/B`. So a back sample's `w` in the
+//! front's response, relative to the front's reference `w_f`, is
+//! `(w - w_b) + (w_b - w_f - zp - zv/B) + (zv/B) E` (`w_b` the back's first `w`): in the basis,
+//! added as each sample enters the back; and the front's velocity is `z_back' + zv E`. Each
+//! response serves two spans (the back's, then the front's), so `z` and `w` stay the size of
+//! the motion over two spans and an absurd input leaves with the responses that saw it (a
+//! test: an input of `1e300` is forgotten three spans later). When the stored directions
+//! change (the switch model's start-up backfill) and before the re-sum takes over
+//! (`force_direct`), one response runs afresh from the window's oldest sample (O(N), once).
+//!
+//! *Stored `E`.* A slot keeps `E` relative to the first sample of the back it entered (`e[0]`,
+//! a running product of the steps' `e^(-B h)`); the flip's `k_front = 1/E` of that back at
+//! `t_b` turns it into the front's `E` with one multiplication.
+//!
+//! *Agreement* with the re-sum (tests, three minutes at 1 kHz with `+-20 %` jitter, gaps, a
+//! reset, reversals under the switch model and a `1e4` rad offset): velocity to `7e-13` of
+//! itself at `B T = 15` and `2e-11` at `B T = 46`, acceleration to `4e-14`, the disturbance to
+//! `6e-10` of `max(|Gamma|, 1)` and the bounds to `2e-10` (the re-sum's own rounding: its
+//! `(tau, psi)` basis is the worse conditioned).
 //!
 //! ## The uniform fast path
 //! Where the window is a uniform grid at the nominal step (every step in it within `1e-7` of
@@ -216,7 +281,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             }
         }
         let [velocity, acceleration, constant] = out;
-        self.direction = direction_of(velocity, self.threshold);
+        // (Only the switch model uses the direction: without it the next sample need not wait
+        // for this estimate.)
+        if self.coulomb > 0.0 {
+            self.direction = direction_of(velocity, self.threshold);
+        }
         // Total disturbance: the switch model's friction at the newest sample plus the
         // estimated constant part.
         let friction = if self.coulomb == 0.0 {
@@ -244,7 +313,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
         self.window.len()
     }
 
-    /// Whether the sums slide (else the window is re-summed at every sample).
+    /// Whether the sums slide, by the accumulators or (for `B T > 4.6`) the queue; else the
+    /// window is re-summed at every sample.
     pub fn is_sliding(&self) -> bool {
         self.window.is_sliding()
     }

@@ -303,10 +303,19 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         }
     }
 
-    /// The velocity of the front's response at the newest sample.
+    /// The estimates at the newest sample (time `t`, effective input `u_eff`) from the queue's
+    /// sums (see `window.rs`, "The queue": the second column is `E`, so the velocity is
+    /// `z' + b1 - B E b2` and `Gamma = -B b1`; `z'` the front's response's).
     #[inline(always)]
-    pub(super) fn queue_zv(&self) -> f64 {
-        self.acc[0].zv + self.queue.zv * self.queue.back_e
+    pub(super) fn queue_output(&mut self, t: f64, u_eff: f64) -> Option<Outputs> {
+        let (sums, _, e_k) = self.queue_sums(t);
+        let (b1, b2) = sums.solve_scaled()?;
+        let zv = self.acc[0].zv + self.queue.zv * e_k;
+        let velocity = zv + b1 - self.b * e_k * b2;
+        let constant = -self.b * b1;
+        let acceleration = self.a * u_eff - self.b * velocity - constant;
+        self.estimates += 1;
+        Some([velocity, acceleration, constant])
     }
 
     /// The window's sums in the basis `(1, tau, E)` relative to the back's first sample, with

@@ -5,12 +5,16 @@ use super::TimeWindow;
 use crate::finite_memory::sums::{Sums, WindowSlot, MIN_SAMPLES};
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
-    /// Take the accumulators up again after the fast path served: the window's sums from
-    /// scratch into the first, anchored at the window's oldest sample (it serves; the other
-    /// starts at the next estimate, as after a fill).
+    /// Take the accumulators up again after the fast path served (or after the stored
+    /// directions changed): the window's sums from scratch into the first, anchored at the
+    /// window's oldest sample (it serves; the other starts at the next estimate, as after a
+    /// fill). The queue rebuilds its own way.
     #[cold]
     #[inline(never)]
     pub(super) fn rebuild(&mut self) {
+        if self.queue.on {
+            return self.queue_rebuild();
+        }
         // The response `z` afresh from the window's oldest sample (a response from another
         // start differs by a free motion, which the regression absorbs), then `w` and the
         // sums, anchored there.
