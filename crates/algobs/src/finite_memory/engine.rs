@@ -70,8 +70,10 @@ pub(crate) struct TimeWindow<S> {
     last_irregular: u64,
     /// Whether the accumulators are kept up to date (off while the fast path serves).
     live: bool,
-    /// The queue that slides the sums where the accumulators cannot (`B T > SLIDING_MAX_BT`).
+    /// The queue that slides the sums where the accumulators cannot (`B T > SLIDING_MAX_BT`),
+    /// and whether it serves.
     queue: Queue,
+    queue_on: bool,
 }
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
@@ -129,7 +131,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             uniform: None,
             last_irregular: 0,
             live: true,
-            queue: Queue::new(bt > SLIDING_MAX_BT && bt <= QUEUE_MAX_BT),
+            queue: Queue::default(),
+            queue_on: bt > SLIDING_MAX_BT && bt <= QUEUE_MAX_BT,
         }
     }
 
@@ -174,7 +177,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// Whether the sums slide, by the accumulators or the queue (else the window is re-summed
     /// at every sample).
     pub(crate) fn is_sliding(&self) -> bool {
-        self.sliding || self.queue.on
+        self.sliding || self.queue_on
     }
 
     /// Re-sum the window at every sample (the reference computation).
@@ -183,12 +186,12 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             // (The fast path left `w` and the response behind.)
             self.rebuild();
         }
-        if self.queue.on && self.count > 0 {
+        if self.queue_on && self.count > 0 {
             // (Its front and back have `w` in two responses; checkpoints in place of `f`.)
             self.rescan_response();
         }
         self.sliding = false;
-        self.queue.on = false;
+        self.queue_on = false;
         self.uniform = None;
         self.live = true;
     }
@@ -304,7 +307,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
         let u_eff = u - self.coulomb_over_a * dir;
-        if self.queue.on {
+        if self.queue_on {
             return self.push_queue(t, y, u, dir, u_eff);
         }
         if !self.live {
@@ -458,7 +461,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// accumulators (or the window re-summed).
     #[inline(always)]
     fn general_output(&mut self, t: f64, u_eff: f64) -> Option<Outputs> {
-        if self.queue.on {
+        if self.queue_on {
             return self.queue_output(t, u_eff);
         }
         let (sums, tau_k, e_k) = if self.sliding {

@@ -120,7 +120,7 @@ fn the_queue_equals_the_resum() {
         };
         let (mut q, mut d) = (mk(), mk());
         d.force_direct();
-        assert!(q.queue.on && !d.queue.on && !d.sliding);
+        assert!(q.queue_on && !d.queue_on && !d.sliding);
         let (mut worst, mut bound, mut ready) = ([0f64; 3], 0f64, 0usize);
         for (k, s) in samples.iter().enumerate() {
             if (30.0..31.5).contains(&s.t) {

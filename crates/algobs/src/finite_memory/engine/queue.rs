@@ -6,17 +6,14 @@ use super::TimeWindow;
 use crate::finite_memory::sums::{Outputs, Sums, WindowSlot, MIN_SAMPLES};
 
 /// The queue's state. The window's sums are relative to the back's first sample `t_b`:
-/// `tau = t - t_b`, `E = e^(-B tau)` (the second column, for `psi`), `w` in the front's
-/// response relative to `w_front`. The front is the window's samples from its oldest up to
-/// `front_end` (excluded), its suffix sums at every third sample in the ring; the back is the
-/// samples from `front_end` on. Each slot keeps its `w` in the response that was the back's
-/// when it arrived (the first accumulator's for the back, started at `t_b`; the previous one
-/// for the front) and its `E` relative to its back's first sample (`e[0]`), which is `E`
-/// here times `k_front` for the front.
+/// `tau = t - t_b`, `E = e^(-B tau)` (the second column, in the `Sums` fields of `psi`), `w`
+/// in the front's response relative to its reference. The front is the window's samples from
+/// its oldest up to `front_end` (excluded), its suffix sums at every third sample in the
+/// ring; the back is the samples from `front_end` on. A back slot keeps its `w` in the back's
+/// response (the first accumulator's, started at `t_b`) and its `E` (`e[0]`); the flip turns
+/// them into the front's terms in place.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct Queue {
-    /// Whether the window's sums come from the queue.
-    pub(super) on: bool,
     /// Index of the back's first sample.
     pub(super) front_end: u64,
     /// The back's sums, `w` in the front's response (see `c0`).
@@ -24,34 +21,22 @@ pub(super) struct Queue {
     /// `t_b`, and `E` at the newest sample.
     back_t: f64,
     back_e: f64,
-    /// The front's reference `w`, and `e^(B (t_b - t_a))` for its samples' stored `E`
-    /// (relative to `t_a`, the first sample of the back they were in).
-    w_front: f64,
-    k_front: f64,
     /// The front's response less the back's is the free motion `zp + zv psi'(tau)` of the
-    /// front's state at `t_b`: the front's `w` (relative to `w_front`) is the back's (relative
-    /// to its reference, the first accumulator's `w_ref`) plus `c0 + c1 E`, `c1 = zv / B`; the
-    /// front's velocity is the back's plus `zv E`.
+    /// front's state at `t_b`: the front's `w` (relative to its reference) is the back's
+    /// (relative to the first accumulator's `w_ref`) plus `c0 + (zv/B) E`; the front's
+    /// velocity is the back's plus `zv E`.
     c0: f64,
-    c1: f64,
     zv: f64,
 }
 
 impl Queue {
-    pub(super) fn new(on: bool) -> Self {
-        Self {
-            on,
-            ..Self::default()
-        }
-    }
-
     /// A back of one sample (index `index`, time `t`, `w` relative to the back's reference
     /// `w`), the front's response less the back's being `(zp, zv)` at it (see the fields;
     /// `c0` here `w_back_ref - w_front - zp`).
     fn start_back(&mut self, index: u64, t: f64, w: f64, [c0, zv]: [f64; 2], inv_b: f64) {
         self.front_end = index;
-        (self.c0, self.c1, self.zv) = (c0 - zv * inv_b, zv * inv_b, zv);
-        let w = w + self.c0 + self.c1;
+        (self.c0, self.zv) = (c0 - zv * inv_b, zv);
+        let w = w + c0;
         self.back = Sums {
             n: 1.0,
             sp: 1.0,
@@ -161,7 +146,6 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.acc[0].start(index, t, y);
             self.acc[1].active = false;
             self.serving = 0;
-            self.queue.w_front = y;
             self.queue.start_back(index, t, 0.0, [0.0; 2], self.inv_b);
             self.last_t = t;
             self.u_prev = u_eff;
@@ -186,7 +170,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 self.flip_at_newest(1.0 / e);
             } else {
                 q.back_e = e;
-                q.back.add(t - q.back_t, e, w - w_ref + q.c0 + q.c1 * e);
+                let w = w - w_ref + q.c0 + q.zv * self.inv_b * e;
+                q.back.add(t - q.back_t, e, w);
             }
         }
         if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES {
@@ -196,15 +181,13 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     }
 
     /// The flip of the queue at the newest sample `X` (in the ring, its `w` in the back's
-    /// response): the window but `X` becomes the front, in the back's response (`k_front`:
-    /// `E` at `X` relative to the back's first sample, inverted); `X` starts a new back, with a
+    /// response): the window but `X` becomes the front, in the back's response (`k`: `E` at
+    /// `X` relative to the back's first sample, inverted); `X` starts a new back, with a
     /// response afresh from it (0 there, so its `w` is its `y`).
-    fn flip_at_newest(&mut self, k_front: f64) {
+    fn flip_at_newest(&mut self, k: f64) {
         let newest = self.count - 1;
         let z = self.acc[0];
-        self.queue.w_front = z.w_ref;
-        self.queue.k_front = k_front;
-        self.front_sums(newest);
+        self.front_sums(newest, k, z.w_ref);
         let x = &mut self.ring.as_mut()[prev(self.head_slot, self.cap)];
         x.w[0] = x.y;
         x.e[0] = 1.0;
@@ -227,10 +210,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let newest = self.count - 1;
         let e = self.rescan_response();
         let r = self.acc[0].w_ref;
-        self.queue.w_front = r;
-        self.queue.k_front = 1.0 / e;
         if newest > self.tail {
-            self.front_sums(newest);
+            self.front_sums(newest, 1.0 / e, r);
         }
         let x = &mut self.ring.as_mut()[prev(self.head_slot, cap)];
         let w = x.w[0] - r;
@@ -279,11 +260,14 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
 
     /// The front's suffix sums, from its last sample (before `front_end`) back to the
     /// window's oldest, kept at every third (O(N), once per window span): plain sums, since
-    /// every term is relative to the back's first sample (`tau < 0`, `E = e[0] k_front >= 1`).
+    /// every term is relative to the new back's first sample, the newest (`tau < 0`,
+    /// `E >= 1`). Each slot's `E` (`e[0]`, relative to an earlier sample: `k` is `1/E` of the
+    /// newest there) and `w` (`w[0]`, less the front's reference `r`) become the front's terms
+    /// in place.
     #[inline(never)]
-    fn front_sums(&mut self, front_end: u64) {
+    fn front_sums(&mut self, front_end: u64, k: f64, r: f64) {
         let cap = self.cap;
-        let (r, k, tb) = (self.queue.w_front, self.queue.k_front, self.last_t);
+        let tb = self.last_t;
         let ring = self.ring.as_mut();
         let mut s = self.tail_slot + (front_end - self.tail) as usize;
         if s >= cap {
@@ -293,8 +277,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let mut to_checkpoint = 3;
         for _ in self.tail..front_end {
             s = prev(s, cap);
-            let slot = &ring[s];
-            sums.add(slot.t - tb, slot.e[0] * k, slot.w[0] - r);
+            let slot = &mut ring[s];
+            slot.e[0] *= k;
+            slot.w[0] -= r;
+            sums.add(slot.t - tb, slot.e[0], slot.w[0]);
             to_checkpoint -= 1;
             if to_checkpoint == 0 {
                 put_checkpoint(ring, s, &sums);
@@ -336,11 +322,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let mut s = self.tail_slot;
         for _ in 0..k {
             let slot = &ring[s];
-            sums.add(
-                slot.t - q.back_t,
-                slot.e[0] * q.k_front,
-                slot.w[0] - q.w_front,
-            );
+            sums.add(slot.t - q.back_t, slot.e[0], slot.w[0]);
             s = next(s, self.cap);
         }
         if tail + k < fe {

@@ -12,7 +12,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     #[cold]
     #[inline(never)]
     pub(super) fn rebuild(&mut self) {
-        if self.queue.on {
+        if self.queue_on {
             return self.queue_rebuild();
         }
         // The response `z` afresh from the window's oldest sample (a response from another
@@ -88,7 +88,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let (sums, tau_k, e_k) = if self.sliding && self.live {
             let acc = &self.acc[self.serving];
             (acc.sums, self.last_t - acc.anchor, acc.e)
-        } else if self.queue.on {
+        } else if self.queue_on {
             self.queue_sums(self.last_t)
         } else {
             // From the time stamps alone (the Gram matrix does not depend on the positions).
@@ -110,7 +110,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         }
         let b = self.b;
         let quad = |g0: f64, g1: f64| (g0 * g0 * vpp - 2.0 * g0 * g1 * vtp + g1 * g1 * vtt) / det;
-        let out = if self.queue.on {
+        let out = if self.queue_on {
             // (The queue's second column is `E`: velocity `b1 - B E b2`, acceleration
             // `B^2 E b2` beside the response, `Gamma = -B b1`.)
             [quad(1.0, -b * e_k), quad(0.0, b * b * e_k), quad(b, 0.0)]
