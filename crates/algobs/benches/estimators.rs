@@ -3,7 +3,8 @@
 //! `cargo bench -p algobs`: ns per sample for the finite-memory observer (window 0.1 s at
 //! 1 kHz: velocity, acceleration and disturbance together) with its O(1) sliding update (with
 //! and without the friction-switch model) and with the direct FIR (2 x 101 multiply-adds per
-//! output) and on a +-20 % jittered grid, the paper's observer, the backward difference and the benchmark loop alone; and
+//! output) and on a +-20 % jittered grid, a 1 s window (`B T = 15`: the queue), the paper's
+//! observer, the backward difference and the benchmark loop alone; and
 //! samples per second over a 1e6-sample log.
 #![allow(missing_docs)] // criterion's macros generate undocumented items
 
@@ -63,6 +64,11 @@ fn streaming(c: &mut Criterion) {
         "finite_memory_direct_fir",
         FiniteMemoryObserver::with_kernels(kernels()).force_direct(),
     );
+    // A window long against the motor's time constant (1 s, B T = 15): the queue.
+    let long =
+        FiniteMemoryObserver::new(FiniteMemoryConfig::new(MotorParams::PAPER, 1.0, 1e-3)).unwrap();
+    assert!(long.is_sliding());
+    run(&mut g, &samples, "finite_memory_queue_window_1s", long);
     run(
         &mut g,
         &samples,

@@ -49,8 +49,9 @@
 //! The kernels above are those of a uniform grid. The causal observer (`lag = 0`) computes the
 //! same estimate on the samples' own times instead, whatever the steps (jitter, rounded
 //! stamps, dropped samples, gaps): the window is the span `[t_k - T, t_k]`, the model is the
-//! same regression, and its nine sums slide in O(1) per sample; the derivation is in the
-//! module docs of `window.rs` beside this file. On a uniform grid it equals the
+//! same regression, and its nine sums slide in O(1) per sample (amortised, by a queue, where
+//! the window is long against the motor's time constant); the derivation is in the module
+//! docs of `window.rs` beside this file. On a uniform grid it equals the
 //! kernels' FIR to rounding. The centred smoother (`lag > 0`) runs the kernels' direct FIR and
 //! needs a uniform grid: it restarts where a step is more than 10 % off `step`.
 //!

@@ -197,14 +197,14 @@ pub struct WindowSlot {
     /// Raw input and the direction its switch-model shift used (for a replay).
     pub(super) u: f64,
     pub(super) dir: f64,
-    /// `w = y - z(t)` in each accumulator (the queue: `w[0]` in the response of the back the
-    /// sample entered).
+    /// `w = y - z(t)` in each accumulator (the queue: `w[0]` in the back's response, then
+    /// the front's term).
     pub(super) w: [f64; 2],
     /// `e^(-B h)` of the step ending here.
     pub(super) f: f64,
-    /// `e^(-B tau)` in each accumulator (the queue: `e[0]` relative to the first sample of the
-    /// back the sample entered; `w[1]`, `f`, `e[1]` of every third front sample and the next
-    /// two hold the front's suffix sums, see `window.rs`).
+    /// `e^(-B tau)` in each accumulator (the queue: `e[0]` is `E` from the back's first
+    /// sample; `w[1]`, `f`, `e[1]` of every third front sample and the next two hold the
+    /// front's suffix sums, see `window.rs`).
     pub(super) e: [f64; 2],
 }
 

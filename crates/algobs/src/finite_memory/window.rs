@@ -117,9 +117,10 @@
 //! change (the switch model's start-up backfill) and before the re-sum takes over
 //! (`force_direct`), one response runs afresh from the window's oldest sample (O(N), once).
 //!
-//! *Stored `E`.* A slot keeps `E` relative to the first sample of the back it entered (`e[0]`,
-//! a running product of the steps' `e^(-B h)`); the flip's `k_front = 1/E` of that back at
-//! `t_b` turns it into the front's `E` with one multiplication.
+//! *Stored terms.* A back slot keeps its `E` (`e[0]`, a running product of the steps'
+//! `e^(-B h)` from the back's first sample) and its `w` in the back's response (`w[0]`); the
+//! flip turns them in place into the front's terms (`E` divided by the old back's `E` at the
+//! new `t_b`, `w` less the front's reference), which later samples read as they are.
 //!
 //! *Agreement* with the re-sum (tests, three minutes at 1 kHz with `+-20 %` jitter, gaps, a
 //! reset, reversals under the switch model and a `1e4` rad offset): velocity to `7e-13` of

@@ -32,7 +32,7 @@ pub(super) struct Queue {
 impl Queue {
     /// A back of one sample (index `index`, time `t`, `w` relative to the back's reference
     /// `w`), the front's response less the back's being `(zp, zv)` at it (see the fields;
-    /// `c0` here `w_back_ref - w_front - zp`).
+    /// `c0` here the back's reference `w` less the front's, less `zp`).
     fn start_back(&mut self, index: u64, t: f64, w: f64, [c0, zv]: [f64; 2], inv_b: f64) {
         self.front_end = index;
         (self.c0, self.zv) = (c0 - zv * inv_b, zv);
