@@ -2,7 +2,6 @@
 //! options.
 
 use algobs::InputModel;
-use algobs_io::identify::IdentifyOptions;
 use algobs_io::pipeline::{Prep, PrepError};
 use algobs_io::read::{BadSamples, Columns};
 use algobs_io::run::{Estimator, EstimatorSpec};
@@ -66,9 +65,10 @@ pub struct ColumnArgs {
     /// How the input acts between rows.
     #[arg(long, value_enum, default_value = "smooth")]
     pub input_model: InputModelArg,
-    /// A NaN or infinite position or input, or a gap in time (a step over --max-gap):
-    /// `error` refuses the log naming the row; `restart` restarts the estimators there, flags
-    /// the rows in a `restarted` column and warns with the count.
+    /// A NaN or infinite position or input, a time that does not increase, or a gap in time
+    /// (a step over --max-gap): `error` refuses the log naming the row; `restart` restarts
+    /// the estimators there (a bad row is skipped), flags the rows in a `restarted` column and
+    /// warns with the count.
     #[arg(long, value_enum, default_value = "error")]
     pub on_bad_sample: BadSampleArg,
     /// The log's time times S is in seconds (e.g. 1e-3 for a log in milliseconds). The echoed
@@ -92,8 +92,9 @@ pub struct ColumnArgs {
     pub wrap: Option<f64>,
     /// A step longer than this (s, after --time-scale) is a gap: an error, or a restart with
     /// --on-bad-sample restart; shorter steps are simply uneven steps. Default: a quarter of
-    /// --window (at least twice the log's first step); for --window inf, the other estimators
-    /// and identify, 50 times the log's first step.
+    /// --window (at least twice the log's nominal step, the median of its first three
+    /// intervals, which are not judged as gaps); for --window inf, the other estimators and
+    /// identify, 50 times the nominal step.
     #[arg(long, value_name = "SECONDS")]
     pub max_gap: Option<f64>,
 }
@@ -141,7 +142,7 @@ impl ColumnArgs {
 
 #[derive(Args, Clone)]
 pub struct EstimatorArgs {
-    /// Model input gain A (1/(V s^2)), > 0.
+    /// Model input gain A (rad/(V s^2), for the position in rad and the input in V), > 0.
     #[arg(long)]
     pub a: Option<f64>,
     /// Model viscous coefficient B (1/s), >= 0.
@@ -150,20 +151,21 @@ pub struct EstimatorArgs {
     /// Which estimator.
     #[arg(long, value_enum, default_value = "finite-memory")]
     pub estimator: EstimatorArg,
-    /// Window of the finite-memory observer (s); `inf`: the growing window (all data since the
-    /// last restart, which happens at each reversal).
-    #[arg(long, default_value_t = 0.1)]
-    pub window: f64,
-    /// Coulomb coefficient mu (1/s^2) for the finite-memory observer's friction-switch model;
-    /// 0 leaves the friction to the constant disturbance term.
-    #[arg(long, default_value_t = 0.0)]
-    pub mu: f64,
-    /// Velocity below which the finite-memory observer takes the motor as at rest.
-    #[arg(long, default_value_t = 0.0)]
-    pub direction_threshold: f64,
-    /// Start-up time of the algebraic observer (s), >= 0.
-    #[arg(long, default_value_t = algobs::AlgebraicConfig::DEFAULT_STARTUP)]
-    pub startup: f64,
+    /// Window of the finite-memory observer (s; default 0.1); `inf`: the growing window (all
+    /// data since the last restart, which happens at each reversal).
+    #[arg(long, value_name = "SECONDS")]
+    pub window: Option<f64>,
+    /// Coulomb coefficient mu (rad/s^2) for the finite-memory observer's friction-switch
+    /// model; 0 (the default) leaves the friction to the constant disturbance term.
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// With --mu: the velocity below which the finite-memory observer takes the motor as at
+    /// rest (default 0).
+    #[arg(long)]
+    pub direction_threshold: Option<f64>,
+    /// Start-up time of the algebraic observer and of --window inf (s, >= 0; default 0.05).
+    #[arg(long, value_name = "SECONDS")]
+    pub startup: Option<f64>,
     /// Arithmetic of the finite-memory observer: `f32` runs the single-precision core on the
     /// steps and position increments, as a microcontroller computes it (finite --window only).
     #[arg(long, value_enum, default_value = "f64")]
@@ -200,6 +202,7 @@ impl EstimatorArgs {
         input_model: algobs::InputModel,
         id: Option<&algobs_io::identify::Identification>,
     ) -> anyhow::Result<algobs_io::run::EstimateOptions> {
+        self.refuse_unused()?;
         let mut options = self.spec().options(input_model, id)?;
         if self.precision == PrecisionArg::F32 {
             options
@@ -214,6 +217,33 @@ impl EstimatorArgs {
         Ok(options)
     }
 
+    /// An option given for an estimator that has no use for it is refused (it would change
+    /// nothing in silence).
+    fn refuse_unused(&self) -> anyhow::Result<()> {
+        let name = match self.estimator {
+            EstimatorArg::FiniteMemory => "finite-memory",
+            EstimatorArg::Algebraic => "algebraic",
+            EstimatorArg::BackwardDifference => "backward-difference",
+        };
+        let fm = self.estimator == EstimatorArg::FiniteMemory;
+        if !fm && self.window.is_some() {
+            anyhow::bail!("--window is the finite-memory observer's window: --estimator {name} has none (leave --window out)");
+        }
+        if !fm && self.mu.is_some() {
+            anyhow::bail!("--mu is the finite-memory observer's friction-switch model: --estimator {name} has none (leave --mu out)");
+        }
+        if self.direction_threshold.is_some() && !(fm && self.mu.is_some_and(|m| m > 0.0)) {
+            anyhow::bail!("--direction-threshold is the standstill of the friction switch: it applies with --mu > 0 and the finite-memory observer");
+        }
+        let growing = self.window == Some(f64::INFINITY);
+        if self.startup.is_some()
+            && (self.estimator == EstimatorArg::BackwardDifference || (fm && !growing))
+        {
+            anyhow::bail!("--startup is the start-up of --estimator algebraic and of --window inf: --estimator {name} with a finite window reports once its window is full (leave --startup out)");
+        }
+        Ok(())
+    }
+
     /// The estimator as the user gave it (checked by [`EstimatorSpec::options`]).
     pub fn spec(&self) -> EstimatorSpec {
         EstimatorSpec {
@@ -224,10 +254,12 @@ impl EstimatorArgs {
             },
             a: self.a,
             b: self.b,
-            window: self.window,
-            mu: self.mu,
-            direction_threshold: self.direction_threshold,
-            startup: self.startup,
+            window: self.window.unwrap_or(0.1),
+            mu: self.mu.unwrap_or(0.0),
+            direction_threshold: self.direction_threshold.unwrap_or(0.0),
+            startup: self
+                .startup
+                .unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
         }
     }
 }
@@ -284,14 +316,15 @@ impl EstimateArgs {
             None if self.identify => 0.0,
             None => anyhow::bail!("--bandwidth needs the model's --b (or --identify)"),
         };
-        e.window = algobs_lab::response::window_for_bandwidth(b, hz).ok_or_else(|| {
+        let window = algobs_lab::response::window_for_bandwidth(b, hz).ok_or_else(|| {
             anyhow::anyhow!(
                 "--bandwidth {hz} must be a number of Hz > 0 (and --b {b} finite and >= 0)"
             )
         })?;
         if note {
-            eprintln!("--bandwidth {hz} Hz: window {:.6} s (B = {b})", e.window);
+            eprintln!("--bandwidth {hz} Hz: window {window:.6} s (B = {b})");
         }
+        e.window = Some(window);
         Ok(e)
     }
 }
@@ -306,9 +339,10 @@ pub struct IdentifyArgs {
     /// Force or torque per unit of input: also print the physical parameters.
     #[arg(long)]
     pub gain: Option<f64>,
-    /// Length of each modulating window (s).
-    #[arg(long, default_value_t = IdentifyOptions::default().window)]
-    pub mf_window: f64,
+    /// Length of each modulating window (s). Default: 0.5 s, or a tenth of the log where
+    /// that is shorter.
+    #[arg(long, value_name = "SECONDS")]
+    pub mf_window: Option<f64>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -321,9 +355,10 @@ pub struct StreamArgs {
     #[command(flatten)]
     pub estimator: EstimatorArgs,
     /// Nominal step of the finite-memory observer (s, after --time-scale); it sizes the
-    /// observer's buffers and checks --window (the estimates use the rows' own times).
-    /// Default: the first interval. For a rig that does not send time (no time column in the
-    /// header), row k is at k times this.
+    /// observer's first buffers (they grow if the rows come denser) and checks --window (the
+    /// estimates use the rows' own times). Default: the median of the first three intervals.
+    /// For a rig that does not send time (no time column in the header), row k is at k times
+    /// this.
     #[arg(long)]
     pub step: Option<f64>,
     /// Stop at the first bad line instead of reporting and skipping it.
@@ -364,4 +399,74 @@ fn parse_delimiter(s: &str) -> Result<u8, String> {
         }
         _ => Err("one character such as , or ; or tab (not a quote, # or a line end)".into()),
     }
+}
+
+/// `simulate --signal`.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum DriveArg {
+    /// The paper's open-loop input, MEAN + AMPLITUDE phi(t), the rest-to-rest Bezier rise
+    /// over [0, 1] s (defaults 0.8 and 1 V): one way, no reversal.
+    Paper,
+    /// MEAN + AMPLITUDE sin(2 pi FREQUENCY t) (defaults 0.3 V, 0.9 V, 0.5 Hz): reversals.
+    Sine,
+    /// MEAN + AMPLITUDE (sin(2 pi 1.3 t) + 0.5625 sin(2 pi 3.7 t + 1) + 0.25 sin(2 pi 9.1 t + 2))
+    /// (defaults 0.3 and 1.6 V): rich excitation with reversals, for identification.
+    Multisine,
+    /// A square wave MEAN +- AMPLITUDE at FREQUENCY (defaults 0, 0.5 V, 0.5 Hz), each
+    /// sample's value held until the next (read the log with --input-model hold).
+    Steps,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// The log to write (CSV: t,position,input); stdout when absent or `-`.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// The motor's input gain A (rad/(V s^2)), > 0.
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.a())]
+    pub a: f64,
+    /// The motor's viscous coefficient B (1/s), >= 0.
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.b())]
+    pub b: f64,
+    /// The Coulomb friction mu (rad/s^2), >= 0 (Karnopp's stick-slip model at rest).
+    #[arg(long, default_value_t = algobs::MotorParams::PAPER.mu())]
+    pub mu: f64,
+    /// A constant friction offset (rad/s^2), e.g. gravity.
+    #[arg(long, default_value_t = 0.0)]
+    pub offset: f64,
+    /// The input's shape.
+    #[arg(long, value_enum, default_value = "paper")]
+    pub signal: DriveArg,
+    /// The input's mean (V); default per --signal.
+    #[arg(long, value_name = "V")]
+    pub mean: Option<f64>,
+    /// The input's amplitude (V); default per --signal.
+    #[arg(long, value_name = "V")]
+    pub amplitude: Option<f64>,
+    /// The input's frequency (Hz) for sine and steps; default per --signal.
+    #[arg(long, value_name = "HZ")]
+    pub frequency: Option<f64>,
+    /// Samples per second.
+    #[arg(long, default_value_t = 1000.0, value_name = "HZ")]
+    pub rate: f64,
+    /// Seconds of log (round(duration rate) + 1 samples from t = 0).
+    #[arg(long, default_value_t = 2.0, value_name = "SECONDS")]
+    pub duration: f64,
+    /// The position noise's standard deviation (rad), white and Gaussian.
+    #[arg(long, default_value_t = 1e-3, value_name = "SIGMA")]
+    pub noise: f64,
+    /// The noise's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Log the position as the count of an encoder with this many counts per revolution
+    /// (integers; read them back with --position-scale 2pi/COUNTS), instead of rad.
+    #[arg(long, value_name = "COUNTS")]
+    pub counts: Option<f64>,
+    /// The initial position (rad); the motor starts at rest.
+    #[arg(long, default_value_t = 100.0, value_name = "RAD")]
+    pub theta0: f64,
+    /// Add the true position, velocity and acceleration (columns theta, velocity,
+    /// acceleration).
+    #[arg(long)]
+    pub truth: bool,
 }

@@ -54,7 +54,7 @@ pub struct EstimateOptions {
     /// Velocity below which the finite-memory observer takes the motor as at rest.
     pub direction_threshold: f64,
     /// Nominal sampling step of the finite-memory observer (s): it sizes the observer's
-    /// buffers; the estimates use the samples' own times. 0: the log's first interval
+    /// first buffers; the estimates use the samples' own times. 0: the log's nominal step
     /// ([`crate::pipeline::Pipeline`]).
     pub step: f64,
     /// The finite-memory observer's arithmetic: [`Precision::F32`] runs the single-precision
@@ -95,8 +95,9 @@ impl EstimateOptions {
         }
     }
 
-    /// The streaming estimator these options describe (`step` must be set for finite memory).
-    pub fn build(&self) -> Result<Box<dyn StateEstimator>, ParamError> {
+    /// The streaming estimator these options describe (`step` must be set for finite memory);
+    /// `Send`, so that a pipeline can move between threads (the Python observers do).
+    pub fn build(&self) -> Result<Box<dyn StateEstimator + Send>, ParamError> {
         if let Some((threshold, min_step)) = self.detect_steps {
             return match self.kind {
                 EstimatorKind::FiniteMemory { window }
@@ -334,13 +335,13 @@ pub enum SpecError {
     #[error("invalid model parameters: {0}")]
     Params(ParamError),
     /// A bad start-up time.
-    #[error("--startup {0} must be a finite number of seconds >= 0")]
+    #[error("--startup {} must be a finite number of seconds >= 0", algobs::params::Num(*_0))]
     Startup(f64),
     /// A bad window.
-    #[error("--window {0} must be a number of seconds > 0, or inf for the growing window")]
+    #[error("--window {} must be a number of seconds > 0, or inf for the growing window", algobs::params::Num(*_0))]
     Window(f64),
     /// A bad friction setting.
-    #[error("--mu {0} and --direction-threshold {1} must be finite and >= 0")]
+    #[error("--mu {} and --direction-threshold {} must be finite and >= 0", algobs::params::Num(*_0), algobs::params::Num(*_1))]
     Friction(f64, f64),
 }
 
@@ -416,7 +417,7 @@ pub fn identified_friction(id: &Identification, estimates: &[Estimate]) -> Vec<O
 
 /// A finite window longer than the log.
 #[derive(Debug, thiserror::Error)]
-#[error("--window {window} s is longer than {}", if *two_sided {
+#[error("--window {} s is longer than {}", algobs::params::Num(*window), if *two_sided {
     format!("twice the log's span of {span} s, the longest window --two-sided can use (each row's window then covers the whole log): use --window <= {}", 2.0 * span)
 } else {
     format!("the log ({span} s): use a shorter --window")

@@ -117,6 +117,12 @@ impl Stream {
         }
     }
 
+    /// Check the given model against the stream's first seconds
+    /// ([`crate::pipeline::check::ModelCheck`]; the verdict from [`Pipeline::take_mismatch`]).
+    pub fn check_model(&mut self) {
+        self.pipeline.check_model();
+    }
+
     /// Give the two-sided estimate of `estimate --two-sided`, a fixed lag behind the input
     /// (see the module docs); an error for options without one
     /// ([`crate::two_sided::check`]).
@@ -293,9 +299,11 @@ impl Stream {
                     "column '{}' is missing (the row has {found} fields)",
                     names[column]
                 ),
-                FieldError::NotANumber { column, text } => {
-                    format!("column '{}': '{text}' is not a number", names[column])
-                }
+                FieldError::NotANumber { column, text } => format!(
+                    "column '{}': '{text}' is not a number{}",
+                    names[column],
+                    row::number_hint(&text)
+                ),
                 FieldError::NotFinite { column, text } => {
                     format!(
                         "column '{}': '{text}' is not a finite number",
@@ -305,7 +313,8 @@ impl Stream {
             })
         })?;
         let (v, stamp) = (r.values, r.stamp);
-        if let Some(prev) = self.last {
+        // (Under BadSamples::Restart the pipeline takes such a row as a bad one.)
+        if let (Some(prev), BadSamples::Error) = (self.last, self.policy) {
             if stamp.since(&prev) <= 0.0 {
                 return Err(bad(format!(
                     "column '{}': time {} does not increase (previous: {})",

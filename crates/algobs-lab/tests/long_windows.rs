@@ -130,26 +130,51 @@ fn the_queue_equals_the_resum_for_three_minutes() {
     }
 }
 
-/// More samples than the ring holds: the oldest leave early, alike in both.
+/// A 2 s burst at four times the rate: the observer's own ring grows under the queue (its
+/// slots, checkpoints included, move in order) and every window is reported as by the re-sum;
+/// with the ring held to 1500 slots the windows that miss a sample are not reported, alike.
 #[test]
-fn a_full_ring_shortens_the_window_alike() {
-    let times = jittered_times(1e-3, 20.0, 0.2, 0.0, 5);
+fn a_burst_grows_the_ring_or_skips_short_windows_alike() {
+    let mut times = vec![0.0];
+    while *times.last().unwrap() < 20.0 {
+        let t = *times.last().unwrap();
+        let h = if (8.0..10.0).contains(&t) {
+            2.5e-4
+        } else {
+            1e-3
+        };
+        times.push(t + h);
+    }
     let traj = sine_log(paper(), &times, 4);
-    let cfg = FiniteMemoryConfig::new(paper(), 1.0, 1e-3).with_max_samples(600);
-    let mut queue = FiniteMemoryObserver::new(cfg).unwrap();
-    let mut direct = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
-    let mut worst = 0f64;
-    for s in traj.samples() {
-        let (a, b) = (queue.update(s), direct.update(s));
-        assert_eq!(a.ready, b.ready);
-        if a.ready {
-            worst = worst.max(differences(&a, &b)[0]);
+    for limit in [0, 1500] {
+        let cfg = FiniteMemoryConfig::new(paper(), 1.0, 1e-3).with_max_samples(limit);
+        let mut queue = FiniteMemoryObserver::new(cfg).unwrap();
+        let mut direct = FiniteMemoryObserver::new(cfg).unwrap().force_direct();
+        let (mut worst, mut ready, mut burst) = (0f64, 0usize, 0usize);
+        for s in traj.samples() {
+            let (a, b) = (queue.update(s), direct.update(s));
+            assert_eq!(a.ready, b.ready, "limit {limit}, t = {}", s.t);
+            if a.ready {
+                ready += 1;
+                burst += usize::from((8.0..11.0).contains(&s.t));
+                worst = worst.max(differences(&a, &b)[0]);
+            }
+        }
+        assert_eq!(queue.shortened(), direct.shortened());
+        println!(
+            "burst, ring limit {limit}: {ready} estimates ({burst} in the burst and the second \
+             after), {} samples left early; velocity {worst:.1e}",
+            queue.shortened()
+        );
+        assert!(worst < 1e-10, "{worst}");
+        if limit == 0 {
+            assert_eq!(queue.shortened(), 0);
+            assert!(burst > 8000, "{burst}");
+        } else {
+            assert!(queue.shortened() > 1000);
+            assert!(burst < 1000, "{burst}");
         }
     }
-    assert_eq!(queue.shortened(), direct.shortened());
-    assert!(queue.shortened() > 15_000, "{}", queue.shortened());
-    println!("ring of 600 for a 1000-sample window: velocity {worst:.1e}");
-    assert!(worst < 1e-10, "{worst}");
 }
 
 /// Each response of the queue serves two spans: an input of 1e300 leaves with the responses

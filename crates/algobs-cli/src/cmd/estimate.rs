@@ -1,16 +1,16 @@
 //! `algobs estimate`: velocity, acceleration and disturbance from a log.
 
-use super::{read_log, warn};
+use super::{model_warning, warn};
 use crate::args::EstimateArgs;
 use algobs_io::decimate::{self, Decimator};
-use algobs_io::identify::{identify, IdentifyError, IdentifyOptions};
+use algobs_io::identify::{identify, window_for, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
-use algobs_io::pipeline::{self, Prep};
-use algobs_io::read::{self, LogRow};
+use algobs_io::pipeline::{self, Pipeline, Prep};
+use algobs_io::read::{self, source, LogRow};
 use algobs_io::run::{check_window, identified_friction};
 use algobs_io::two_sided;
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
-use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure};
+use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure, Units};
 use anyhow::{bail, Context, Result};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -41,18 +41,20 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     let prep = args.columns.prep()?;
-    // Without --identify nothing needs the whole log: a CSV file streams through (a figure
+    // The log is read once, from its start (a pipe or stdin as well as a file).
+    let src = source::open(&args.input)?;
+    // Without --identify nothing needs the whole log: a CSV log streams through (a figure
     // from the rows a min/max decimation keeps).
     // (--two-sided and --std need the whole log too.)
     if !args.identify
         && !args.offline.two_sided
         && !args.offline.std
-        && read::is_mat(&args.input).is_ok_and(|m| !m)
+        && src.format == source::Format::Csv
     {
-        return streamed(args, output, prep);
+        return streamed(args, src, output, prep);
     }
-    let data = read_log(&args.input, &args.columns)?;
-    let name = args.input.display().to_string();
+    let name = src.name.clone();
+    let data = read::read_source(src, &args.columns.columns(), args.columns.policy())?;
     let model = args.columns.input_model.model();
     // (With --bandwidth and --identify: a provisional window for the identification's own
     // preprocessing, the estimates' window from the identified B below.)
@@ -63,6 +65,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         // The same preprocessing as the estimates (its warnings come with those).
         let (prepared, max_gap, _) = pipeline::prepare(&data, prep, &name, window)?;
         let opts = IdentifyOptions {
+            window: window_for(&prepared),
             input_model: model,
             max_gap,
             ..IdentifyOptions::default()
@@ -75,7 +78,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
                 ),
             },
             Err(e @ IdentifyError::TooShort { .. }) => {
-                bail!("identifying the model (--identify): {e}; or give --a and --b instead of --identify")
+                bail!("identifying the model (--identify): {e}; a longer log, or give --a and --b instead of --identify")
             }
             Err(e) => return Err(e).context("identifying the model (--identify)"),
         }
@@ -98,7 +101,11 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
     check_window(window, &data, prep.time_scale, args.offline.two_sided)?;
-    let (mut outputs, mut pipe) = pipeline::run(&data, options, prep, &name)?;
+    let mut pipe = Pipeline::new(options, prep, &name);
+    if id.is_none() {
+        pipe.check_model();
+    }
+    let (mut outputs, mut pipe) = pipe.run_log(&data)?;
     // --two-sided: the second, centred pass over the rows the causal pass prepared.
     let two_sided = if args.offline.two_sided {
         Some(two_sided::apply(&mut outputs, &options).map_err(|e| anyhow::anyhow!("{e}"))?)
@@ -127,7 +134,11 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         // A long log is drawn through the min and max of each pixel column.
         let (log, est, fr) = decimate::for_figure(&data, &estimates, friction.as_deref());
-        write_figure(&estimate_figure_for(role, &log, &est, fr.as_deref()), path)?;
+        let units = figure_units(args, prep);
+        write_figure(
+            &estimate_figure_for(role, &log, &est, fr.as_deref(), &units),
+            path,
+        )?;
     }
     match output {
         Some(path) => write_atomically(path, |w: &mut dyn Write| {
@@ -144,6 +155,10 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         }
     }
     warn(pipe.take_warnings());
+    warn(
+        pipe.take_mismatch()
+            .map(|(m, span)| model_warning(m, span, true)),
+    );
     warn(pipe.preprocessor().restart_summary());
     if two_sided.is_some() {
         // (The causal pass's start-up counts do not apply to the centred estimate.)
@@ -189,7 +204,12 @@ fn velocity_std_column(
 
 /// `estimate` on a CSV file in bounded memory ([`pipeline::file::estimate_csv`]), the figure
 /// (`--plot`) from a [`Decimator`].
-fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result<()> {
+fn streamed(
+    args: &EstimateArgs,
+    src: source::Source,
+    output: Option<&PathBuf>,
+    prep: Prep,
+) -> Result<()> {
     let estimator = args.estimator_for(args.estimator.b, true)?;
     let spec = estimator.spec();
     let options = estimator.options(args.columns.input_model.model(), None)?;
@@ -200,8 +220,12 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
         .plot
         .as_ref()
         .map(|_| Decimator::new(decimate::COLUMNS));
+    let mut src = Some(src);
     let mut run = |w: &mut dyn Write| {
         let (columns, policy) = (args.columns.columns(), args.columns.policy());
+        let src = src.take().expect("the log is read once");
+        let mut pipe = Pipeline::new(options, prep, &src.name);
+        pipe.check_model();
         let mut progress = |p: Progress| bar.show(p);
         let mut each = |r: &LogRow, o: &pipeline::Output| {
             if let Some(d) = figure.as_mut() {
@@ -209,11 +233,10 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
             }
         };
         pipeline::file::estimate_csv(
-            &args.input,
+            src,
             &columns,
             policy,
-            options,
-            prep,
+            pipe,
             window,
             w,
             &mut each,
@@ -252,13 +275,32 @@ fn streamed(args: &EstimateArgs, output: Option<&PathBuf>, prep: Prep) -> Result
     bar.finish();
     if let (Some(path), Some(d)) = (&args.plot, figure) {
         let (log, est) = d.finish();
-        write_figure(&estimate_figure_for(role, &log, &est, None), path)?;
+        let units = figure_units(args, prep);
+        write_figure(&estimate_figure_for(role, &log, &est, None, &units), path)?;
     }
     let mut pipe = pipe;
     warn(pipe.take_warnings());
+    warn(
+        pipe.take_mismatch()
+            .map(|(m, span)| model_warning(m, span, true)),
+    );
     warn(pipe.preprocessor().restart_summary());
     warn(pipe.missing_summary());
     Ok(())
+}
+
+/// The units the figure names: the log's position and time columns and their scales.
+fn figure_units(args: &EstimateArgs, prep: Prep) -> Units {
+    Units {
+        source: args
+            .input
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        position: args.columns.position_col.clone(),
+        time: args.columns.time_col.clone(),
+        position_scale: prep.position_scale,
+        time_scale: prep.time_scale,
+    }
 }
 
 /// A progress bar on stderr for a run over a second, only when stderr is a terminal.
@@ -279,12 +321,21 @@ impl Bar {
 
     fn show(&mut self, p: Progress) {
         if self.bar.is_none() && self.terminal && self.start.elapsed().as_secs_f64() > 1.0 {
-            let style = indicatif::ProgressStyle::with_template(
-                "estimating {wide_bar} {bytes}/{total_bytes} {elapsed}, {eta} left",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-            let bar = indicatif::ProgressBar::new(p.total).with_style(style);
-            self.bar = Some(bar);
+            // (Of a pipe or compressed data the size is not known: a count of bytes.)
+            let (template, bar) = if p.total > 0 {
+                (
+                    "estimating {wide_bar} {bytes}/{total_bytes} {elapsed}, {eta} left",
+                    indicatif::ProgressBar::new(p.total),
+                )
+            } else {
+                (
+                    "estimating {spinner} {bytes} {elapsed}",
+                    indicatif::ProgressBar::new_spinner(),
+                )
+            };
+            let style = indicatif::ProgressStyle::with_template(template)
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            self.bar = Some(bar.with_style(style));
         }
         if let Some(b) = &self.bar {
             b.set_position(p.read);

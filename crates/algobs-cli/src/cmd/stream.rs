@@ -1,18 +1,37 @@
 //! `algobs stream`: line-by-line estimation, CSV on stdin, the columns of `estimate` on stdout.
 
-use super::warn;
+use super::{model_warning, warn};
 use crate::args::StreamArgs;
+use algobs_io::read::source;
+use algobs_io::run::SpecError;
 use algobs_io::stream::{Stream, StreamError};
 use algobs_io::two_sided;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use std::io::{BufRead, Write};
+use std::path::Path;
+
+/// The warning of the model check, once its verdict is known.
+fn mismatch(stream: &mut Stream) -> Option<String> {
+    let (m, span) = stream.pipeline().take_mismatch()?;
+    Some(model_warning(m, span, false))
+}
+
+/// The bad lines reported one by one; the rest are counted.
+const SHOWN: u64 = 20;
 
 /// Run the command.
 pub fn run(args: &StreamArgs) -> Result<()> {
     let mut prep = args.columns.prep()?;
     let mut options = args
         .estimator
-        .options(args.columns.input_model.model(), None)?;
+        .options(args.columns.input_model.model(), None)
+        .map_err(|e| match e.downcast_ref::<SpecError>() {
+            // (stream cannot identify: it has only the rows seen so far.)
+            Some(SpecError::NoModel) => anyhow::anyhow!(
+                "give the model with --a and --b: `algobs identify --input LOG` on a log of the motor gives them"
+            ),
+            _ => e,
+        })?;
     if args.offline.two_sided {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }
@@ -26,18 +45,23 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         prep.check_step()?;
     }
     let mut stream = Stream::new(args.columns.columns(), options, prep);
+    stream.check_model();
     if args.offline.two_sided {
         stream.set_two_sided().map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     if args.offline.std {
         stream.set_std(args.offline.noise);
     }
-    let stdin = std::io::stdin();
+    // (gzip-compressed text is read decompressed.)
+    let src = source::open(Path::new(source::STDIN))?;
+    if src.format == source::Format::Mat {
+        bail!("stdin holds a MAT-file: stream reads CSV text line by line; give the file to `algobs estimate --input FILE` (which reads MAT-files) instead");
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut header_written = false;
     let mut skipped = 0u64;
-    let mut input = stdin.lock();
+    let mut input = std::io::BufReader::with_capacity(1 << 16, src.reader);
     let mut line = Vec::new();
     loop {
         line.clear();
@@ -51,6 +75,7 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         // Bytes, not text: a line that is not UTF-8 is that line's error.
         let pushed = stream.push_bytes(&line);
         warn(stream.pipeline().take_warnings());
+        warn(mismatch(&mut stream));
         match pushed {
             Ok(Some(row)) => writeln!(out, "{row}")?,
             Ok(None) => {
@@ -60,7 +85,9 @@ pub fn run(args: &StreamArgs) -> Result<()> {
                 }
             }
             Err(e @ StreamError::BadLine { .. }) if !args.strict => {
-                eprintln!("warning: {e} (skipped)");
+                if skipped < SHOWN {
+                    warn([format!("{e} (skipped)")]);
+                }
                 skipped += 1;
             }
             Err(e) => {
@@ -80,8 +107,15 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         writeln!(out, "{rows}")?;
         out.flush()?;
     }
+    stream.pipeline().finish();
+    warn(mismatch(&mut stream));
     if skipped > 0 {
-        eprintln!("warning: {skipped} bad line(s) skipped");
+        let shown = if skipped > SHOWN {
+            format!(" (the first {SHOWN} shown above)")
+        } else {
+            String::new()
+        };
+        warn([format!("{skipped} bad line(s) skipped{shown}")]);
     }
     warn(stream.pipeline().preprocessor().restart_summary());
     warn(stream.missing_summary());

@@ -5,11 +5,11 @@
 //! the estimator. The rows, their checks and the output bytes are those of
 //! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
 
-use super::{Output, Pipeline, PipelineError, Prep};
+use super::{Output, Pipeline, PipelineError};
+use crate::read::source::Source;
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
-use crate::run::{EstimateOptions, WindowTooLong};
+use crate::run::WindowTooLong;
 use std::io::{self, Write};
-use std::path::Path;
 use std::sync::mpsc;
 
 /// Rows per chunk between the reading thread and the estimator.
@@ -37,13 +37,14 @@ pub enum FileError {
 /// Where the reading is, for progress: bytes read of the file's `total`.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
-    /// Bytes read so far.
+    /// Bytes read so far (decompressed).
     pub read: u64,
-    /// The file's size.
+    /// The file's size (0 when not known: a pipe, compressed data).
     pub total: u64,
 }
 
-/// Estimate the CSV log at `path` into `out` (header, then one line per row), row by row; the
+/// Estimate the CSV log `src` ([`crate::read::source::open`]) into `out` (header, then one
+/// line per row), row by row; the
 /// pipeline is returned for its warnings and counts. A finite `window` longer than the log
 /// (`--window`) is an error at the end, after the rows were written (a file output written
 /// with [`crate::write::write_atomically`] is then not created). `each` sees every row and its
@@ -51,24 +52,19 @@ pub struct Progress {
 /// each chunk of rows.
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_csv(
-    path: &Path,
+    src: Source,
     columns: &Columns,
     policy: BadSamples,
-    options: EstimateOptions,
-    prep: Prep,
+    pipe: Pipeline,
     window: Option<f64>,
     out: &mut dyn Write,
     each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Pipeline, FileError> {
-    let name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|error| LogError::Io {
-        source_name: name.clone(),
-        error,
-    })?;
-    let total = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let name = src.name.clone();
+    let total = src.size.unwrap_or(0);
     // The header is read here: a missing column fails before anything is written.
-    let mut rows = CsvRows::new(&name, file, columns, policy)?;
+    let mut rows = CsvRows::new(&name, src.reader, columns, policy)?;
     let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(4);
     std::thread::scope(|scope| {
         scope.spawn(move || loop {
@@ -103,17 +99,14 @@ pub fn estimate_csv(
                 break;
             }
         });
-        let result = consume(&rx, options, prep, &name, out, total, each, progress);
+        let time_scale = pipe.prep().time_scale;
+        let result = consume(&rx, pipe, out, total, each, progress);
         // Unblock the reader if it is still sending.
         drop(rx);
         let (pipe, first, last) = result?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
-            WindowTooLong::check(
-                w,
-                last.since(&first) * prep.time_scale.unwrap_or(1.0),
-                false,
-            )?;
+            WindowTooLong::check(w, last.since(&first) * time_scale.unwrap_or(1.0), false)?;
         }
         Ok(pipe)
     })
@@ -135,15 +128,12 @@ struct Chunk {
 #[allow(clippy::too_many_arguments)]
 fn consume(
     rx: &mpsc::Receiver<Result<Chunk, LogError>>,
-    options: EstimateOptions,
-    prep: Prep,
-    name: &str,
+    mut pipe: Pipeline,
     out: &mut dyn Write,
     total: u64,
     each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Consumed, FileError> {
-    let mut pipe = Pipeline::new(options, prep, name);
     let mut text = String::with_capacity(2 * FLUSH);
     let (mut first, mut last) = (None, None);
     let write = |out: &mut dyn Write, text: &mut String| {
@@ -183,5 +173,6 @@ fn consume(
     }
     write(out, &mut text)?;
     out.flush().map_err(FileError::Write)?;
+    pipe.finish();
     Ok((pipe, first, last))
 }

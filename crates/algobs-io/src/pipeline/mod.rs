@@ -10,8 +10,10 @@
 //! - **counters**: `--wrap P` unwraps exactly (an integer turn count, `raw + turns P`), at any
 //!   speed below `P/2` per step; without it, a jump far larger than the motion so far is an
 //!   error suggesting `--wrap` with the likely period;
-//! - **nominal step**: the first interval to 4 digits ([`nominal_step`]; or `--step`), which sizes the finite-memory
-//!   observer's buffers and checks its window; the estimates use the rows' own times;
+//! - **nominal step**: the median of the first three intervals to 4 digits ([`nominal_step`];
+//!   or `--step`), which sizes the finite-memory observer's first buffers and its uniform fast
+//!   path and checks its window; the estimates use the rows' own times, and the observer's
+//!   ring grows if the rows come denser; the good rows before it is known wait for it;
 //! - **gaps**: a step over the maximum gap ([`Prep::max_gap`]) is an error, or with
 //!   [`BadSamples::Restart`] a restart of the estimator, flagged in the `restarted` column;
 //! - **held input**: with [`InputModel::ZeroOrderHold`] row `k`'s input acts over
@@ -20,6 +22,7 @@
 //! - **heuristics**: warnings that name the option for integer positions without
 //!   `--position-scale` and for time that looks like milliseconds.
 
+pub mod check;
 pub mod columns;
 pub mod file;
 mod prep;
@@ -69,11 +72,15 @@ pub struct Output {
 pub struct Pipeline {
     pre: Preprocessor,
     options: EstimateOptions,
-    estimator: Option<Box<dyn StateEstimator>>,
-    pending: Option<Sample>,
+    estimator: Option<Box<dyn StateEstimator + Send>>,
+    /// The good samples since the (re)start, before the nominal step is known.
+    pending: Vec<Sample>,
     prev_input: Option<f64>,
     ready_since_start: bool,
     missing: Missing,
+    /// The check of the given model against the log's first seconds, and its verdict.
+    check: Option<check::ModelCheck>,
+    mismatch: Option<check::Mismatch>,
 }
 
 impl Pipeline {
@@ -87,10 +94,38 @@ impl Pipeline {
             pre: Preprocessor::new(prep, source_name, window),
             options,
             estimator: None,
-            pending: None,
+            pending: Vec::new(),
             prev_input: None,
             ready_since_start: false,
             missing: Missing::default(),
+            check: None,
+            mismatch: None,
+        }
+    }
+
+    /// Check the model of the options against the log's first seconds
+    /// ([`check::ModelCheck`]): for a model the user gave (not one identified on this log).
+    pub fn check_model(&mut self) {
+        let p = self.options.params;
+        self.check = Some(check::ModelCheck::new(
+            p.a(),
+            p.b(),
+            self.options.input_model,
+        ));
+    }
+
+    /// The model check's verdict, once it is known ([`Pipeline::finish`] at the end of a log
+    /// shorter than [`check::CHECK_SPAN`]); `None` when the log agrees with the model or
+    /// carries too little to say. Taken once.
+    pub fn take_mismatch(&mut self) -> Option<(check::Mismatch, f64)> {
+        let span = self.check.as_ref().map_or(0.0, |c| c.span());
+        self.mismatch.take().map(|m| (m, span))
+    }
+
+    /// The end of the log: the model check's verdict on a log shorter than its span.
+    pub fn finish(&mut self) {
+        if let Some(c) = self.check.as_mut() {
+            self.mismatch = self.mismatch.or(c.finish());
         }
     }
 
@@ -110,6 +145,22 @@ impl Pipeline {
     /// The estimator's options.
     pub fn options(&self) -> &EstimateOptions {
         &self.options
+    }
+
+    /// The preprocessing options.
+    pub fn prep(&self) -> &Prep {
+        &self.pre.prep
+    }
+
+    /// Run over a whole log: the output rows, and the pipeline (for its warnings, counts and
+    /// the model check's verdict, [`Pipeline::finish`] done).
+    pub fn run_log(mut self, log: &Log) -> Result<(Vec<Output>, Self), PipelineError> {
+        let mut out = Vec::with_capacity(log.len());
+        for k in 0..log.len() {
+            out.push(self.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?);
+        }
+        self.finish();
+        Ok((out, self))
     }
 
     /// An output row's full text (no newline): the row's raw time, position and input echoed,
@@ -175,10 +226,13 @@ impl Pipeline {
         &self.pre
     }
 
-    /// When rows lack an estimate: how many and why (None when every row has one).
+    /// When rows lack an estimate for another reason than the start-up (which every log has:
+    /// the output's `ready` column says which rows): how many and why; `None` when only the
+    /// start-up lacks them. Also when no row at all has one.
     pub fn missing_summary(&self) -> Option<String> {
         let m = self.missing;
-        if m.missing == 0 {
+        let expected = m.restarts == 0 && m.bad == 0 && m.other == 0;
+        if m.missing == 0 || (expected && m.missing < m.rows) {
             return None;
         }
         let what = match self.options.kind {
@@ -196,28 +250,33 @@ impl Pipeline {
         ))
     }
 
-    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator>, PipelineError> {
+    fn build(&mut self, step: f64) -> Result<Box<dyn StateEstimator + Send>, PipelineError> {
         let mut options = self.options;
         if let EstimatorKind::FiniteMemory { window } = options.kind {
             if window.is_finite() {
                 let n = window / step;
                 let ms = if self.pre.prep.time_scale.is_none() && step >= MS_STEP {
-                    " (if the time is in milliseconds: --time-scale 1e-3)"
+                    let (unit, scale) = time_unit(step);
+                    format!(" (if the time is in {unit}: --time-scale {scale})")
                 } else {
-                    ""
+                    String::new()
                 };
                 if n < 3.0 * (1.0 - 1e-9) {
                     let holds = (n + 1e-9).floor() as u64 + 1;
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {window} s holds {holds} sample(s) at this log's step {step} s; it needs at least 4: use --window >= {}{ms}",
+                        "{}: --window {} s holds {holds} sample(s) at this log's step {} s; it needs at least 4: use --window >= {}{ms}",
                         self.pre.source_name,
+                        algobs::params::Num(window),
+                        algobs::params::Num(step),
                         round_digits(round_digits(3.0 * step, 12, f64::round), 6, f64::ceil)
                     )));
                 }
                 if n > 1e7 {
                     return Err(PipelineError::Window(format!(
-                        "{}: --window {window} s holds more than 1e7 samples at this log's step {step} s: use --window <= {}",
+                        "{}: --window {} s holds more than 1e7 samples at this log's step {} s: use --window <= {}",
                         self.pre.source_name,
+                        algobs::params::Num(window),
+                        algobs::params::Num(step),
                         round_digits(round_digits(1e7 * step, 12, f64::round), 6, f64::floor)
                     )));
                 }
@@ -242,6 +301,13 @@ impl Pipeline {
         input: f64,
     ) -> Result<Output, PipelineError> {
         let p = self.pre.push(line, stamp, position, input)?;
+        if let Some(c) = self.check.as_mut() {
+            if p.voids_previous {
+                c.void_last();
+            }
+            let max_gap = self.pre.max_gap().unwrap_or(f64::INFINITY);
+            self.mismatch = self.mismatch.or(c.push(p.t, p.position, p.input, max_gap));
+        }
         self.missing.rows += 1;
         if p.restart {
             self.missing.restarts += 1;
@@ -257,36 +323,36 @@ impl Pipeline {
         if !p.bad {
             let sample = Sample::new(p.t, p.position, held);
             given = Some(sample);
-            let needs_step = matches!(self.options.kind, EstimatorKind::FiniteMemory { .. });
+            let needs_step = matches!(self.options.kind, EstimatorKind::FiniteMemory { window } if window.is_finite());
+            if p.restart {
+                self.pending.clear();
+                self.ready_since_start = false;
+            }
             if self.estimator.is_none() {
                 match self.pre.step() {
                     Some(h) => self.estimator = Some(self.build(h)?),
                     None if !needs_step => self.estimator = Some(self.build(0.0)?),
                     None => {}
                 }
-                if let (Some(est), Some(first)) = (self.estimator.as_mut(), self.pending.take()) {
-                    est.update(first);
+                if let Some(est) = self.estimator.as_mut() {
+                    // (What came before the nominal step was known, since the last restart.)
+                    for s in self.pending.drain(..) {
+                        est.update(s);
+                    }
                 }
             }
             match self.estimator.as_mut() {
                 Some(est) => {
                     if p.restart {
                         est.reset();
-                        self.ready_since_start = false;
                     }
                     e = est.update(sample);
                     if self.options.bounds && e.ready {
                         velocity_factor = est.bound_factors().map(|b| b.velocity);
                     }
                 }
-                None => {
-                    // Before the nominal step is known (the first good row, or the good rows
-                    // before the first usable interval): only the newest one is kept.
-                    self.pending = Some(sample);
-                    if p.restart {
-                        self.ready_since_start = false;
-                    }
-                }
+                // Before the nominal step is known: the good samples wait (a few rows).
+                None => self.pending.push(sample),
             }
         } else {
             self.ready_since_start = false;
@@ -320,12 +386,7 @@ pub fn run(
     prep: Prep,
     source_name: &str,
 ) -> Result<(Vec<Output>, Pipeline), PipelineError> {
-    let mut p = Pipeline::new(options, prep, source_name);
-    let mut out = Vec::with_capacity(log.len());
-    for k in 0..log.len() {
-        out.push(p.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?);
-    }
-    Ok((out, p))
+    Pipeline::new(options, prep, source_name).run_log(log)
 }
 
 /// Write `estimate`'s output for a log run through `pipe` ([`run`]): the header, then one line

@@ -20,10 +20,11 @@ pub struct Prep {
     /// A step longer than this (s, after the time scale) is a gap (`--max-gap`). Default: a
     /// quarter of a finite window, at least 2 nominal steps; otherwise (`--window inf`, the
     /// paper's observer, the backward difference, `identify`) 50 nominal steps. The default is
-    /// known from the first interval on, which sets the nominal step and is never a gap by
-    /// default.
+    /// known once the nominal step is, from the first [`STEP_INTERVALS`] intervals on, which
+    /// are not judged as gaps by default (a long one among them is an uneven step).
     pub max_gap: Option<f64>,
-    /// A nominal step (s, after the time scale) instead of the first interval (`--step`).
+    /// A nominal step (s, after the time scale) instead of the median of the first intervals
+    /// (`--step`).
     pub step: Option<f64>,
     /// Bad samples and gaps: an error, or a restart.
     pub policy: BadSamples,
@@ -33,7 +34,7 @@ pub struct Prep {
 #[derive(Debug, thiserror::Error)]
 pub enum PrepError {
     /// A scale, period or gap that must be positive.
-    #[error("{name} {value}: must be a finite number > 0")]
+    #[error("{name} {}: must be a finite number > 0", algobs::params::Num(*value))]
     NotPositive {
         /// The flag.
         name: &'static str,
@@ -41,7 +42,7 @@ pub enum PrepError {
         value: f64,
     },
     /// A scale that must not be 0.
-    #[error("{name} {value}: must be a finite number other than 0")]
+    #[error("{name} {}: must be a finite number other than 0", algobs::params::Num(*value))]
     Zero {
         /// The flag.
         name: &'static str,
@@ -49,7 +50,7 @@ pub enum PrepError {
         value: f64,
     },
     /// A bad nominal step.
-    #[error("--step {0} must be a finite number of seconds > 0")]
+    #[error("--step {} must be a finite number of seconds > 0", algobs::params::Num(*_0))]
     Step(f64),
 }
 
@@ -94,8 +95,10 @@ pub const MS_STEP: f64 = 0.5;
 pub const GAP_STEPS: f64 = 50.0;
 /// A wrap jump is larger than this many times the largest step so far...
 pub const JUMP_FACTOR: f64 = 20.0;
-/// ... and larger than this fraction of the period it suggests.
+/// ... and larger than this fraction of the period it suggests, ...
 pub const JUMP_FRACTION: f64 = 0.4;
+/// ... and no larger than this many periods (a counter's jump is less than one).
+pub const WRAP_SLACK: f64 = 1.05;
 
 /// The periods a wrap jump is matched against (the log's unit), with their names.
 pub const PERIODS: [(f64, &str); 10] = [
@@ -111,12 +114,32 @@ pub const PERIODS: [(f64, &str); 10] = [
     (4294967296.0, "2^32"),
 ];
 
-/// The nominal step from a measured interval: rounded to 4 significant digits (it only sizes
-/// the finite-memory observer's buffers and checks the window, so a jittered or rounded first
-/// interval gives the same value as the grid's step).
-pub fn nominal_step(h: f64) -> f64 {
-    round_digits(h, 4, f64::round)
+/// The unit a log's time seems to be in, from a step of `step` of it (at least [`MS_STEP`]),
+/// and the time scale that makes it seconds: a motor's log steps by 10 us to 100 ms, so a
+/// step under 100 reads as milliseconds, under 1e5 as microseconds, else as nanoseconds.
+pub fn time_unit(step: f64) -> (&'static str, &'static str) {
+    if step < 100.0 {
+        ("milliseconds", "1e-3")
+    } else if step < 1e5 {
+        ("microseconds", "1e-6")
+    } else {
+        ("nanoseconds", "1e-9")
+    }
 }
+
+/// The nominal step from measured intervals: the median of the first [`STEP_INTERVALS`],
+/// rounded to 4 significant digits (it sizes the finite-memory observer's first buffers and
+/// its uniform fast path, and checks the window, so a jittered or rounded interval gives the
+/// same value as the grid's step, and one odd interval among them, a logger's first sample
+/// early or two samples at once, does not count).
+pub fn nominal_step(intervals: &[f64]) -> f64 {
+    let mut v: Vec<f64> = intervals.to_vec();
+    v.sort_by(f64::total_cmp);
+    round_digits(v[v.len() / 2], 4, f64::round)
+}
+
+/// The intervals whose median is the nominal step ([`nominal_step`]).
+pub const STEP_INTERVALS: usize = 3;
 
 /// `x` to `digits` significant digits with `rule` (round, ceil, floor); `x` when not finite
 /// and positive.
@@ -143,7 +166,7 @@ pub(super) fn round_digits(x: f64, digits: i32, rule: fn(f64) -> f64) -> f64 {
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     /// A step over the maximum gap (with [`BadSamples::Error`]).
-    #[error("{source_name}: line {line}: a gap in time: the step before this row is {step} s, more than --max-gap {max_gap} s; use --on-bad-sample restart to restart the estimators there, or a larger --max-gap to take it as an uneven step")]
+    #[error("{source_name}: line {line}: a gap in time: the step before this row is {} s, more than --max-gap {} s; use --on-bad-sample restart to restart the estimators there, or a larger --max-gap to take it as an uneven step", algobs::params::Num(*step), algobs::params::Num(*max_gap))]
     Gap {
         /// The log.
         source_name: String,
@@ -154,8 +177,21 @@ pub enum PipelineError {
         /// The limit (s).
         max_gap: f64,
     },
+    /// A jump of the position far beyond the motion so far, larger than any counter's period
+    /// (so no wrap).
+    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: larger than the period of any counter (2^32 at most), so not a wrap: check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
+    Jump {
+        /// The log.
+        source_name: String,
+        /// The row.
+        line: u64,
+        /// The jump (log's unit).
+        jump: f64,
+        /// The largest step before it.
+        largest: f64,
+    },
     /// A jump of the position that looks like a wrapping counter.
-    #[error("{source_name}: line {line}: the position jumps by {jump} in one step, where the largest step so far was {largest}: it looks like a counter that wraps; use --wrap {period} (period {name}) to unwrap it, or check the position column")]
+    #[error("{source_name}: line {line}: the position jumps by {} in one step, where the largest step so far was {}: it looks like a counter that wraps; use --wrap {period} (period {name}) to unwrap it, or check the position column", algobs::params::Num(*jump), algobs::params::Num(*largest))]
     Wrap {
         /// The log.
         source_name: String,
@@ -193,6 +229,10 @@ pub struct Prepared {
     pub gap: bool,
     /// The estimator restarts here (a gap, or the first good row after a bad one).
     pub restart: bool,
+    /// The row before was a time stamp glitched forward (taken as a gap when it came, it is
+    /// followed by a row whose time is later than the one before it): it is a bad row after
+    /// all ([`BadSamples::Restart`]).
+    pub voids_previous: bool,
 }
 
 /// The causal preprocessing: time base, scales, unwrapping, nominal step, gaps, heuristics.
@@ -204,7 +244,11 @@ pub struct Preprocessor {
     window: Option<f64>,
     t0: Option<Stamp>,
     last_t: Option<f64>,
+    /// The time before the latest row when that row came after a gap (a glitch it may be).
+    before_gap: Option<f64>,
     step: Option<f64>,
+    /// The first intervals (no gap), until the nominal step is known.
+    intervals: Vec<f64>,
     max_gap: Option<f64>,
     rows: u64,
     good_rows: u64,
@@ -232,7 +276,9 @@ impl Preprocessor {
             window: window.filter(|w| w.is_finite()),
             t0: None,
             last_t: None,
+            before_gap: None,
             step: prep.step,
+            intervals: Vec::with_capacity(STEP_INTERVALS),
             max_gap: prep.max_gap,
             rows: 0,
             good_rows: 0,
@@ -256,7 +302,8 @@ impl Preprocessor {
         self.step
     }
 
-    /// The maximum gap (s), once known.
+    /// The maximum gap (s), once known: given, or from the nominal step (the first
+    /// [`STEP_INTERVALS`] intervals, which set it, are not gaps by default).
     pub fn max_gap(&self) -> Option<f64> {
         self.max_gap.or_else(|| {
             let h = self.step?;
@@ -312,6 +359,24 @@ impl Preprocessor {
         let t = stamp.since(&t0) * self.prep.time_scale.unwrap_or(1.0);
         let bad = !(position.is_finite() && input.is_finite());
         let mut gap = false;
+        let mut voids_previous = false;
+        if let (Some(prev), BadSamples::Restart) = (self.last_t, self.prep.policy) {
+            if !(t > prev) {
+                match self.before_gap {
+                    // The row before jumped ahead, and this one carries on from before it.
+                    Some(before) if t > before => {
+                        voids_previous = true;
+                        self.last_t = Some(before);
+                        self.gaps -= 1;
+                        self.bad += 1;
+                        self.before_gap = None;
+                    }
+                    // A time that does not increase: a bad row, skipped.
+                    _ => return Ok(self.bad_row(prev)),
+                }
+            }
+        }
+        self.before_gap = None;
         if let Some(prev) = self.last_t {
             let dt = t - prev;
             self.min_step = self.min_step.min(dt);
@@ -328,8 +393,13 @@ impl Preprocessor {
                     max_gap: self.max_gap().unwrap_or(f64::INFINITY),
                 });
             }
-            if self.step.is_none() && !gap {
-                self.step = Some(nominal_step(dt));
+            if gap {
+                self.before_gap = Some(prev);
+            } else if self.step.is_none() {
+                self.intervals.push(dt);
+                if self.intervals.len() == STEP_INTERVALS {
+                    self.step = Some(nominal_step(&self.intervals));
+                }
             }
         }
         self.last_t = Some(t);
@@ -338,12 +408,14 @@ impl Preprocessor {
             && self.min_step >= MS_STEP
             && self.min_step.is_finite()
         {
+            let (unit, scale) = time_unit(self.min_step);
             self.warnings.push(format!(
-                "{}: every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like milliseconds: use --time-scale 1e-3",
-                self.source_name, self.min_step
+                "{}: every step of the first {MS_ROWS} rows is at least {MS_STEP} (the smallest is {}): the time looks like {unit}: use --time-scale {scale}",
+                self.source_name,
+                algobs::params::Num(self.min_step)
             ));
         }
-        let restart = gap || (self.prev_bad && !bad);
+        let restart = gap || voids_previous || (self.prev_bad && !bad);
         if gap {
             self.gaps += 1;
         }
@@ -365,6 +437,7 @@ impl Preprocessor {
                 bad,
                 gap,
                 restart,
+                voids_previous,
             });
         }
         // Unwrapping and the wrap-jump check, in the log's unit.
@@ -389,6 +462,15 @@ impl Preprocessor {
                 };
                 if jump > JUMP_FACTOR * self.largest && jump > JUMP_FRACTION * likely().0 {
                     let (period, name) = likely();
+                    // (A counter's jump is less than its period.)
+                    if jump > WRAP_SLACK * period {
+                        return Err(PipelineError::Jump {
+                            source_name: self.source_name.clone(),
+                            line,
+                            jump: d,
+                            largest: self.largest,
+                        });
+                    }
                     return Err(PipelineError::Wrap {
                         source_name: self.source_name.clone(),
                         line,
@@ -426,7 +508,26 @@ impl Preprocessor {
             bad,
             gap,
             restart,
+            voids_previous,
         })
+    }
+
+    /// A row whose time does not increase, under [`BadSamples::Restart`]: a bad row at the
+    /// time of the row before (`prev`), which stays the latest time; the estimators restart at
+    /// the next good row.
+    fn bad_row(&mut self, prev: f64) -> Prepared {
+        self.bad += 1;
+        self.prev_bad = true;
+        self.before_gap = None;
+        Prepared {
+            t: prev,
+            position: f64::NAN,
+            input: f64::NAN,
+            bad: true,
+            gap: false,
+            restart: false,
+            voids_previous: false,
+        }
     }
 }
 
@@ -443,6 +544,13 @@ pub fn prepare(
     let mut out = Log::default();
     for k in 0..log.len() {
         let p = pre.push(log.line[k], log.stamp(k), log.position[k], log.input[k])?;
+        if p.voids_previous {
+            // (The row before is bad after all, at the time of the one before it.)
+            let j = out.len() - 1;
+            out.position[j] = f64::NAN;
+            out.input[j] = f64::NAN;
+            out.t[j] = if j > 0 { out.t[j - 1] } else { 0.0 };
+        }
         out.t.push(p.t);
         out.position.push(p.position);
         out.input.push(p.input);

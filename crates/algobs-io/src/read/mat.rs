@@ -38,7 +38,11 @@ pub fn parse_mat_with(
     })?;
     let vars = super::mat5::parse(bytes).map_err(|e| LogError::NotMat {
         source_name: name(),
-        reason: format!("it is truncated or corrupt ({e})"),
+        reason: if e.starts_with(super::mat5::TOO_BIG) {
+            e
+        } else {
+            format!("it is truncated or corrupt ({e})")
+        },
     })?;
     let mut vectors = Vec::new();
     for (col, role) in [
@@ -79,7 +83,7 @@ pub fn parse_mat_with(
                 });
             }
         }
-        if let Some(&prev) = log.t.last() {
+        if let (Some(&prev), BadSamples::Error) = (log.t.last(), policy) {
             if vectors[0][k] <= prev {
                 return Err(LogError::TimeNotIncreasing {
                     source_name: name(),
@@ -164,12 +168,11 @@ impl ColumnError {
     fn into_log_error(self, source_name: String, col: &str) -> LogError {
         let variable = col.to_string();
         match self {
-            ColumnError::Missing { role, found } => LogError::MissingColumn {
+            ColumnError::Missing { role, found } => LogError::MissingVariable {
                 source_name,
-                column: variable,
+                variable: super::row::preview(&variable),
                 role,
                 found,
-                hint: String::new(),
             },
             ColumnError::Shape(shape) => LogError::WrongShape {
                 source_name,
@@ -211,10 +214,8 @@ fn column(vars: &[Var], col: &str, role: &'static str) -> Result<Vec<f64>, Colum
     let mut parts = path.split('.');
     let first = parts.next().unwrap_or("");
     let all = || {
-        vars.iter()
-            .flat_map(|v| names(&v.name, &v.value))
-            .collect::<Vec<_>>()
-            .join(", ")
+        let all: Vec<String> = vars.iter().flat_map(|v| names(&v.name, &v.value)).collect();
+        super::row::preview_list(all.iter().map(String::as_str))
     };
     let mut value = &vars
         .iter()

@@ -17,6 +17,7 @@ pub mod csv;
 pub mod mat;
 pub mod mat5;
 pub mod row;
+pub mod source;
 
 pub use self::columns::log_from_columns;
 pub use self::csv::{parse_csv, parse_csv_with, read_csv, CsvRows, LogRow};
@@ -49,7 +50,8 @@ impl Default for Columns {
 /// A validated log.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
-    /// Sample times, strictly increasing.
+    /// Sample times, strictly increasing (under [`BadSamples::Restart`] a row whose time does
+    /// not increase is kept, for the pipeline to take as a bad sample).
     pub t: Vec<f64>,
     /// Positions (NaN only for a bad sample accepted by [`BadSamples::Restart`]).
     pub position: Vec<f64>,
@@ -144,7 +146,10 @@ pub enum BadSamples {
     #[default]
     Error,
     /// Keep the log; the estimators restart after each bad sample or gap, the output flags the
-    /// rows where they restarted, and identification skips the windows that contain one.
+    /// rows where they restarted, and identification skips the windows that contain one. A row
+    /// whose time does not increase is a bad sample too (skipped); a time stamp glitched ahead
+    /// is taken as a gap when it comes, and as a bad sample once the next row's time is later
+    /// than the one before it ([`crate::pipeline::Prepared::voids_previous`]).
     Restart,
 }
 
@@ -302,6 +307,20 @@ pub enum LogError {
         /// What may be meant ([`row::MissingColumn::hint`]).
         hint: String,
     },
+    /// A requested variable is not in a MAT-file.
+    #[error(
+        "{source_name}: no variable named '{variable}' ({role}); the variables found are: {found} (a struct's field as s.t, a matrix's column as data:1); give its name with --{role}-col"
+    )]
+    MissingVariable {
+        /// The file.
+        source_name: String,
+        /// The name looked for.
+        variable: String,
+        /// Which of time, position, input it was for.
+        role: &'static str,
+        /// The file's variables (and struct fields), comma-separated.
+        found: String,
+    },
     /// A row refused as a whole (more fields than the header, text that is not UTF-8, the
     /// data ending inside it): the same words as `stream`'s.
     #[error("{source_name}: line {line}: {reason}")]
@@ -336,7 +355,10 @@ pub enum LogError {
         column: String,
     },
     /// A field is not a number.
-    #[error("{source_name}: line {line}, column '{column}': '{text}' is not a number")]
+    #[error(
+        "{source_name}: line {line}, column '{column}': '{text}' is not a number{}",
+        row::number_hint(text)
+    )]
     NotANumber {
         /// The file.
         source_name: String,
@@ -406,36 +428,24 @@ pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     read_log_with(path, columns, BadSamples::Error)
 }
 
-/// Whether `path` is read as a MAT-file (by its header, or its `.mat` name) rather than CSV.
-pub fn is_mat(path: &Path) -> io::Result<bool> {
-    use std::io::Read as _;
-    let mut head = Vec::with_capacity(20);
-    std::fs::File::open(path)?.take(19).read_to_end(&mut head)?;
-    Ok(head.starts_with(b"MATLAB 5.0 MAT-file")
-        || head.starts_with(b"MATLAB 7.3 MAT-file")
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mat")))
+/// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in
+/// time are judged by [`crate::pipeline`] (`--max-gap`). `path` may be `-` (standard input),
+/// a pipe or a FIFO ([`source::open`]: read once), and gzip-compressed.
+pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
+    read_source(source::open(path)?, columns, policy)
 }
 
-/// [`read_log`] with a policy for bad samples (NaN or infinite positions or inputs); gaps in
-/// time are judged by [`crate::pipeline`] (`--max-gap`).
-pub fn read_log_with(path: &Path, columns: &Columns, policy: BadSamples) -> Result<Log, LogError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|error| LogError::Io {
-        source_name: name.clone(),
-        error,
-    })?;
-    let looks_mat = bytes.starts_with(b"MATLAB 5.0 MAT-file")
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    let log = if looks_mat {
-        parse_mat_with(&name, &bytes, columns, policy)?
-    } else {
-        parse_csv_with(&name, bytes.as_slice(), columns, policy)?
-    };
-    Ok(log)
+/// The whole log from an opened [`source::Source`].
+pub fn read_source(
+    src: source::Source,
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<Log, LogError> {
+    let name = src.name.clone();
+    match src.format {
+        source::Format::Mat => parse_mat_with(&name, &src.bytes()?, columns, policy),
+        source::Format::Csv => parse_csv_with(&name, src.reader, columns, policy),
+    }
 }
 
 #[cfg(test)]

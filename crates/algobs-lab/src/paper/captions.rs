@@ -1,6 +1,7 @@
 //! The figures' captions (what each shows, which claim it supports, with the numbers) and the
 //! scenario line drawn above each figure.
 
+use super::captions_loop::{tracking_error, voltage_noiseless};
 use super::runs::{PaperResults, FINITE_MEMORY_WINDOW};
 use super::summary::{ByEstimator, Summary};
 use crate::plot::power_of_ten;
@@ -20,15 +21,18 @@ pub fn num(x: f64) -> String {
         let d = (2 - e).max(0) as usize;
         let s = format!("{x:.d$}");
         // Trailing zeros of a decimal say nothing.
-        if s.contains('.') {
-            return s.trim_end_matches('0').trim_end_matches('.').to_string();
-        }
-        return s;
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
+        return s.replace('-', "−");
     }
     format!("{m:.2}×{}", power_of_ten(e)).replace('-', "−")
 }
 
-fn rate(hz: f64) -> String {
+/// A sampling rate for prose: `1 kHz`, `2.5 kHz`, `800 Hz`.
+pub(crate) fn rate(hz: f64) -> String {
     if hz >= 1000.0 && (hz / 1000.0).fract() == 0.0 {
         format!("{} kHz", hz / 1000.0)
     } else {
@@ -101,20 +105,13 @@ pub fn caption(key: &str, r: &PaperResults, s: &Summary) -> (String, String, Vec
             vec![3],
         ),
         "9" | "12" => {
-            let (lvl, what) = if key == "9" { (&k.noiseless, "without noise".to_string()) } else { (&k.noisy, format!("with {noise}")) };
-            (format!("Trajectory tracking {what}: the reference θ* (a rest-to-rest Bézier move of {} rad over [0, 1] s, dashed), the response with the numerical PD and with the algebraic PD (kp = {}, kv = {}, Coulomb compensation with μ = {}). Supports claim 4: tracking RMS error {} rad (numerical PD) and {} rad (algebraic PD).",
+            let (lvl, what, next) = if key == "9" { (&k.noiseless, "without noise".to_string(), 10) } else { (&k.noisy, format!("with {noise}"), 13) };
+            (format!("Trajectory tracking {what}: the reference θ* (a rest-to-rest Bézier move of {} rad over [0, 1] s, dashed), the response with the numerical PD and with the algebraic PD (kp = {}, kv = {}, Coulomb compensation with μ = {}), superimposed at this scale (their errors: Fig. {next}). Supports claim 4: tracking RMS error {} rad (numerical PD) and {} rad (algebraic PD).",
                 num(c.reference_amplitude), num(k.kp), num(k.kv), num(k.compensation_mu), num(lvl.tracking_rms_error.backward_difference), num(lvl.tracking_rms_error.algebraic)), vec![4])
         }
-        "10" | "13" => {
-            let (lvl, what) = if key == "10" { (&k.noiseless, "without noise".to_string()) } else { (&k.noisy, format!("with {noise}")) };
-            (format!("Tracking errors θ* − θ {what}, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: the same in phase and magnitude (max {} and {} rad).",
-                num(lvl.tracking_max_error.backward_difference), num(lvl.tracking_max_error.algebraic)), vec![4])
-        }
-        "11" => (
-            format!("Control voltages without noise, one scale for both: (a) numerical PD, (b) algebraic PD. Supports claim 4: alike (RMS {} and {} V).",
-                num(k.noiseless.voltage_rms.backward_difference), num(k.noiseless.voltage_rms.algebraic)),
-            vec![4],
-        ),
+        "10" => (tracking_error(&k.noiseless, c, k, None), vec![4]),
+        "13" => (tracking_error(&k.noisy, c, k, Some(&noise)), vec![4]),
+        "11" => (voltage_noiseless(k, c), vec![4]),
         "14" => (
             format!("Control voltages with {noise}, one scale for both, with the amplifier's limits (dashed): (a) numerical PD, rough, at the limit {} % of the time; (b) algebraic PD, smooth, never at the limit ({} % of the time). Supports claim 4: total variation {} V against {} V ({} times smaller).",
                 num(100.0 * k.noisy.saturated_fraction.backward_difference), num(100.0 * k.noisy.saturated_fraction.algebraic),
@@ -148,5 +145,6 @@ mod tests {
         assert_eq!(num(6.846e-7), "6.85×10⁻⁷");
         assert_eq!(num(2.0), "2");
         assert_eq!(num(0.05), "0.05");
+        assert_eq!(num(-0.0801), "−0.0801");
     }
 }

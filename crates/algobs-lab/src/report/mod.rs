@@ -18,6 +18,7 @@ use html::report_html;
 use markdown::report_markdown;
 use serde::Serialize;
 use std::path::Path;
+use std::time::Instant;
 
 /// A figure or diagram of the report, in the report's order.
 pub(crate) struct Shown {
@@ -110,13 +111,15 @@ pub enum ReportError {
     Plot(#[from] PlotError),
 }
 
-/// Write every output of `paper` into `dir`; `seconds` is the computation time to report.
+/// Write every output of `paper` into `dir`. With `started` (when the run began: before the
+/// simulations), the report states the time from then to the writing of the report, which is
+/// also returned (s) for the caller to print.
 pub fn write_paper(
     results: &PaperResults,
     dir: &Path,
-    seconds: Option<f64>,
+    started: Option<Instant>,
     mut progress: impl FnMut(&str),
-) -> Result<(Summary, Vec<Claim>), ReportError> {
+) -> Result<(Summary, Vec<Claim>, Option<f64>), ReportError> {
     let summary = Summary::of(results);
     let claims = claims(&summary);
     progress("data");
@@ -151,8 +154,8 @@ pub fn write_paper(
         .collect();
     let c = &results.config;
     for (after, name, svg, caption) in [
-        ("Fig. 4", "fig05_observer_scheme", diagrams::observer_scheme(c), "Scheme of the algebraic observers' implementation: the measured position θₘ and the input V enter iterated integrals (no derivative is taken), the states follow by a division by t³ once t exceeds the start-up time, and the Coulomb estimate of eq. (21) is built on them. A diagram: no claim rests on it."),
-        ("Fig. 7", "fig08_closed_loop", diagrams::closed_loop_scheme(c, summary.control.kp, summary.control.kv), "The PD loop with Coulomb compensation closed on the observer's velocity estimate θ̇ₑ (in Figs. 9-14 the numerical PD uses the backward difference in its place); the voltage is saturated at ±10 V and held between samples. A diagram: no claim rests on it."),
+        ("Fig. 4", "fig05_observer_scheme", diagrams::observer_scheme(c), "Scheme of the algebraic observers' implementation: the measured position θₘ and the input V enter iterated integrals (no derivative is taken), the states follow by a division by t³ once t exceeds the start-up time, and the Coulomb estimate of eq. (21) is built on them. A diagram: no claim rests on it.".to_string()),
+        ("Fig. 7", "fig08_closed_loop", diagrams::closed_loop_scheme(c, summary.control.kp, summary.control.kv), format!("The PD loop with Coulomb compensation closed on the observer's velocity estimate θ̇ₑ (in Figs. 9-14 the numerical PD uses the backward difference in its place); the compensation takes the sign of θ̇ₑ, or of the PD's output V_pd while |θ̇ₑ| is at most {} rad/s (eqs. 26-27); the voltage is saturated at ±10 V and held between samples. A diagram: no claim rests on it.", crate::paper::num(algobs::PdConfig::DEFAULT_THRESHOLD))),
     ] {
         write_bytes(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
         if crate::plot::PNG {
@@ -167,7 +170,7 @@ pub fn write_paper(
             Shown {
                 name: name.into(),
                 label: label.into(),
-                caption: caption.into(),
+                caption,
                 claims: vec![],
                 beyond: false,
                 svg,
@@ -175,6 +178,8 @@ pub fn write_paper(
         );
     }
     progress("report");
+    // Everything but the report's own two files, which take milliseconds.
+    let seconds = started.map(|t| t.elapsed().as_secs_f64());
     let json = serde_json::to_string_pretty(&SummaryFile::new(&summary, &claims))
         .expect("summary serialises");
     write_bytes(&dir.join("summary.json"), json.as_bytes())?;
@@ -186,7 +191,7 @@ pub fn write_paper(
         &dir.join("report.html"),
         report_html(&summary, &claims, &shown, seconds).as_bytes(),
     )?;
-    Ok((summary, claims))
+    Ok((summary, claims, seconds))
 }
 
 /// Write every figure as SVG, and as PNG when the build renders PNG, on two threads; returns

@@ -1,4 +1,4 @@
-# The native module (crates/algobs-py/src/lib.rs); use the API of algobs/__init__.py instead.
+# The native module (crates/algobs-py/src/lib.rs, observer.rs); use the API of algobs/__init__.py instead.
 from typing import List, Optional, Tuple
 
 import numpy as np
@@ -16,7 +16,7 @@ def estimate(
     two_sided: bool,
 ) -> Tuple[Tuple[F64, F64, F64, B, B], List[str]]: ...
 def identify(
-    t: F64, position: F64, input: F64, gain: Optional[float], mf_window: float, input_model_name: str,
+    t: F64, position: F64, input: F64, gain: Optional[float], mf_window: Optional[float], input_model_name: str,
     time_scale: Optional[float], position_scale: Optional[float], input_scale: Optional[float],
     wrap: Optional[float], max_gap: Optional[float], on_bad_sample: str,
 ) -> Tuple[str, List[str]]: ...
@@ -36,6 +36,8 @@ class Streamer:
         position_scale: Optional[float], input_scale: Optional[float], wrap: Optional[float],
         max_gap: Optional[float], on_bad_sample: str,
     ) -> None: ...
-    def update(self, t: float, position: float, input: float) -> Tuple[float, float, float, bool, bool]: ...
+    def update(
+        self, t: float, position: float, input: float
+    ) -> Tuple[float, float, float, bool, bool, Optional[List[str]]]: ...
     def reset(self) -> None: ...
     def take_warnings(self) -> List[str]: ...

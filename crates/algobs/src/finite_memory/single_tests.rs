@@ -218,23 +218,47 @@ fn rejected_samples_change_nothing() {
 }
 
 #[test]
-fn a_full_ring_shortens_and_a_long_gap_restarts() {
+fn a_full_ring_reports_nothing_and_a_long_gap_restarts() {
     let h = 1e-3;
     let samples = uniform(&PAPERISH, h, 600);
-    // 0.05 s holds 51 samples; a ring of 30 keeps the newest 30, still exact.
+    // 0.05 s holds 51 samples; a ring of 30 cannot hold a window: no estimate, ever (never
+    // a shorter window in silence).
     let mut ring = vec![SlotF32::default(); 30];
     let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
     let mut prev = samples[0];
-    let mut worst = 0.0f64;
     for s in &samples {
-        if let Some(o) = obs.update((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32) {
-            worst = worst.max((o.velocity as f64 - PAPERISH.state(s.0).1).abs());
-            assert_eq!(obs.window_samples(), 30);
-        }
+        let o = obs.update((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32);
+        assert!(o.is_none(), "at {}", s.0);
         prev = *s;
     }
     assert!(obs.shortened() > 500, "{}", obs.shortened());
-    assert!(worst < 1e-3, "{worst}");
+    // Samples twice as dense for 0.1 s in a ring for the nominal step: nothing while a window
+    // misses a sample, then the estimates of a ring large enough.
+    let mut times: Vec<f64> = (0..300).map(|k| k as f64 * h).collect();
+    times.extend((1..=200).map(|k| 0.299 + k as f64 * h / 2.0));
+    times.extend((1..300).map(|k| 0.399 + k as f64 * h));
+    let (mut small, mut large) = (vec![SlotF32::default(); 60], vec![SlotF32::default(); 200]);
+    let mut a = FiniteMemoryF32::new(config(0.05, h), &mut small[..]).unwrap();
+    let mut b = FiniteMemoryF32::new(config(0.05, h), &mut large[..]).unwrap();
+    let (mut prev, mut gaps) = (0.0f64, 0);
+    for &t in &times {
+        let (y, u) = (PAPERISH.state(t).0, PAPERISH.input(t));
+        let (dt, dy) = ((t - prev) as f32, (y - PAPERISH.state(prev).0) as f32);
+        let (oa, ob) = (a.update(dt, dy, u as f32), b.update(dt, dy, u as f32));
+        match (oa, ob) {
+            (Some(x), Some(y)) => {
+                let d = (x.velocity - y.velocity).abs();
+                assert!(d <= 1e-4 * y.velocity.abs().max(1.0), "at {t}: {x:?} {y:?}");
+            }
+            (None, Some(_)) => {
+                gaps += 1;
+                assert!(t > 0.3 && t < 0.46, "at {t}");
+            }
+            (o, _) => assert!(o.is_none() && t < 0.06, "at {t}"),
+        }
+        prev = t;
+    }
+    assert!(gaps > 50, "{gaps}");
     // A step longer than the window: nothing until the new samples span it again.
     let mut ring = vec![SlotF32::default(); 110];
     let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
@@ -259,6 +283,12 @@ fn long_windows_against_the_time_constant_are_refused() {
     let err = FiniteMemoryF32::new(config(0.25, 1e-3), &mut ring[..]).unwrap_err();
     assert!(matches!(err, ParamError::OutOfRange { .. }), "{err}");
     assert!(FiniteMemoryF32::new(config(0.19, 1e-3), &mut ring[..]).is_ok());
+    // The check alone says the same, whatever the ring.
+    assert_eq!(check_config_f32(&config(0.25, 1e-3)), Err(err));
+    assert!(check_config_f32(&config(0.19, 1e-3)).is_ok());
+    let lagged = config(0.1, 1e-3).with_lag(10);
+    assert!(check_config_f32(&lagged).is_err());
+    assert!(FiniteMemoryF32::new(lagged, &mut ring[..]).is_err());
 }
 
 #[test]
@@ -298,4 +328,61 @@ fn friction_switch_through_reversals_matches_the_f64_observer() {
     // switch's own error: f32 adds nothing visible.
     assert!(r64 < 2e-4, "{r64}");
     assert!(r32 < 1.1 * r64 + 1e-5, "f32 {r32} vs f64 {r64}");
+}
+
+#[test]
+fn a_sample_too_large_for_f32_is_never_ready_non_finite_and_the_observer_recovers() {
+    // One finite sample whose input or increment overflows the products and sums in f32 (the
+    // input times A, the response, `w`'s squares and cross terms): no estimate is reported
+    // while a non-finite number is in play, and once both accumulators have restarted after
+    // it (at most two windows) the estimates are those of a clean run again.
+    let h = 1e-3;
+    let samples = uniform(&PAPERISH, h, 500);
+    let n = 51; // 0.05 s at 1 ms
+    let clean = run_f32(config(0.05, h), 110, &samples);
+    let huge = [
+        (0.0, 1e37),
+        (0.0, f32::MAX),
+        (0.0, -f32::MAX),
+        (3e35, 0.0),
+        (-3e35, 0.0),
+        (f32::MAX, 0.0),
+        (1e36, 1e36),
+        (1e20, 1e20),
+    ];
+    for (dy, u) in huge {
+        // Before, at and after an accumulator's hand-over.
+        for at in (120..190).step_by(7) {
+            let mut ring = vec![SlotF32::default(); 110];
+            let mut obs = FiniteMemoryF32::new(config(0.05, h), &mut ring[..]).unwrap();
+            let mut prev = samples[0];
+            let mut last_none = 0;
+            for (k, s) in samples.iter().enumerate() {
+                let (step, inc, input) = if k == at {
+                    (h as f32, dy, u)
+                } else {
+                    ((s.0 - prev.0) as f32, (s.1 - prev.1) as f32, s.2 as f32)
+                };
+                prev = *s;
+                let out = obs.update(step, inc, input);
+                match out {
+                    None => last_none = k,
+                    Some(o) => assert!(
+                        o.velocity.is_finite()
+                            && o.acceleration.is_finite()
+                            && o.disturbance.is_finite(),
+                        "({dy}, {u}) at {at}: sample {k}: {o:?}"
+                    ),
+                }
+                if k > at + 2 * n + 2 {
+                    assert!(out.is_some(), "({dy}, {u}) at {at}: {k} not ready");
+                    assert_eq!(out, clean[k], "({dy}, {u}) at {at}: sample {k}");
+                }
+            }
+            assert!(
+                last_none <= at + 2 * n + 2,
+                "({dy}, {u}) at {at}: {last_none}"
+            );
+        }
+    }
 }

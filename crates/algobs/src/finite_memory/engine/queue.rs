@@ -116,12 +116,15 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         // Samples leaving the window: older than the span, or pushed out when it is full.
         let keep_from = t - self.span_keep;
         while self.tail < index {
-            let late = self.ring.as_ref()[self.tail_slot].t < keep_from;
+            let old_t = self.ring.as_ref()[self.tail_slot].t;
+            let late = old_t < keep_from;
             if !late && ((index - self.tail) as usize) < cap {
                 break;
             }
             if !late {
+                // (Every window that should still hold it is short: none is reported.)
                 self.shortened += 1;
+                self.short_until = self.short_until.max(old_t + self.span_keep);
             }
             self.tail += 1;
             self.tail_slot = next(self.tail_slot, cap);
@@ -174,7 +177,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 q.back.add(t - q.back_t, e, w);
             }
         }
-        if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES {
+        if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES || t <= self.short_until {
             return None;
         }
         self.general_output(t, u_eff)
