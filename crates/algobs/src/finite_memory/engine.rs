@@ -1,16 +1,18 @@
 //! The engine of the causal finite-memory estimate: the ring, the zero-state response, the two
-//! accumulators, the uniform fast path (the derivation is in `window.rs`).
+//! accumulators, the uniform fast path, the queue for long windows (`engine/queue.rs`; the
+//! derivation is in `window.rs`).
 
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::sums::{
-    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, SERIES_BT, SERIES_TERMS,
-    SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
+    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, QUEUE_MAX_BT, SERIES_BT,
+    SERIES_TERMS, SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
 };
 pub(crate) use super::uniform::Uniform;
 use crate::estimator::InputModel;
 use crate::phi::{phi, phi_0123};
+use queue::Queue;
 
 /// The finite-memory estimator on actual time stamps (see the module documentation). Inputs
 /// enter as the effective input (after the friction-switch model's shift, done by the caller)
@@ -71,6 +73,10 @@ pub(crate) struct TimeWindow<S> {
     last_irregular: u64,
     /// Whether the accumulators are kept up to date (off while the fast path serves).
     live: bool,
+    /// The queue that slides the sums where the accumulators cannot (`B T > SLIDING_MAX_BT`),
+    /// and whether it serves.
+    queue: Queue,
+    queue_on: bool,
 }
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
@@ -129,6 +135,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             uniform: None,
             last_irregular: 0,
             live: true,
+            queue: Queue::default(),
+            queue_on: bt > SLIDING_MAX_BT && bt <= QUEUE_MAX_BT,
         }
     }
 
@@ -171,9 +179,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         !self.live
     }
 
-    /// Whether the sums slide (else the window is re-summed at every sample).
+    /// Whether the sums slide, by the accumulators or the queue (else the window is re-summed
+    /// at every sample).
     pub(crate) fn is_sliding(&self) -> bool {
-        self.sliding
+        self.sliding || self.queue_on
     }
 
     /// Re-sum the window at every sample (the reference computation).
@@ -182,7 +191,12 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             // (The fast path left `w` and the response behind.)
             self.rebuild();
         }
+        if self.queue_on && self.count > 0 {
+            // (Its front and back have `w` in two responses; checkpoints in place of `f`.)
+            self.rescan_response();
+        }
         self.sliding = false;
+        self.queue_on = false;
         self.uniform = None;
         self.live = true;
     }
@@ -298,6 +312,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     #[inline(always)]
     fn push_relative(&mut self, t: f64, y: f64, u: f64, dir: f64) -> Option<Outputs> {
         let u_eff = u - self.coulomb_over_a * dir;
+        if self.queue_on {
+            return self.push_queue(t, y, u, dir, u_eff);
+        }
         if !self.live {
             if let Some(out) = self.push_fast(t, y, u, dir, u_eff) {
                 return out;
@@ -451,6 +468,9 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// accumulators (or the window re-summed).
     #[inline(always)]
     fn general_output(&mut self, t: f64, u_eff: f64) -> Option<Outputs> {
+        if self.queue_on {
+            return self.queue_output(t, u_eff);
+        }
         let (sums, tau_k, e_k) = if self.sliding {
             let acc = &self.acc[self.serving];
             (acc.sums, t - acc.anchor, acc.e)
@@ -578,6 +598,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
 
 #[cfg(feature = "alloc")]
 mod grow;
+mod queue;
 mod rescan;
 
 #[cfg(test)]

@@ -14,9 +14,14 @@ pub(super) const STEP_TOLERANCE: f64 = 1e-7;
 /// `delta <= 1e-7` of the nominal step moves the fast path's velocity by about `delta` of
 /// itself.
 pub(super) const UNIFORM_TOLERANCE: f64 = 1e-7;
-/// Largest `B T` for the sliding sums: their relative precision is about `eps e^(2 B T)`
-/// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here.
+/// Largest `B T` for the two accumulators: their relative precision is about `eps e^(2 B T)`
+/// (measured: 5e-10 in the bound at `B T = 3`, 2.5e-7 at 5.9), so at most `1e4 eps` here;
+/// beyond, the queue (see `window.rs`).
 pub(super) const SLIDING_MAX_BT: f64 = 4.6;
+/// Largest `B T` for the queue: its second column `E` spans `e^(-B T)` to `e^(B T)`, and up to
+/// here `E^2` stays in the normal range, its sums over `1e7` samples and the solve's products
+/// far from overflow; beyond, the window is re-summed at every sample.
+pub(super) const QUEUE_MAX_BT: f64 = 200.0;
 /// Below this `B T`, `psi` is computed by its series (the closed form cancels).
 pub(super) const SERIES_BT: f64 = 0.05;
 /// Terms of `psi`'s series: `(B tau)^12 / 14!` is below `1e-27` for `B tau <= 0.5`.
@@ -76,6 +81,41 @@ impl Sums {
         self.sw -= w;
         self.stw -= tau * w;
         self.spw -= psi * w;
+    }
+
+    /// The sums of both sample sets (relative to the same anchor).
+    #[inline(always)]
+    pub(super) fn merged(&self, o: &Sums) -> Sums {
+        Sums {
+            n: self.n + o.n,
+            st: self.st + o.st,
+            stt: self.stt + o.stt,
+            sp: self.sp + o.sp,
+            stp: self.stp + o.stp,
+            spp: self.spp + o.spp,
+            sw: self.sw + o.sw,
+            stw: self.stw + o.stw,
+            spw: self.spw + o.spw,
+        }
+    }
+
+    /// [`Sums::solve`] with one division (its centred sums times `N`; for the queue, whose
+    /// estimate is the same to rounding).
+    #[inline(always)]
+    pub(super) fn solve_scaled(&self) -> Option<(f64, f64)> {
+        let n = self.n;
+        let vtt = n * self.stt - self.st * self.st;
+        let vtp = n * self.stp - self.st * self.sp;
+        let vpp = n * self.spp - self.sp * self.sp;
+        let vtw = n * self.stw - self.st * self.sw;
+        let vpw = n * self.spw - self.sp * self.sw;
+        let det = vtt * vpp - vtp * vtp;
+        // (NaN fails the comparison too.)
+        if !(det > 1e-13 * vtt * vpp) {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some(((vpp * vtw - vtp * vpw) * inv, (vtt * vpw - vtp * vtw) * inv))
     }
 
     /// The centred Gram matrix `(V_tt, V_tp, V_pp)` and its determinant.
@@ -157,11 +197,14 @@ pub struct WindowSlot {
     /// Raw input and the direction its switch-model shift used (for a replay).
     pub(super) u: f64,
     pub(super) dir: f64,
-    /// `w = y - z(t)` in each accumulator.
+    /// `w = y - z(t)` in each accumulator (the queue: `w[0]` in the back's response, then
+    /// the front's term).
     pub(super) w: [f64; 2],
     /// `e^(-B h)` of the step ending here.
     pub(super) f: f64,
-    /// `e^(-B tau)` in each accumulator.
+    /// `e^(-B tau)` in each accumulator (the queue: `e[0]` is `E` from the back's first
+    /// sample; `w[1]`, `f`, `e[1]` of every third front sample and the next two hold the
+    /// front's suffix sums, see `window.rs`).
     pub(super) e: [f64; 2],
 }
 

@@ -5,12 +5,16 @@ use super::TimeWindow;
 use crate::finite_memory::sums::{Sums, WindowSlot, MIN_SAMPLES};
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
-    /// Take the accumulators up again after the fast path served: the window's sums from
-    /// scratch into the first, anchored at the window's oldest sample (it serves; the other
-    /// starts at the next estimate, as after a fill).
+    /// Take the accumulators up again after the fast path served (or after the stored
+    /// directions changed): the window's sums from scratch into the first, anchored at the
+    /// window's oldest sample (it serves; the other starts at the next estimate, as after a
+    /// fill). The queue rebuilds its own way.
     #[cold]
     #[inline(never)]
     pub(super) fn rebuild(&mut self) {
+        if self.queue_on {
+            return self.queue_rebuild();
+        }
         // The response `z` afresh from the window's oldest sample (a response from another
         // start differs by a free motion, which the regression absorbs), then `w` and the
         // sums, anchored there.
@@ -85,6 +89,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let (sums, tau_k, e_k) = if self.sliding && self.live {
             let acc = &self.acc[self.serving];
             (acc.sums, self.last_t - acc.anchor, acc.e)
+        } else if self.queue_on {
+            self.queue_sums(self.last_t)
         } else {
             // From the time stamps alone (the Gram matrix does not depend on the positions).
             let mut s = Sums::default();
@@ -103,10 +109,16 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         if !(det > 0.0) {
             return None;
         }
-        let p1 = self.psi_prime(tau_k, e_k);
         let b = self.b;
         let quad = |g0: f64, g1: f64| (g0 * g0 * vpp - 2.0 * g0 * g1 * vtp + g1 * g1 * vtt) / det;
-        let out = [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)];
+        let out = if self.queue_on {
+            // (The queue's second column is `E`: velocity `b1 - B E b2`, acceleration
+            // `B^2 E b2` beside the response, `Gamma = -B b1`.)
+            [quad(1.0, -b * e_k), quad(0.0, b * b * e_k), quad(b, 0.0)]
+        } else {
+            let p1 = self.psi_prime(tau_k, e_k);
+            [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)]
+        };
         // (A variance that rounding made negative or NaN: no bound, rather than 0.)
         if !out.iter().all(|v| *v >= 0.0 && v.is_finite()) {
             return None;
