@@ -5,13 +5,14 @@
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use super::psi::Psi;
 use super::sums::{
-    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, PSI_SERIES, QUEUE_MAX_BT, SERIES_BT,
-    SERIES_TERMS, SLIDING_MAX_BT, SPAN_SLACK, STEP_TOLERANCE, UNIFORM_TOLERANCE,
+    Accumulator, Outputs, WindowSlot, MIN_SAMPLES, QUEUE_MAX_BT, SLIDING_MAX_BT, SPAN_SLACK,
+    STEP_TOLERANCE, UNIFORM_TOLERANCE,
 };
 pub(crate) use super::uniform::Uniform;
 use crate::estimator::InputModel;
-use crate::phi::{phi, phi_0123};
+use crate::phi::phi_0123;
 use queue::Queue;
 
 /// The finite-memory estimator on actual time stamps (see the module documentation). Inputs
@@ -27,10 +28,8 @@ pub(crate) struct TimeWindow<S> {
     /// `T (1 + slack)` and `T (1 - slack)`.
     span_keep: f64,
     span_ready: f64,
-    /// `psi` by its series (small `B T`), else the closed form with `1/B^2`.
-    series: bool,
-    inv_b: f64,
-    inv_b2: f64,
+    /// `psi` and `psi'` (their series for small `B T`, else the closed form).
+    psi: Psi,
     sliding: bool,
     cap: usize,
     // The step model in use: its step, `F_01 = h phi1`, `F_11 = e^(-B h)`, `G0`, `G1`.
@@ -91,12 +90,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     ) -> Self {
         let cap = ring.as_ref().len();
         let bt = b * window;
-        let series = bt < SERIES_BT;
-        let (inv_b, inv_b2) = if series {
-            (0.0, 0.0)
-        } else {
-            (1.0 / b, 1.0 / (b * b))
-        };
+
         Self {
             a,
             b,
@@ -104,9 +98,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             coulomb_over_a,
             span_keep: window * (1.0 + SPAN_SLACK),
             span_ready: window * (1.0 - SPAN_SLACK),
-            series,
-            inv_b,
-            inv_b2,
+            psi: Psi::new(b, window),
             sliding: bt <= SLIDING_MAX_BT,
             cap,
             h: f64::NAN,
@@ -266,36 +258,6 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.dg1 = [ah * (p2 - p3), self.a * (p1 - p2)];
     }
 
-    /// `psi(tau)` from `tau` and `e = e^(-B tau)`.
-    ///
-    /// Derivation: a solution of `x'' + B x' = -Gamma` is `x = c0 + c1 (1 - e^(-B tau))/B -
-    /// Gamma r(tau)` with `r(tau) = tau/B - (1 - e^(-B tau))/B^2` (the design notes), and
-    /// `r = psi`, `(1 - e^(-B tau))/B = tau - B psi`, so `x = c0 + c1 tau - (B c1 + Gamma) psi`.
-    /// For small `B T`, `psi = tau^2 sum_j (-B tau)^j/(j + 2)! = tau^2 phi_2(-B tau)`.
-    #[inline(always)]
-    fn psi(&self, tau: f64, e: f64) -> f64 {
-        if self.series {
-            let x = self.b * tau;
-            let mut p = PSI_SERIES[SERIES_TERMS - 1];
-            for c in PSI_SERIES[..SERIES_TERMS - 1].iter().rev() {
-                p = c - x * p;
-            }
-            tau * tau * p
-        } else {
-            (e - 1.0 + self.b * tau) * self.inv_b2
-        }
-    }
-
-    /// `psi'(tau) = (1 - e^(-B tau))/B = tau phi_1(-B tau)`.
-    #[inline(always)]
-    fn psi_prime(&self, tau: f64, e: f64) -> f64 {
-        if self.series {
-            tau * phi(1, self.b * tau)
-        } else {
-            (1.0 - e) * self.inv_b
-        }
-    }
-
     /// Feed one sample (absolute time and position, raw input, the direction its switch-model
     /// shift uses). `None`: rejected (time not increasing; state unchanged) or not ready.
     #[inline(always)]
@@ -359,7 +321,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                     let acc = self.acc[j];
                     if acc.active && self.tail >= acc.first {
                         let tau = old.t - acc.anchor;
-                        let psi = self.psi(tau, old.e[j]);
+                        let psi = self.psi.value(tau, old.e[j]);
                         self.acc[j].sums.sub(tau, psi, old.w[j] - acc.w_ref);
                     }
                 }
@@ -430,7 +392,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                         self.acc[j].e = e;
                         slot.e[j] = e;
                         let tau = t - acc.anchor;
-                        let psi = self.psi(tau, e);
+                        let psi = self.psi.value(tau, e);
                         self.acc[j].sums.add(tau, psi, w - acc.w_ref);
                     }
                 }
@@ -478,7 +440,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.direct_sums()
         };
         let (b1, b2) = sums.solve()?;
-        let p1 = self.psi_prime(tau_k, e_k);
+        let p1 = self.psi.prime(tau_k, e_k);
         let velocity = self.acc[self.serving].zv + b1 + b2 * p1;
         let constant = -(b2 + self.b * b1);
         let acceleration = self.a * u_eff - self.b * velocity - constant;

@@ -12,7 +12,7 @@ fn psi_series_and_closed_form_agree() {
         0.0,
         [WindowSlot::default(); 8],
     );
-    assert!(s.series);
+    assert!(s.psi.series());
     let mut c = TimeWindow::new(
         1.0,
         b,
@@ -21,26 +21,26 @@ fn psi_series_and_closed_form_agree() {
         0.0,
         [WindowSlot::default(); 8],
     );
-    assert!(!c.series);
+    assert!(!c.psi.series());
     for &tau in &[0.01, 0.05, 0.1, 0.15] {
         let e = libm::exp(-b * tau);
-        let (ps, pc) = (s.psi(tau, e), c.psi(tau, e));
+        let (ps, pc) = (s.psi.value(tau, e), c.psi.value(tau, e));
         assert!((ps - pc).abs() < 1e-11 * pc, "{tau}: {ps} {pc}");
-        let (qs, qc) = (s.psi_prime(tau, e), c.psi_prime(tau, e));
+        let (qs, qc) = (s.psi.prime(tau, e), c.psi.prime(tau, e));
         assert!((qs - qc).abs() < 1e-12 * qc, "{tau}: {qs} {qc}");
         // psi'' = e^(-B tau): a central difference of psi'.
         let d = 1e-6;
-        let num = (c.psi_prime(tau + d, libm::exp(-b * (tau + d)))
-            - c.psi_prime(tau - d, libm::exp(-b * (tau - d))))
+        let num = (c.psi.prime(tau + d, libm::exp(-b * (tau + d)))
+            - c.psi.prime(tau - d, libm::exp(-b * (tau - d))))
             / (2.0 * d);
         assert!((num - e).abs() < 1e-8, "{num} {e}");
         // psi'' + B psi' = 1 (r'' + B r' = 1 of the design notes).
-        assert!((e + b * c.psi_prime(tau, e) - 1.0).abs() < 1e-14);
+        assert!((e + b * c.psi.prime(tau, e) - 1.0).abs() < 1e-14);
     }
     // B = 0: psi = tau^2/2, psi' = tau.
-    s.b = 0.0;
-    assert_eq!(s.psi(0.2, 1.0), 0.5 * 0.2 * 0.2);
-    assert!((s.psi_prime(0.2, 1.0) - 0.2).abs() < 1e-16);
+    let zero = crate::finite_memory::psi::Psi::new(0.0, 0.001);
+    assert_eq!(zero.value(0.2, 1.0), 0.5 * 0.2 * 0.2);
+    assert!((zero.prime(0.2, 1.0) - 0.2).abs() < 1e-16);
     c.reset();
 }
 

@@ -83,6 +83,7 @@ mod engine;
 mod kernels;
 #[cfg(feature = "alloc")]
 mod observer;
+mod psi;
 mod single;
 #[cfg(feature = "alloc")]
 pub(crate) mod sliding;

@@ -77,6 +77,7 @@
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use super::psi::{psi_f32, psi_prime_f32, series_f32, SERIES_X_F32};
 use super::sums::MIN_SAMPLES;
 use super::FiniteMemoryConfig;
 use crate::estimator::{InputModel, PerOutput};
@@ -89,7 +90,7 @@ pub const F32_MAX_BT: f64 = 3.0;
 /// `6e-8` of two spans, well inside it).
 const SPAN_SLACK: f32 = 1e-6;
 /// `|B tau|` below which `psi`, `psi'` and the step model use their series.
-const SERIES_X: f32 = 0.5;
+const SERIES_X: f32 = SERIES_X_F32;
 
 /// One sample in a [`FiniteMemoryF32`]'s ring (24 bytes): its `tau`, `psi(tau)` and `w` in
 /// each accumulator.
@@ -367,7 +368,7 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
             if acc.active {
                 let tau = acc.tau.value();
                 let w = (acc.y.hi - acc.zp.hi) + (acc.y.lo - acc.zp.lo);
-                let psi = psi(self.b, tau);
+                let psi = psi_f32(self.b, tau);
                 acc.sums.add(tau, psi, w);
                 slot.tau[j] = tau;
                 slot.psi[j] = psi;
@@ -384,7 +385,7 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
         }
         let acc = &self.acc[self.serving];
         let (b1, b2) = acc.sums.solve()?;
-        let velocity = acc.zv + b1 + b2 * psi_prime(self.b, acc.tau.value());
+        let velocity = acc.zv + b1 + b2 * psi_prime_f32(self.b, acc.tau.value());
         let constant = -(b2 + self.b * b1);
         let acceleration = self.a * u_eff - self.b * velocity - constant;
         // The switch model's friction at this sample (the direction its input used), then the
@@ -527,53 +528,6 @@ pub fn check_config_f32(config: &FiniteMemoryConfig) -> Result<(), ParamError> {
     .map(|_| ())
 }
 
-/// `1/(j + 2)!`, `j = 0..9`: `psi = tau^2 sum_j (-x)^j/(j + 2)!` to `f32` precision for
-/// `|x| < 0.5` (`0.5^9/11! = 5e-11`).
-const PSI_SERIES: [f32; 9] = [
-    1.0 / 2.0,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5040.0,
-    1.0 / 40320.0,
-    1.0 / 362880.0,
-    1.0 / 3628800.0,
-];
-
-/// `sum_j (-x)^j c_j` by Horner.
-#[inline(always)]
-fn series(x: f32, c: &[f32]) -> f32 {
-    let mut p = 0.0;
-    for &cj in c.iter().rev() {
-        p = cj - x * p;
-    }
-    p
-}
-
-/// `psi(tau) = (e^(-B tau) - 1 + B tau)/B^2 = tau^2 phi_2(-B tau)` (derivation in `window.rs`).
-#[inline(always)]
-fn psi(b: f32, tau: f32) -> f32 {
-    let x = b * tau;
-    if x.abs() < SERIES_X {
-        tau * tau * series(x, &PSI_SERIES)
-    } else {
-        (libm::expm1f(-x) + x) / (b * b)
-    }
-}
-
-/// `psi'(tau) = (1 - e^(-B tau))/B = tau phi_1(-B tau)`.
-#[inline(always)]
-fn psi_prime(b: f32, tau: f32) -> f32 {
-    let x = b * tau;
-    if x.abs() < SERIES_X {
-        // phi_1 = 1 - x phi_2.
-        tau * (1.0 - x * series(x, &PSI_SERIES))
-    } else {
-        -libm::expm1f(-x) / b
-    }
-}
-
 /// `[e^-x, phi1, phi2, phi3]` at `-x` (`phi.rs`'s `phi_0123` in `f32`): `phi3`'s series for
 /// `x < 0.5` and the recursion `phi_(k-1) = 1/(k-1)! - x phi_k` down, else `expf` and
 /// `phi_(k+1) = (1/k! - phi_k)/x` up.
@@ -591,7 +545,7 @@ fn phi_0123(x: f32) -> [f32; 4] {
             1.0 / 3628800.0,
             1.0 / 39916800.0,
         ];
-        let p3 = series(x, &C);
+        let p3 = series_f32(x, &C);
         let p2 = 0.5 - x * p3;
         let p1 = 1.0 - x * p2;
         [1.0 - x * p1, p1, p2, p3]

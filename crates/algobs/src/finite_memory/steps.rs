@@ -85,7 +85,8 @@
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 
-use super::sums::{psi_of, psi_prime_of, SPAN_SLACK};
+use super::psi::{psi_of, psi_prime_of};
+use super::sums::SPAN_SLACK;
 use super::window::direction_of;
 use super::{FiniteMemoryConfig, FiniteMemoryObserver};
 use crate::estimator::{Estimate, InputModel, Sample, StateEstimator};
@@ -259,16 +260,6 @@ impl LoadStepObserver {
         &self.base
     }
 
-    /// `psi(tau)` (`sums.rs`).
-    fn psi(&self, tau: f64) -> f64 {
-        psi_of(self.b, tau)
-    }
-
-    /// `psi'(tau)`.
-    fn psi_prime(&self, tau: f64) -> f64 {
-        psi_prime_of(self.b, tau)
-    }
-
     /// Record the sample (relative time `t`, position `y`, effective input `u_eff`) in the
     /// detector's window; `false` when its time does not increase (rejected).
     fn record(&mut self, t: f64, y: f64, u_eff: f64) -> bool {
@@ -337,7 +328,7 @@ impl LoadStepObserver {
             self.w.push(s.y - zp);
         }
         for i in 0..self.tau.len() {
-            let p = self.psi(self.tau[i]);
+            let p = psi_of(self.b, self.tau[i]);
             self.psi.push(p);
         }
         zv
@@ -404,7 +395,7 @@ impl LoadStepObserver {
                 // units of T^2 (`psi(tau + D) = psi(D) + psi'(D) tau + e^(-B D) psi(tau)`).
                 let d = -self.tau[i];
                 let e = libm::exp(-self.b * d);
-                let a = [self.psi(d) / (t * t), self.psi_prime(d) / t, e];
+                let a = [psi_of(self.b, d) / (t * t), psi_prime_of(self.b, d) / t, e];
                 let mut xq = [0.0; 3];
                 for r in 0..3 {
                     for s in 0..3 {
@@ -449,7 +440,7 @@ impl LoadStepObserver {
         let from = self.ring.partition_point(|s| s.t <= tc);
         for i in from..self.tau.len() {
             let x = self.x(i);
-            let q = self.psi(self.ring[i].t - tc) / (t * t);
+            let q = psi_of(self.b, self.ring[i].t - tc) / (t * t);
             qq += q * q;
             qr += q * self.residual(&fit.beta, i);
             for k in 0..3 {
@@ -473,7 +464,7 @@ impl LoadStepObserver {
             let x3 = self.x(i);
             let dt = self.ring[i].t - tc;
             let q = if dt > 0.0 {
-                self.psi(dt) / (t * t)
+                psi_of(self.b, dt) / (t * t)
             } else {
                 0.0
             };
@@ -488,7 +479,7 @@ impl LoadStepObserver {
         let l = cholesky(m)?;
         let beta = solve(&l, c);
         let (b1, b2, b3) = (beta[1] / t, beta[2] / (t * t), beta[3] / (t * t));
-        let p1 = self.psi_prime(t_k - tc);
+        let p1 = psi_prime_of(self.b, t_k - tc);
         let velocity = zv + b1 + b3 * p1;
         // Is the step worth its variance? With `g` the velocity's gradient in the scaled
         // coefficients, the stepped velocity's variance is `sigma^2 |L^-1 g|^2`, the plain

@@ -22,25 +22,8 @@ pub(super) const SLIDING_MAX_BT: f64 = 4.6;
 /// here `E^2` stays in the normal range, its sums over `1e7` samples and the solve's products
 /// far from overflow; beyond, the window is re-summed at every sample.
 pub(super) const QUEUE_MAX_BT: f64 = 200.0;
-/// Below this `B T`, `psi` is computed by its series (the closed form cancels).
-pub(super) const SERIES_BT: f64 = 0.05;
-/// Terms of `psi`'s series: `(B tau)^12 / 14!` is below `1e-27` for `B tau <= 0.5`.
-pub(super) const SERIES_TERMS: usize = 12;
 /// Fewest samples a window must hold for an estimate (one more than its unknowns).
 pub const MIN_SAMPLES: usize = 4;
-
-/// `1/(j + 2)!` for the series of `psi`.
-pub(super) const PSI_SERIES: [f64; SERIES_TERMS] = {
-    let mut c = [0.0; SERIES_TERMS];
-    let mut fact = 2.0;
-    let mut j = 0;
-    while j < SERIES_TERMS {
-        c[j] = 1.0 / fact;
-        fact *= (j + 3) as f64;
-        j += 1;
-    }
-    c
-};
 
 /// The nine sums of one accumulator (positions `w` relative to its reference).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -210,33 +193,3 @@ pub struct WindowSlot {
 
 /// The three estimates at the newest sample: velocity, acceleration, constant disturbance.
 pub(crate) type Outputs = [f64; 3];
-
-/// `psi(tau) = (e^(-B tau) - 1 + B tau)/B^2` from `tau` alone (derivation in `window.rs`):
-/// its series `tau^2 sum_j (-B tau)^j/(j + 2)!` for `|B tau| < 0.05`, else `expm1`, so
-/// that neither form cancels (for the estimators that re-sum their window).
-#[cfg(feature = "alloc")]
-#[inline]
-pub(super) fn psi_of(b: f64, tau: f64) -> f64 {
-    let x = b * tau;
-    if x.abs() < SERIES_BT {
-        let mut p = PSI_SERIES[SERIES_TERMS - 1];
-        for c in PSI_SERIES[..SERIES_TERMS - 1].iter().rev() {
-            p = c - x * p;
-        }
-        tau * tau * p
-    } else {
-        (libm::expm1(-x) + x) / (b * b)
-    }
-}
-
-/// `psi'(tau) = (1 - e^(-B tau))/B` from `tau` alone (`tau (1 - B tau/2)` below `1e-8`).
-#[cfg(feature = "alloc")]
-#[inline]
-pub(super) fn psi_prime_of(b: f64, tau: f64) -> f64 {
-    let x = b * tau;
-    if x.abs() < 1e-8 {
-        tau * (1.0 - 0.5 * x)
-    } else {
-        -libm::expm1(-x) / b
-    }
-}

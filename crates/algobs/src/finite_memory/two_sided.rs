@@ -51,7 +51,8 @@
 
 use alloc::vec::Vec;
 
-use super::sums::{psi_of, Sums, MIN_SAMPLES, SPAN_SLACK};
+use super::psi::psi_of;
+use super::sums::{Sums, MIN_SAMPLES, SPAN_SLACK};
 use super::window::direction_of;
 use super::FiniteMemoryConfig;
 use crate::estimator::Sample;

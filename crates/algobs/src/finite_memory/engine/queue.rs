@@ -149,7 +149,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.acc[0].start(index, t, y);
             self.acc[1].active = false;
             self.serving = 0;
-            self.queue.start_back(index, t, 0.0, [0.0; 2], self.inv_b);
+            self.queue
+                .start_back(index, t, 0.0, [0.0; 2], self.psi.inv_b());
             self.last_t = t;
             self.u_prev = u_eff;
         } else {
@@ -173,7 +174,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 self.flip_at_newest(1.0 / e);
             } else {
                 q.back_e = e;
-                let w = w - w_ref + q.c0 + q.zv * self.inv_b * e;
+                let w = w - w_ref + q.c0 + q.zv * self.psi.inv_b() * e;
                 q.back.add(t - q.back_t, e, w);
             }
         }
@@ -198,7 +199,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.acc[0].start(newest, tx, yx);
         let c0 = yx - z.w_ref - z.zp;
         self.queue
-            .start_back(newest, tx, 0.0, [c0, z.zv], self.inv_b);
+            .start_back(newest, tx, 0.0, [c0, z.zv], self.psi.inv_b());
     }
 
     /// The whole window afresh in one response (after its stored directions changed, or
@@ -219,7 +220,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         let x = &mut self.ring.as_mut()[prev(self.head_slot, cap)];
         let w = x.w[0] - r;
         x.e[0] = 1.0;
-        self.queue.start_back(newest, x.t, w, [0.0; 2], self.inv_b);
+        self.queue
+            .start_back(newest, x.t, w, [0.0; 2], self.psi.inv_b());
     }
 
     /// The response `z` afresh from the window's oldest sample through the newest, with `w`,

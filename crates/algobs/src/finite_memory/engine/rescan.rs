@@ -42,7 +42,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             prev_t = t;
             let w = y - self.acc[0].zp;
             let tau = t - first.t;
-            let psi = self.psi(tau, e);
+            let psi = self.psi.value(tau, e);
             let slot = &mut self.ring.as_mut()[i];
             slot.w[0] = w;
             slot.f = f;
@@ -69,7 +69,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 e *= slot.f;
             }
             tau = slot.t - anchor;
-            s.add(tau, self.psi(tau, e), slot.w[k] - w_ref);
+            s.add(tau, self.psi.value(tau, e), slot.w[k] - w_ref);
             i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
         (s, tau, e)
@@ -100,7 +100,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             for _ in 0..self.len() {
                 tau = self.ring.as_ref()[i].t - anchor;
                 e = libm::exp(-self.b * tau);
-                s.add(tau, self.psi(tau, e), 0.0);
+                s.add(tau, self.psi.value(tau, e), 0.0);
                 i = if i + 1 == self.cap { 0 } else { i + 1 };
             }
             (s, tau, e)
@@ -116,7 +116,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             // `B^2 E b2` beside the response, `Gamma = -B b1`.)
             [quad(1.0, -b * e_k), quad(0.0, b * b * e_k), quad(b, 0.0)]
         } else {
-            let p1 = self.psi_prime(tau_k, e_k);
+            let p1 = self.psi.prime(tau_k, e_k);
             [quad(1.0, p1), quad(0.0, e_k), quad(b, 1.0)]
         };
         // (A variance that rounding made negative or NaN: no bound, rather than 0.)
