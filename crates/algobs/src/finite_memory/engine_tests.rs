@@ -4,7 +4,7 @@ use super::*;
 #[test]
 fn psi_series_and_closed_form_agree() {
     let b = 3.0;
-    let mut s = TimeWindow::new(
+    let s = TimeWindow::new(
         1.0,
         b,
         0.001,
