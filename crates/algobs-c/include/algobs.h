@@ -79,7 +79,7 @@
  `ALGOBS_FM_HEADER_BYTES + ALGOBS_FM_SLOT_BYTES * capacity`, with `capacity = 2 * N + 8`
  and `N = round(window / step) + 1` (what `algobs_fm_size` computes).
  */
-#define ALGOBS_FM_HEADER_BYTES 1152
+#define ALGOBS_FM_HEADER_BYTES 1280
 
 /*
  Bytes of one sample's slot in the ring.

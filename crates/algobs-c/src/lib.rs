@@ -73,7 +73,7 @@ pub const ALGOBS_FM_ALIGN: usize = 8;
 /// Bytes of the state's header; the ring of slots follows it. For a static buffer:
 /// `ALGOBS_FM_HEADER_BYTES + ALGOBS_FM_SLOT_BYTES * capacity`, with `capacity = 2 * N + 8`
 /// and `N = round(window / step) + 1` (what `algobs_fm_size` computes).
-pub const ALGOBS_FM_HEADER_BYTES: usize = 1152;
+pub const ALGOBS_FM_HEADER_BYTES: usize = 1280;
 /// Bytes of one sample's slot in the ring.
 pub const ALGOBS_FM_SLOT_BYTES: usize = 72;
 

@@ -91,8 +91,8 @@ pub(crate) fn prep(
         step,
         policy: policy(on_bad_sample)?,
     };
-    prep.check().map_err(|e| value_error(e))?;
-    prep.check_step().map_err(|e| value_error(e))?;
+    prep.check().map_err(value_error)?;
+    prep.check_step().map_err(value_error)?;
     Ok(prep)
 }
 
@@ -206,13 +206,13 @@ fn estimate<'py>(
     )?;
     let mut options = spec
         .options(input_model(input_model_name)?, None)
-        .map_err(|e| value_error(e))?;
+        .map_err(value_error)?;
     // The CLI's --precision, --detect-steps and --two-sided (their checks are the CLI's).
     match precision {
         "f64" => {}
         "f32" => options
             .set_precision(algobs_io::run::Precision::F32)
-            .map_err(|e| value_error(e))?,
+            .map_err(value_error)?,
         other => {
             return Err(PyValueError::new_err(format!(
                 "precision={other:?}: it is \"f64\" or \"f32\""
@@ -223,14 +223,14 @@ fn estimate<'py>(
         let threshold = step_threshold.unwrap_or(algobs::finite_memory::DEFAULT_STEP_THRESHOLD);
         options
             .set_detect_steps(threshold, min_step)
-            .map_err(|e| value_error(e))?;
+            .map_err(value_error)?;
     } else if step_threshold.is_some() || min_step != 0.0 {
         return Err(PyValueError::new_err(
             "step_threshold and min_step go with detect_steps=True",
         ));
     }
     if two_sided {
-        algobs_io::two_sided::check(&options).map_err(|e| value_error(e))?;
+        algobs_io::two_sided::check(&options).map_err(value_error)?;
     }
     // The batch form is the plain f64 observer's: anything else takes the per-sample path.
     let exact = exact
@@ -265,7 +265,7 @@ fn estimate<'py>(
         detached(py, move || {
             if !exact {
                 if let Some(r) = batch::estimate(t, x, u, &options, prep, &mut out) {
-                    return r.map_err(|e| PyErrLater::new(e));
+                    return r.map_err(PyErrLater::new);
                 }
             }
             let window = spec.finite_memory_window();
@@ -276,12 +276,12 @@ fn estimate<'py>(
                 // (Its window may be up to twice the log: checked here, not by the causal pass,
                 // which checks the arrays' lengths first.)
                 if x.len() == t.len() && u.len() == t.len() {
-                    check_window_span(t, window, &prep, true).map_err(|e| PyErrLater::new(e))?;
+                    check_window_span(t, window, &prep, true).map_err(PyErrLater::new)?;
                 }
                 let mut pipe =
                     run_columns(t, x, u, NAMES, 0, options, prep, None, ARRAYS, &mut each)
-                        .map_err(|e| PyErrLater::new(e))?;
-                algobs_io::two_sided::apply(&mut rows, &options).map_err(|e| PyErrLater::new(e))?;
+                        .map_err(PyErrLater::new)?;
+                algobs_io::two_sided::apply(&mut rows, &options).map_err(PyErrLater::new)?;
                 for (k, o) in rows.iter().enumerate() {
                     out.set(k, o);
                 }
@@ -293,7 +293,7 @@ fn estimate<'py>(
                 k += 1;
             };
             let mut pipe = run_columns(t, x, u, NAMES, 0, options, prep, window, ARRAYS, &mut each)
-                .map_err(|e| PyErrLater::new(e))?;
+                .map_err(PyErrLater::new)?;
             Ok(warnings_of(&mut pipe))
         })?
     };
@@ -318,7 +318,7 @@ fn identify<'py>(
     max_gap: Option<f64>,
     on_bad_sample: &str,
 ) -> PyResult<(String, Vec<String>)> {
-    check_gain(gain).map_err(|e| value_error(e))?;
+    check_gain(gain).map_err(value_error)?;
     let prep = prep(
         time_scale,
         position_scale,
@@ -411,7 +411,7 @@ fn read_log<'py>(
         delimiter,
     };
     let log = detached(py, move || {
-        read::read_log_with(&path, &columns, policy).map_err(|e| PyErrLater::new(e))
+        read::read_log_with(&path, &columns, policy).map_err(PyErrLater::new)
     })?;
     Ok((
         log.t.into_pyarray(py),
@@ -439,10 +439,10 @@ fn simulate<'py>(
     amplitude: f64,
     sine_frequency: Option<f64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
-    let params = MotorParams::new(a, b, mu).map_err(|e| value_error(e))?;
+    let params = MotorParams::new(a, b, mu).map_err(value_error)?;
     let mut plant = Plant::new(params);
     plant.offset = offset;
-    plant.validate().map_err(|e| value_error(e))?;
+    plant.validate().map_err(value_error)?;
     let finite_positive = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())

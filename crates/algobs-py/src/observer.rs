@@ -97,7 +97,7 @@ impl Streamer {
         )?;
         let options = spec
             .options(input_model(input_model_name)?, None)
-            .map_err(|e| value_error(e))?;
+            .map_err(value_error)?;
         Ok(Self {
             state: Mutex::new(State {
                 options,

@@ -12,6 +12,9 @@
 //! motor at rest, a log under [`MIN_SPAN`]) nothing is said. Each verdict is a
 //! [`Mismatch`]; the front ends word it with their options.
 
+// `!(x > y)` is meant: it is true for NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::identify::{identify, IdentifyOptions};
 use crate::read::Log;
 use algobs::InputModel;
@@ -161,11 +164,11 @@ impl ModelCheck {
             let degrees = r > 1.0;
             return Some(Mismatch::Degrees { a, given, degrees });
         }
-        if !(r <= FACTOR && r >= 1.0 / FACTOR) {
+        if !(1.0 / FACTOR..=FACTOR).contains(&r) {
             return Some(Mismatch::Scale { a, given });
         }
         let rb = id.b / self.b;
-        if self.b > 0.0 && sure(id.b, id.std.b) && !(rb <= FACTOR && rb >= 1.0 / FACTOR) {
+        if self.b > 0.0 && sure(id.b, id.std.b) && !(1.0 / FACTOR..=FACTOR).contains(&rb) {
             return Some(Mismatch::Viscous {
                 b: id.b,
                 given: self.b,

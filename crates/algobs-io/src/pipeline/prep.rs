@@ -2,6 +2,9 @@
 //! gaps and the heuristics' warnings ([`Preprocessor`]), row by row or over a whole log
 //! ([`prepare`]).
 
+// `!(x > y)` is meant: it is true for NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::read::{BadSamples, Log, Stamp};
 use crate::words::{self, Opt};
 use algobs::params::Num;

@@ -132,7 +132,7 @@ impl<R: Read> CsvRows<R> {
                 column: m.column,
                 role: m.role,
                 found: m.found,
-                hint: m.hint,
+                hint: Box::new(m.hint),
             })
         };
         let idx = [

@@ -307,7 +307,7 @@ pub enum LogError {
         /// The header's columns, comma-separated.
         found: String,
         /// What may be meant ([`row::MissingColumn::hint`]).
-        hint: row::ColumnHint,
+        hint: Box<row::ColumnHint>,
     },
     /// A requested variable is not in a MAT-file.
     #[error(
