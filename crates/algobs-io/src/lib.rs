@@ -68,5 +68,6 @@ pub mod sim;
 pub mod single;
 pub mod stream;
 pub mod two_sided;
+pub mod window;
 pub mod words;
 pub mod write;

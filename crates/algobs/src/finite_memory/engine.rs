@@ -213,18 +213,11 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// the regression absorbs); the fast path starts afresh. `None` when there is no estimate.
     #[cold]
     #[inline(never)]
-    pub(crate) fn backfill_direction(&mut self, d: f64) -> Option<Outputs> {
+    pub(crate) fn backfill_direction(&mut self, d: f64, threshold: f64) -> Option<Outputs> {
         if self.len() < MIN_SAMPLES {
             return None;
         }
-        let mut i = self.tail_slot;
-        for _ in 0..self.len() {
-            let slot = &mut self.ring.as_mut()[i];
-            if slot.dir == 0.0 {
-                slot.dir = d;
-            }
-            i = if i + 1 == self.cap { 0 } else { i + 1 };
-        }
+        self.directions_from_fit(d, threshold);
         if let Some(fast) = &mut self.uniform {
             fast.reset();
         }
@@ -521,7 +514,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// model of phi.rs, `StepModel::input_effect`), the step model set for `h` when it moved
     /// by more than the tolerance.
     #[inline(always)]
-    fn step_input(&mut self, h: f64, u_eff: f64) -> [f64; 4] {
+    pub(super) fn step_input(&mut self, h: f64, u_eff: f64) -> [f64; 4] {
         // (NaN in `self.h` fails the comparison: the first step sets the model.)
         if !((h - self.h).abs() <= STEP_TOLERANCE * self.h) {
             self.set_step(h);
@@ -558,6 +551,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     }
 }
 
+mod backfill;
 #[cfg(feature = "alloc")]
 mod grow;
 mod queue;

@@ -168,3 +168,33 @@ fn the_queue_equals_the_resum() {
         assert!(bound < 1e-8, "{bound}");
     }
 }
+
+/// A first window that holds a reversal: the switch model's directions before its first
+/// estimate come from the window's fit, on both sides of the reversal, so the first
+/// estimates are as good as the later ones (one direction for the whole first window would
+/// bias it until that window had left: 0.24 rad/s at 1.25 s here).
+#[test]
+fn a_reversal_in_the_first_window_is_placed_by_the_fit() {
+    use crate::estimator::{Sample, StateEstimator};
+    use crate::finite_memory::test_motor::sine_log;
+    use crate::finite_memory::{FiniteMemoryConfig, FiniteMemoryObserver};
+    use crate::params::MotorParams;
+    extern crate std;
+    let (a, b, mu) = (61.14, 15.14, 2.0);
+    let times: std::vec::Vec<f64> = (0..4001).map(|k| k as f64 * 1e-3).collect();
+    // From rest, V = 0.9 sin(pi t): the motor reverses near 1 s.
+    let (samples, truth) = sine_log(a, b, &times, 0.0, mu, 0.0, 0.0);
+    for window in [0.3, 1.2] {
+        let config = FiniteMemoryConfig::new(MotorParams::new(a, b, 0.0).unwrap(), window, 1e-3)
+            .with_coulomb(mu);
+        let mut obs = FiniteMemoryObserver::new(config).unwrap();
+        let mut worst: f64 = 0.0;
+        for (s, v) in samples.iter().zip(&truth) {
+            let e = obs.update(Sample::new(s.t, s.position, s.input));
+            if e.ready {
+                worst = worst.max((e.velocity - v).abs());
+            }
+        }
+        assert!(worst < 5e-3, "window {window}: {worst}");
+    }
+}

@@ -277,7 +277,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             // start in motion is not biased for two windows.
             let d1 = direction_of(out[0], self.threshold);
             if d1 != 0.0 {
-                if let Some(o) = self.window.backfill_direction(d1) {
+                if let Some(o) = self.window.backfill_direction(d1, self.threshold) {
                     out = o;
                     newest = d1;
                 }
