@@ -68,6 +68,5 @@ pub mod sim;
 pub mod single;
 pub mod stream;
 pub mod two_sided;
-pub mod window;
 pub mod words;
 pub mod write;

@@ -109,7 +109,7 @@ pub use single::{check_config_f32, FiniteMemoryF32, SlotF32, F32_MAX_BT};
 pub use steps::{LoadStepObserver, CONFIRM, DEFAULT_STEP_THRESHOLD, MIN_AFTER};
 pub use sums::{WindowSlot, MIN_SAMPLES};
 #[cfg(feature = "alloc")]
-pub use two_sided::{two_sided, two_sided_refined, window_fits, TwoSidedEstimate};
+pub use two_sided::{two_sided, two_sided_refined, TwoSidedEstimate};
 #[cfg(feature = "alloc")]
 pub use two_sided_lag::TwoSidedLag;
 pub use window::{direction_of, WindowObserver};

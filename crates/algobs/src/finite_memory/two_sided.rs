@@ -275,50 +275,6 @@ pub fn two_sided(
     Ok(out)
 }
 
-/// The window fits at the samples `at` of one segment (as [`two_sided`]: increasing times,
-/// the switch model's directions given): centred windows (`centred`), or the causal window
-/// ending at each (`[t_k - T, t_k]`, the causal observer's estimate on the same samples, with
-/// its Cramer-Rao factor and its residual). `None` where the window holds too little. For
-/// choosing a window: each fit re-sums its window, so a few hundred samples `at` suffice.
-pub fn window_fits(
-    config: &FiniteMemoryConfig,
-    samples: &[Sample],
-    directions: &[f64],
-    at: &[usize],
-    centred: bool,
-) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
-    assert_eq!(samples.len(), directions.len(), "one direction per sample");
-    let mut fitter = Fitter::new(config)?;
-    let mut slots: Vec<Slot> = Vec::with_capacity(samples.len());
-    for (s, d) in samples.iter().zip(directions) {
-        let slot = fitter.slot(slots.last(), *s, *d)?;
-        slots.push(slot);
-    }
-    let n = slots.len();
-    let span = 2.0 * fitter.half;
-    let mut out = Vec::with_capacity(at.len());
-    for &k in at {
-        let tk = slots[k].sample.t;
-        let (from, to) = if centred {
-            (tk - fitter.half, tk + fitter.half)
-        } else {
-            (tk - span, tk)
-        };
-        let lo = slots[..=k].partition_point(|s| s.sample.t < from);
-        let hi = k + slots[k..].partition_point(|s| s.sample.t <= to) - 1;
-        let fit = if centred {
-            fitter.fit(&slots[lo..=hi], k - lo, lo > 0 || hi + 1 < n)
-        } else if tk - slots[0].sample.t >= 2.0 * fitter.need {
-            // (The causal window: it must span the window, as the observer's does.)
-            fitter.fit(&slots[lo..=k], k - lo, true)
-        } else {
-            None
-        };
-        out.push(fit);
-    }
-    Ok(out)
-}
-
 /// [`two_sided`] from the directions `initial` (e.g. the causal estimate's), then `passes`
 /// more times with the directions of the previous pass's velocities (beyond the config's
 /// direction threshold; a sample without an estimate keeps its direction). Without a Coulomb
