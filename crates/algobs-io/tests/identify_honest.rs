@@ -1,4 +1,4 @@
-//! Identification under position noise (issue 16): the paper's motor (A 61.14, B 15.14,
+//! Identification under position noise: the paper's motor (A 61.14, B 15.14,
 //! Coulomb mu 2, sign friction with Karnopp's stick band), 10 s at 1 kHz, input
 //! `0.9 sin(2 pi 0.5 t) + 0.3 sin(2 pi 3.1 t)` (reversals every second), integrated by
 //! Dormand-Prince with 20 sub-steps per sample (independent of identify's own quadrature),
@@ -167,10 +167,10 @@ fn print(rows: &[Row]) {
     }
 }
 
-/// Issue 16's Done-when: A, B and coulomb each within 2 sd in at least 85 % of the seeds,
-/// the mean bias of A and B within max(0.5 %, 2 standard errors of the mean), every result
-/// plausible. (Before the instrumental variables: B within 2 sd in 0 % of the seeds at
-/// 1e-3, bias of A -3.5 % at 5e-2.)
+/// The intervals hold and the estimate is unbiased: A, B and coulomb each within 2 sd in at
+/// least 85 % of the seeds, the mean bias of A and B within max(0.5 %, 2 standard errors of
+/// the mean), every result plausible (least squares alone fails this:
+/// [`least_squares_alone_fails_the_check`]).
 #[test]
 fn identification_is_unbiased_and_its_intervals_hold_under_noise() {
     let rows: Vec<Row> = [1e-3, 1e-2, 5e-2]
@@ -193,9 +193,8 @@ fn identification_is_unbiased_and_its_intervals_hold_under_noise() {
     }
 }
 
-/// The check can fail: least squares alone (the method before, `instruments: false`)
-/// reproduces the issue's table (B within 2 sd in 0 % of the seeds at 1e-3, A biased -3.5 %
-/// at 5e-2) and fails it.
+/// The check can fail: least squares alone (`instruments: false`) has B within 2 sd in 0 %
+/// of the seeds at 1e-3 and A biased -3.5 % at 5e-2, and fails it.
 #[test]
 fn least_squares_alone_fails_the_check() {
     let o = IdentifyOptions {
@@ -251,7 +250,7 @@ fn a_noise_free_log_gives_the_model() {
 #[test]
 fn the_instruments_simulation_matches_an_independent_integrator() {
     let (log, om) = scenario_truth(0.0, 1);
-    let sim = algobs_io::identify::iv::simulate(
+    let sim = algobs_io::identify::trajectory::simulate(
         &log.t,
         &log.input,
         [A, B, MU, 0.0],
@@ -296,7 +295,8 @@ fn noise_one_is_refused() {
 
 /// The per-direction model (also by instrumental variables): A, B+-, coulomb+- within 2 sd in
 /// at least 85 % of 20 seeds at each noise level, the mean bias of A and B+- within
-/// max(0.5 %, 2 standard errors). (Before: B+- -93 %, coulomb+- +2200 % at 5e-2.)
+/// max(0.5 %, 2 standard errors). (Least squares on the data's directions is off by -93 % in
+/// B+- and +2200 % in coulomb+- at 5e-2.)
 #[test]
 fn the_per_direction_model_is_honest_too() {
     let n = 20u64;

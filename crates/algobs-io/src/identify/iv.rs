@@ -1,183 +1,244 @@
-//! Instrumental variables for the modulating-function equations (see the parent module's
-//! "Noise" section): the noise-free trajectory of a simulated model ([`simulate`]) and the
-//! just-identified IV estimate with a window-clustered sandwich covariance ([`iv_fit`]).
+//! Instrumental variables: the passes after the least-squares start (`gls.rs`).
+//!
+//! Least squares on the windows' equations is biased under position noise, and its intervals
+//! are too narrow. Measured over 60 seeds on the paper's motor (10 s at 1 kHz with reversals,
+//! `tests/identify_honest.rs`), the bias comes almost all from the friction column: the
+//! direction estimate is wrong near every reversal and often elsewhere
+//! (`directions.rs`), and its smoothed copy of the velocity leaks into `B` and `A`
+//! (errors in variables: -3.5 % in `A` at position noise 5e-2). With the true direction
+//! given, least squares is unbiased to 0.2 % (the position noise in `int w' theta` matters
+//! far less). So the passes correct the direction and the instruments, twice, each from the
+//! last estimate:
+//!
+//! 1. **Simulate** the current model `omega' = A V - B omega - mu sign(omega) - c` from the
+//!    input alone (no measured position: [`simulate`], exact per piece, Karnopp's stick).
+//! 2. **Friction column**: `int w sigma` with `sigma` the simulation's direction (and, at
+//!    rest, the fraction `(A V - c)/mu` of `mu` that holds the motor), integrated exactly
+//!    between its switches ([`Simulated::signed_integral`]), except where the data tells
+//!    the direction reliably (the direction velocity more than 3 of its noise standard
+//!    deviations from zero, the noise level from fourth differences,
+//!    [`super::noise_level`]), the simulation is moving and not within 1.5 samples of a
+//!    turn: there the data's sign overrules (a model that drifts from a real motor, as on
+//!    EMPS, where the simulated turns are a few ms off and the simulation's direction alone
+//!    gives Fv 193 instead of 200).
+//! 3. **Instruments** `Z`: the same rows built from the simulated trajectory (noise free, so
+//!    uncorrelated with the equation errors, yet correlated with the regressors), whitened
+//!    like the data's; the just-identified IV estimate `p = (Z'X)^-1 Z'y` ([`iv_fit`]). The
+//!    instruments from a simulated model are the refined IV of Young (Söderström and Stoica,
+//!    *System Identification*, ch. 8): consistent for any instrument model, efficient when
+//!    it is the true one.
+//!
+//! Covariance: the delete-one-window jackknife
+//! `V = (G-1)/G sum_g (p_(g) - p_.)(p_(g) - p_.)'` ([`iv_fit`]), a window-clustered
+//! estimate: the windows share no noise (white position noise, disjoint windows), the three
+//! equations of a window do, and the deterministic model errors (friction at reversals)
+//! enter as scatter over windows. Least squares' `s^2 (X'X)^-1` ignores both. With 20
+//! windows the jackknife is less optimistic than the clustered sandwich (measured over 300
+//! seeds at noise 1e-2: sd over scatter 1.03, 1.03, 0.96 for A, B, coulomb against 1.00,
+//! 0.95, 0.94).
+//!
+//! The model with friction per direction ([`super::PerDirection`]) is identified the same
+//! way, in one pass from the single-friction model's simulation: least squares on the data's
+//! directions gives B per direction -93 % and coulomb per direction +2200 % at noise 5e-2,
+//! since the noisy direction selects the very increments `int w 1{+-} dtheta` it is
+//! computed from.
 
+use super::directions::reliable_directions;
+use super::equations::{equation, per_direction_row, Columns, Equation, System};
+use super::gls::{Fit, Whitening};
 use super::linalg::inverse;
-use super::Modulator;
+use super::modulator::Modulator;
+use super::trajectory::{simulate, Simulated};
+use crate::read::Log;
 use algobs::InputModel;
 
-/// A simulated trajectory ([`simulate`]).
-pub struct Simulated {
-    /// Position at the samples (from 0 at `t[0]`).
-    pub theta: Vec<f64>,
-    /// Velocity at the samples.
-    pub omega: Vec<f64>,
-    /// Where the friction's direction `sigma` changes: `(time, new sigma)`, with the
-    /// Coulomb friction `mu sigma`: `sigma = sign(omega)` in motion, `(A V - c)/mu` at rest
-    /// (Karnopp: the friction that holds the motor, `|sigma| <= 1`); 0 before the first
-    /// entry.
-    pub switches: Vec<(f64, f64)>,
-    /// Where the motion changes between forward, at rest and backward (the times of the
-    /// switches of `sign(omega)`; a change of `sigma` within a stick is not one).
-    pub turns: Vec<f64>,
+/// Instrumental-variable passes after the least-squares start.
+const IV_PASSES: usize = 2;
+
+/// Within this many sample steps of a turn of the simulation, the simulation's direction is
+/// taken over the data's (the sub-sample time of the turn; [`Instruments::mixed_sign`]).
+const TURN_STEPS: f64 = 1.5;
+
+/// Sub-steps per sample interval of the instruments' simulation.
+const IV_SUBSTEPS: usize = 8;
+
+/// What the passes use of the data: the log, its windows' equations, how the input acts
+/// between samples, where the data tells the direction ([`reliable_directions`]) and the
+/// half width (s) around a simulated turn where it does not decide.
+pub(super) struct Instruments<'a> {
+    log: &'a Log,
+    system: &'a System,
+    input_model: InputModel,
+    reliable: Vec<f64>,
+    half: f64,
 }
 
-impl Simulated {
-    /// The direction of motion at each sample, `sign(omega)` (0 at rest).
-    pub fn directions(&self) -> Vec<f64> {
-        self.omega
-            .iter()
-            .map(|&w| if w == 0.0 { 0.0 } else { w.signum() })
-            .collect()
-    }
-
-    /// Whether the motion turns (forward, at rest, backward) in `[t0, t1]`.
-    pub fn turns_within(&self, t0: f64, t1: f64) -> bool {
-        let i = self.turns.partition_point(|&s| s < t0);
-        self.turns.get(i).is_some_and(|&s| s <= t1)
-    }
-
-    /// `sigma` at time `t` (the value of the last switch at or before `t`).
-    pub fn sigma_at(&self, t: f64) -> f64 {
-        match self.switches.partition_point(|&(s, _)| s <= t) {
-            0 => 0.0,
-            i => self.switches[i - 1].1,
+impl<'a> Instruments<'a> {
+    /// For the equations `system` of `log`, with the direction window (s) and the typical step
+    /// `h` (s) of the identification.
+    pub fn new(
+        log: &'a Log,
+        system: &'a System,
+        input_model: InputModel,
+        direction_window: f64,
+        h: f64,
+    ) -> Self {
+        Self {
+            log,
+            system,
+            input_model,
+            reliable: reliable_directions(log, direction_window, h),
+            half: TURN_STEPS * h,
         }
     }
 
-    /// `int_t0^t1 w((s - t0)/(t1 - t0)) sigma(s) ds`, exactly: the sum over the pieces of
-    /// constant `sigma` of `sigma (t1 - t0) (W(u_b) - W(u_a))`, `W` the
-    /// antiderivative of `w` ([`Modulator::antiderivative`]).
-    pub fn signed_integral(&self, md: Modulator, t0: f64, t1: f64) -> f64 {
-        let span = t1 - t0;
-        let first = self.switches.partition_point(|&(t, _)| t <= t0);
-        let mut dir = if first == 0 {
-            0.0
-        } else {
-            self.switches[first - 1].1
-        };
-        let mut ua = 0.0;
-        let mut sum = 0.0;
-        for &(t, d) in &self.switches[first..] {
-            if t >= t1 {
-                break;
+    /// [`IV_PASSES`] passes from the fit `start` in the columns `columns`, each from the last
+    /// estimate; a pass that fails (a model that cannot be simulated, a singular `Z'X`)
+    /// keeps the estimate so far.
+    pub fn refine(&self, columns: Columns, start: Fit) -> Fit {
+        let mut best = start;
+        for _ in 0..IV_PASSES {
+            match self.pass(columns, columns.model(&best.p)) {
+                Some(next) => best = next,
+                None => break,
             }
-            let ub = (t - t0) / span;
-            sum += dir * (md.antiderivative(ub) - md.antiderivative(ua));
-            dir = d;
-            ua = ub;
         }
-        sum += dir * (md.antiderivative(1.0) - md.antiderivative(ua));
-        span * sum
+        best
     }
-}
 
-/// The motor model's velocity and position, simulated from the log's input alone (no
-/// measured position enters), from rest at `t[0]`:
-/// `omega' = A V - B omega - mu sign(omega) - c`, with Karnopp's stick at zero velocity
-/// (a motor at rest stays there while `|A V - c| <= mu`). Each sample interval is cut into
-/// `substeps` pieces over which the input is constant (held: `V[j]`; smooth: the linear
-/// interpolation at the piece's midpoint) and the linear equation is solved exactly,
-/// `omega(tau) = omega_0 e^(-B tau) + u (1 - e^(-B tau)) / B` with `u = A V - c - mu s`; where
-/// it reaches zero, at `tau = ln(1 - B omega_0 / u) / B`, the motor stops, and breaks away
-/// again at once (the other way) if `|A V - c| > mu`. The position is the exact integral
-/// `theta(tau) = theta_0 + u tau / B + (omega_0 - u / B)(1 - e^(-B tau)) / B`. A non-finite
-/// input acts as 0. `None` unless `B > 0` and every value is finite (a model that is not
-/// stable has no bounded trajectory to serve as instrument).
-pub fn simulate(
-    t: &[f64],
-    input: &[f64],
-    [a, b, mu, c]: [f64; 4],
-    model: InputModel,
-    substeps: usize,
-) -> Option<Simulated> {
-    if !(b > 0.0 && a.is_finite() && b.is_finite() && mu.is_finite() && c.is_finite()) {
-        return None;
+    /// One pass: simulate the model `p = [A, B, mu, c]` from the input, build each window's
+    /// equations from the simulated position and direction, and use their rows (whitened
+    /// like the data's) as instruments; the data's rows take the friction direction of
+    /// [`Self::mixed_sign`].
+    fn pass(&self, columns: Columns, p: [f64; 4]) -> Option<Fit> {
+        let (simulated, sim) = self.simulate(p)?;
+        let dir = simulated.directions();
+        let t = &self.log.t;
+        self.fit_windows(p[1], |block, (lo, hi)| {
+            // The data's equations with the simulated friction direction (exact integrals).
+            let raw = block
+                .iter()
+                .zip(&self.system.mods)
+                .map(|(e, &md)| {
+                    columns.row(&Equation {
+                        f_sign: self.mixed_sign(&simulated, md, (lo, hi)),
+                        noise_w2: Vec::new(),
+                        noise_w1: Vec::new(),
+                        ..*e
+                    })
+                })
+                .collect();
+            // The instruments: the same rows of the simulated trajectory.
+            let inst = self
+                .system
+                .mods
+                .iter()
+                .map(|&md| {
+                    let mut e = equation(&sim, &dir, lo, hi, md, self.input_model);
+                    e.f_sign = simulated.signed_integral(md, t[lo], t[hi]);
+                    columns.row(&e)
+                })
+                .collect();
+            (raw, inst)
+        })
     }
-    let n = t.len();
-    let fin = |v: f64| if v.is_finite() { v } else { 0.0 };
-    let m = substeps.max(1);
-    let mut out = Simulated {
-        theta: vec![0.0; n],
-        omega: vec![0.0; n],
-        switches: Vec::new(),
-        turns: Vec::new(),
-    };
-    let mut moving = 0.0f64;
-    let (mut w, mut th, mut dir) = (0.0f64, 0.0f64, 0.0f64);
-    for j in 0..n.saturating_sub(1) {
-        let dt = (t[j + 1] - t[j]) / m as f64;
-        if !(dt > 0.0 && dt.is_finite()) {
-            out.omega[j + 1] = w;
-            out.theta[j + 1] = th;
-            continue;
-        }
-        let (v0, v1) = (fin(input[j]), fin(input[j + 1]));
-        for i in 0..m {
-            let v = match model {
-                InputModel::ZeroOrderHold => v0,
-                InputModel::Smooth => v0 + (i as f64 + 0.5) / m as f64 * (v1 - v0),
+
+    /// The model with friction per direction, in one pass with the single-friction model `p`
+    /// as the instruments' simulation (any instrument model keeps IV consistent). The
+    /// direction of the data's rows is the simulation's, overruled by the data's sign as in
+    /// [`Self::mixed_sign`] (per sample: the forward/backward shares of `int w 1{+-} dtheta`
+    /// and `int w 1{+-}` need one); the instruments' rows use the simulation's own direction
+    /// and trajectory.
+    pub fn per_direction(&self, p: [f64; 4]) -> Option<Fit> {
+        let (simulated, sim) = self.simulate(p)?;
+        let own = simulated.directions();
+        let mixed: Vec<f64> = (0..self.log.len())
+            .map(|i| {
+                self.data_sign(&simulated, i, own[i] != 0.0)
+                    .unwrap_or(own[i])
+            })
+            .collect();
+        let mods = &self.system.mods;
+        self.fit_windows(p[1], |_, (lo, hi)| {
+            let rows = |log: &Log, dir: &[f64]| {
+                mods.iter()
+                    .map(|&md| per_direction_row(&equation(log, dir, lo, hi, md, self.input_model)))
+                    .collect()
             };
-            let start = t[j] + i as f64 * dt;
-            let mut left = dt;
-            // At most: run to a stop, break away, run on.
-            for _ in 0..3 {
-                if left <= 0.0 {
-                    break;
-                }
-                let net = a * v - c;
-                let s = if w != 0.0 {
-                    w.signum()
-                } else if net.abs() <= mu {
-                    0.0
-                } else {
-                    net.signum()
-                };
-                // At rest the friction balances the drive: mu sigma + c = A V.
-                let sigma = if s != 0.0 {
-                    s
-                } else if mu > 0.0 {
-                    net / mu
-                } else {
-                    0.0
-                };
-                if sigma != dir {
-                    out.switches.push((start + dt - left, sigma));
-                    dir = sigma;
-                }
-                if s != moving {
-                    out.turns.push(start + dt - left);
-                    moving = s;
-                }
-                if s == 0.0 {
-                    break;
-                }
-                let u = a * v - c - mu * s;
-                // Time to reach zero velocity, when the drive u opposes the motion.
-                let stop = if u * s < 0.0 {
-                    (1.0 - b * w / u).ln() / b
-                } else {
-                    f64::INFINITY
-                };
-                let tau = stop.min(left);
-                let e = (-b * tau).exp();
-                th += u * tau / b + (w - u / b) * (1.0 - e) / b;
-                w = if stop <= left {
-                    0.0
-                } else {
-                    w * e + u * (1.0 - e) / b
-                };
-                left -= tau;
-            }
-        }
-        out.omega[j + 1] = w;
-        out.theta[j + 1] = th;
+            (rows(self.log, &mixed), rows(&sim, &own))
+        })
     }
-    out.theta
-        .iter()
-        .chain(&out.omega)
-        .all(|v| v.is_finite())
-        .then_some(out)
+
+    /// The model `p` simulated from the log's input, and as a log (its position for the
+    /// log's).
+    fn simulate(&self, p: [f64; 4]) -> Option<(Simulated, Log)> {
+        let log = self.log;
+        let simulated = simulate(&log.t, &log.input, p, self.input_model, IV_SUBSTEPS)?;
+        let sim = Log::from_columns(log.t.clone(), simulated.theta.clone(), log.input.clone());
+        Some((simulated, sim))
+    }
+
+    /// The IV fit of the windows whose data's rows and instruments' rows `rows` gives (for a
+    /// window's equations and span), each window whitened for the viscous coefficient `b`;
+    /// `None` where it is singular or not finite.
+    fn fit_windows(
+        &self,
+        b: f64,
+        rows: impl Fn(&[Equation], (usize, usize)) -> (Vec<Vec<f64>>, Vec<Vec<f64>>),
+    ) -> Option<Fit> {
+        let mut blocks = Vec::with_capacity(self.system.spans.len());
+        for (block, span) in self.system.windows() {
+            let l = Whitening::of(block, b)?;
+            let (raw, inst) = rows(block, span);
+            blocks.push(Block {
+                x: l.rows(&raw),
+                z: l.rows(&inst),
+                y: l.lhs(block),
+            });
+        }
+        let (p, cov, rms, y_rms) = iv_fit(&blocks)?;
+        p.iter().all(|v| v.is_finite()).then_some(Fit {
+            p,
+            cov,
+            residual_rms: rms,
+            relative_residual: rms / y_rms,
+        })
+    }
+
+    /// The data's sign at sample `i` where it overrules the simulation, which is `moving`
+    /// there: where it is reliable and the simulation does not turn within `half` of it.
+    fn data_sign(&self, sim: &Simulated, i: usize, moving: bool) -> Option<f64> {
+        let (d, t) = (self.reliable[i], self.log.t[i]);
+        (!d.is_nan() && moving && !sim.turns_within(t - self.half, t + self.half)).then_some(d)
+    }
+
+    /// `int w sigma` over the window `lo..=hi` for the friction direction that takes the
+    /// data's sign where it is reliable and the simulation's `sigma` elsewhere: the
+    /// simulation's exact integral plus the trapezoid of `w (sign - sigma_sim)` at the samples
+    /// where the data decides ([`Self::data_sign`]; zero wherever the two agree, so exact
+    /// there). Within `half` ([`TURN_STEPS`] sample steps) of a turn of the simulation, and
+    /// while the simulation is at rest, the simulation decides: the data's sign cannot place
+    /// a turn within a sample nor tell the friction that holds a motor at rest, and its
+    /// trapezoid would bring back the quadrature error the exact integral removes. Elsewhere
+    /// a reliable data sign overrules the simulation (a model that drifts from the motor, as
+    /// on a real rig: on EMPS the two disagree on about 6 samples around each of the 32
+    /// simulated turns, all within 10 ms of one).
+    fn mixed_sign(&self, sim: &Simulated, md: Modulator, (lo, hi): (usize, usize)) -> f64 {
+        let t = &self.log.t;
+        let (t0, t1) = (t[lo], t[hi]);
+        let span = t1 - t0;
+        let diff = |i: usize| {
+            let own = sim.sigma_at(t[i]);
+            match self.data_sign(sim, i, own.abs() >= 1.0) {
+                Some(d) => md.eval(((t[i] - t0) / span).clamp(0.0, 1.0)).0 * (d - own),
+                None => 0.0,
+            }
+        };
+        let corr: f64 = (lo..hi)
+            .map(|j| 0.5 * (diff(j) + diff(j + 1)) * (t[j + 1] - t[j]))
+            .sum();
+        sim.signed_integral(md, t0, t1) + corr
+    }
 }
 
 /// An IV fit: estimate, covariance, residual RMS, RMS of `y`.
@@ -301,121 +362,11 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    #[test]
-    fn simulation_follows_the_closed_forms() {
-        let t: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-3).collect();
-        // No friction, constant input: omega = (A V / B) (1 - e^(-B t)),
-        // theta = (A V / B) (t - (1 - e^(-B t)) / B).
-        let (a, b, v) = (60.0, 15.0, 0.5);
-        let sim = simulate(
-            &t,
-            &vec![v; t.len()],
-            [a, b, 0.0, 0.0],
-            InputModel::Smooth,
-            8,
-        )
-        .unwrap();
-        let (th, om) = (&sim.theta, &sim.omega);
-        for k in [10, 500, 2000] {
-            let tk = t[k];
-            let w = a * v / b * (1.0 - (-b * tk).exp());
-            let x = a * v / b * (tk - (1.0 - (-b * tk).exp()) / b);
-            assert!((om[k] - w).abs() < 1e-12 * (1.0 + w), "{k} {} {w}", om[k]);
-            assert!((th[k] - x).abs() < 1e-12 * (1.0 + x), "{k} {} {x}", th[k]);
-        }
-        // Coulomb friction and an offset lower the steady state to (A V - mu - c) / B.
-        let om = simulate(
-            &t,
-            &vec![v; t.len()],
-            [a, b, 2.0, 1.0],
-            InputModel::Smooth,
-            8,
-        )
-        .unwrap()
-        .omega;
-        assert!((om[2000] - (a * v - 3.0) / b).abs() < 1e-9, "{}", om[2000]);
-        // Backward drive: the friction opposes the motion, -(A V - mu) / B.
-        let om = simulate(
-            &t,
-            &vec![-v; t.len()],
-            [a, b, 2.0, 0.0],
-            InputModel::Smooth,
-            8,
-        )
-        .unwrap()
-        .omega;
-        assert!((om[2000] + (a * v - 2.0) / b).abs() < 1e-9, "{}", om[2000]);
-        // A drive below the Coulomb level leaves the motor at rest (Karnopp).
-        let om = simulate(
-            &t,
-            &vec![0.03; t.len()],
-            [a, b, 2.0, 0.0],
-            InputModel::Smooth,
-            8,
-        )
-        .unwrap()
-        .omega;
-        assert!(om.iter().all(|&w| w == 0.0));
-        // Held input: the interval [t_j, t_j+1) sees V[j]; a unit step at sample 1000 moves
-        // the motor from t[1000] on, a smooth input half an interval earlier.
-        let step: Vec<f64> = (0..t.len())
-            .map(|k| if k >= 1000 { 1.0 } else { 0.0 })
-            .collect();
-        let zoh = simulate(&t, &step, [a, b, 0.0, 0.0], InputModel::ZeroOrderHold, 8)
-            .unwrap()
-            .omega;
-        let smooth = simulate(&t, &step, [a, b, 0.0, 0.0], InputModel::Smooth, 8)
-            .unwrap()
-            .omega;
-        assert_eq!(zoh[1000], 0.0);
-        assert!(smooth[1000] > 0.0 && zoh[1001] > smooth[1000]);
-        let w = a / b * (1.0 - (-b * 1e-3f64).exp());
-        assert!((zoh[1001] - w).abs() < 1e-12, "{} {w}", zoh[1001]);
-        // A reversal: forward under +V until t = 1, then -V: the motor stops where
-        // omega(1) e^(-B tau) + u (1 - e^(-B tau)) / B = 0 with u = -A V - mu, and breaks away
-        // backward at once.
-        let rev: Vec<f64> = t.iter().map(|&x| if x < 1.0 { v } else { -v }).collect();
-        let mu = 2.0;
-        let sim = simulate(&t, &rev, [a, b, mu, 0.0], InputModel::ZeroOrderHold, 8).unwrap();
-        let w1 = sim.omega[1000];
-        let u = -a * v - mu;
-        let stop = 1.0 + (1.0 - b * w1 / u).ln() / b;
-        assert_eq!(sim.switches.len(), 2, "{:?}", sim.switches);
-        assert_eq!(sim.switches[0], (0.0, 1.0));
-        assert!(
-            (sim.switches[1].0 - stop).abs() < 1e-12,
-            "{:?} {stop}",
-            sim.switches
-        );
-        assert_eq!(sim.switches[1].1, -1.0);
-        assert_eq!(sim.turns, vec![sim.switches[0].0, sim.switches[1].0]);
-        assert!(sim.turns_within(stop - 1e-9, stop + 1e-9) && !sim.turns_within(0.5, 0.9));
-        let x = (-b * (stop - 1.0)).exp();
-        assert!((w1 * x + u * (1.0 - x) / b).abs() < 1e-12);
-        // The signed integral over a window around the reversal, against a fine midpoint sum.
-        let md = Modulator { a: 3, b: 6 };
-        let (t0, t1) = (0.7, 1.3);
-        let fine = 200_000;
-        let brute: f64 = (0..fine)
-            .map(|i| {
-                let u = (i as f64 + 0.5) / fine as f64;
-                let s = if t0 + u * (t1 - t0) < stop { 1.0 } else { -1.0 };
-                md.eval(u).0 * s
-            })
-            .sum::<f64>()
-            * (t1 - t0)
-            / fine as f64;
-        let exact = sim.signed_integral(md, t0, t1);
-        assert!((exact - brute).abs() < 1e-9, "{exact} {brute}");
-        // An unstable model has no instrument.
-        assert!(simulate(&t, &step, [a, -1.0, 0.0, 0.0], InputModel::Smooth, 8).is_none());
-    }
-
     /// `y = 2 x1 - 3 x2 + e`, with `x2` measured with an error correlated with `e` (errors in
     /// variables) and the noise shared within windows of 3 rows: IV with the error-free `x2`
-    /// as instrument is unbiased where least squares is not, and the window jackknife
-    /// jackknife matches the scatter over repetitions (a factor `1/(G-1)` for `(G-1)/G`, or
-    /// rows left out one at a time instead of windows, would not).
+    /// as instrument is unbiased where least squares is not, and the window jackknife matches
+    /// the scatter over repetitions (a factor `1/(G-1)` for `(G-1)/G`, or rows left out one
+    /// at a time instead of windows, would not).
     #[test]
     fn iv_is_unbiased_and_its_jackknife_matches_the_scatter() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);

@@ -1,5 +1,6 @@
-//! Small dense least squares (a handful of unknowns): written here because the systems are at
-//! most 4x4 and a linear-algebra dependency would be larger than the code.
+//! Small dense linear algebra for identification (a handful of unknowns): Cholesky, forward
+//! substitution, least squares and the inverse, written here because the systems are at most
+//! 5x5 and a linear-algebra dependency would be larger than the code.
 
 /// The Cholesky factor `L` (`m = L L'`) of a symmetric positive definite matrix; `None` when
 /// a pivot is not positive beyond rounding (numerically singular) or not a number.
@@ -24,15 +25,21 @@ pub fn cholesky(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     Some(l)
 }
 
+/// Solve `L z = v` for a lower triangular `L` (forward substitution).
+pub fn forward(l: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
+    let mut z = vec![0.0; v.len()];
+    for i in 0..v.len() {
+        z[i] = (v[i] - (0..i).map(|j| l[i][j] * z[j]).sum::<f64>()) / l[i][i];
+    }
+    z
+}
+
 /// Solve the symmetric positive definite system `m x = b` by Cholesky; `None` when `m` is not
 /// positive definite (numerically singular).
 pub fn cholesky_solve(m: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
     let l = cholesky(m)?;
-    let mut y = vec![0.0; n];
-    for i in 0..n {
-        y[i] = (b[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
-    }
+    let y = forward(&l, b);
     let mut x = vec![0.0; n];
     for i in (0..n).rev() {
         x[i] = (y[i] - (i + 1..n).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
