@@ -1,5 +1,5 @@
 //! `identify` and `estimate --identify` refuse a model that is physically impossible or that
-//! the log does not support (issue 16), with the reason and what data would help, and every
+//! the log does not support, with the reason and what data would help, and every
 //! option a hint names exists.
 
 use algobs::MotorParams;
@@ -21,7 +21,7 @@ fn input(t: f64) -> f64 {
     0.9 * (2.0 * PI * 0.5 * t).sin() + 0.3 * (2.0 * PI * 3.1 * t).sin()
 }
 
-/// Issue 16's scenario (A 61.14, B 15.14, Coulomb 2, 10 s at 1 kHz, reversals) with position
+/// The paper's motor (A 61.14, B 15.14, Coulomb 2), 10 s at 1 kHz with reversals, with position
 /// noise `noise`, the input column multiplied by `input_sign`, as CSV at `path`.
 fn write_log(path: &Path, noise: f64, input_sign: f64) {
     let plant = Plant::new(MotorParams::new(61.14, 15.14, 2.0).unwrap());

@@ -1,4 +1,4 @@
-//! One row parser for `estimate` and `stream` (issue 11): a CSV with a quoted header, a UTF-8
+//! One row parser for `estimate` and `stream`: a CSV with a quoted header, a UTF-8
 //! byte-order mark, CRLF line ends, quoted and padded fields and extra columns (one holding
 //! a quoted comma) gives the same output through both commands, and the same as the plain CSV.
 

@@ -1,6 +1,6 @@
-//! The firmware scenario (`algobs compare --scenario firmware`, issue 15): the ordering
-//! claims of its table, with margins, and the issue's first table reproduced where its
-//! definitions are the same.
+//! The firmware scenario (`algobs compare --scenario firmware`): the ordering claims of its
+//! table, with margins, and the reference table of the firmware estimators' errors
+//! reproduced where its definitions are the same.
 
 use algobs_lab::compare::firmware::{self, FirmwareRow};
 
@@ -18,7 +18,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 #[test]
-fn the_table_s_ordering_and_the_issue_s_numbers() {
+fn the_table_s_ordering_and_the_reference_numbers() {
     let rows = firmware::run(|_| {});
     println!("{}", firmware::markdown(&rows));
     let [w02, w05, w10] = ["window 0.02", "window 0.05", "window 0.1 "].map(|w| row(&rows, FM, w));
@@ -41,8 +41,8 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
     assert!(w10[2] < best_default(2) / 4.0, "{w10:?} {defaults:?}");
     assert!(w10[2] < best_tuned(2) / 4.0, "{w10:?} {tuned:?}");
     // After the load step the 0.05 s window beats every firmware default, but not by half
-    // (measured 1.74e-2 against moteus' 2.43e-2: the issue's target is not met without a
-    // step detector).
+    // (measured 1.74e-2 against moteus' 2.43e-2: half is not met without a step
+    // detector).
     assert!(w05[1] < 0.8 * best_default(1), "{w05:?} {defaults:?}");
     // A long window wins the creep and loses the load step; a short one loses both.
     assert!(w10[2] < w05[2] / 2.0 && w05[2] < w02[2] / 3.0);
@@ -82,10 +82,10 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
     for (t, d) in tuned.iter().zip(&defaults) {
         assert!(geo(t) <= geo(d) + 1e-12, "{t:?} {d:?}");
     }
-    // The issue's first table (load-step and creep columns: the same definitions) within 5 %:
+    // The reference table (load-step and creep columns: the same definitions) within 5 %:
     // algobs' windows, moteus at its default, and the textbook ODrive and SimpleFOC variants
     // it was measured with.
-    let issue: [(&str, &str, [f64; 2]); 6] = [
+    let reference: [(&str, &str, [f64; 2]); 6] = [
         (FM, "window 0.02", [1.75e-2, 2.38e-2]),
         (FM, "window 0.05", [1.73e-2, 5.22e-3]),
         (FM, "window 0.1 ", [4.56e-2, 2.32e-3]),
@@ -101,9 +101,9 @@ fn the_table_s_ordering_and_the_issue_s_numbers() {
             [4.65e-2, 3.21e-2],
         ),
     ];
-    for (name, setting, [load, creep]) in issue {
+    for (name, setting, [load, creep]) in reference {
         let r = row(&rows, name, setting);
-        // (The 0.1 s window's creep: 1.77e-3 here against the issue's 2.32e-3; see the report.)
+        // (The 0.1 s window's creep: 1.77e-3 here against the reference's 2.32e-3; see the report.)
         if setting != "window 0.1 " {
             assert!(rel(r[2], creep) < 0.05, "{name} {setting}: creep {r:?}");
         }

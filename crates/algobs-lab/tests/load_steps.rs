@@ -1,7 +1,7 @@
 //! `--detect-steps` ([`LoadStepObserver`]) on the firmware scenario of
 //! `compare --scenario firmware` (8 kHz, 8192 counts per revolution, the paper's motor with
 //! `mu = 2`, a 6 rad/s^2 load on [2.5, 3.2) s, a creep at ~0.1 rad/s): velocity RMS per phase
-//! against the plain window and the firmware estimators at their defaults (issue 15's target:
+//! against the plain window and the firmware estimators at their defaults (the target:
 //! with one setting for the whole log, a third of the best firmware default in the reversals
 //! and the creep, half after the load step), the detection delay of both load edges, and the
 //! detections elsewhere (false alarms). Run with `--nocapture` to see the numbers.

@@ -17,8 +17,8 @@
 //! computes in `f32`; this is `f64` (the same arithmetic otherwise).
 //!
 //! [`OdrivePll::with_continuous_detector`] replaces `floor(pos)` by `pos` in the phase detector:
-//! the textbook PLL, not the firmware. It reproduces the ODrive row of issue 15's first table
-//! (to 2 %); the firmware's detector does not.
+//! the textbook PLL, not the firmware. It reproduces the ODrive row of the firmware scenario's
+//! reference table (`tests/firmware.rs`, to 2 %); the firmware's detector does not.
 
 use algobs::{Estimate, Sample, StateEstimator};
 

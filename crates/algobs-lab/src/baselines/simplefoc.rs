@@ -15,9 +15,9 @@
 //!
 //! [`SimpleFocVelocity::every_sample`] instead differences every sample (`(theta_k -
 //! theta_(k-1)) / (t_k - t_(k-1))`, held reference dropped): the textbook `delta theta / delta t`,
-//! not the firmware. It reproduces the SimpleFOC row of issue 15's first table (to 1 %); the
-//! firmware's held reference does not. At 8 kHz and a few rad/s an
-//! 8192-count encoder changes by 0, 1 or 2 counts per sample, and the firmware's
+//! not the firmware. It reproduces the SimpleFOC row of the firmware scenario's reference
+//! table (`tests/firmware.rs`, to 1 %); the firmware's held reference does not. At 8 kHz and
+//! a few rad/s an 8192-count encoder changes by 0, 1 or 2 counts per sample, and the firmware's
 //! `q / (time between count changes)`, held between changes, averages `1 / m` over the count
 //! intervals `m`: it reads high by Jensen's inequality where the counts change every one or two
 //! samples.

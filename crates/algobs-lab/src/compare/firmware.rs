@@ -1,7 +1,7 @@
 //! `algobs compare --scenario firmware`: algobs' finite-memory observer against the velocity
 //! estimators of motor-controller firmware (ODrive, moteus, SimpleFOC; [`crate::baselines`]),
 //! on their own ground: a quantized encoder at a drive's loop rate, slow creep, direction
-//! reversals, and a load torque the model does not know (issue 15).
+//! reversals, and a load torque the model does not know.
 //!
 //! The log ([`log`]): the paper's motor (`A = 61.14`, `B = 15.14`, Coulomb `mu = 2`, Karnopp
 //! stick-slip), sampled at 8 kHz for 8 s from rest at 0, by an encoder of 8192 counts per
@@ -16,8 +16,8 @@
 //!
 //! The firmware rows follow each firmware's source (see [`crate::baselines`]); for ODrive and
 //! SimpleFOC a row "not the firmware" also gives the textbook variant at the default (a
-//! continuous phase detector; a difference every sample), which reproduces the issue's first
-//! table (to 2 %) where the firmware's own logic does not.
+//! continuous phase detector; a difference every sample), which reproduces the reference
+//! table (`tests/firmware.rs`, to 2 %) where the firmware's own logic does not.
 //!
 //! Rows: algobs' causal finite-memory observer as `algobs estimate --mu 2 --window W` runs it
 //! (smooth input, direction threshold 0, f64) for `W` = 0.02, 0.05, 0.1 s, and the same in
@@ -49,7 +49,7 @@ pub const LOAD: Load = Load::Window {
     value: 6.0,
 };
 /// The windows of the rows with `--detect-steps` (s): 0.08 s is the one setting that meets
-/// issue 15's target in every phase (`tests/load_steps.rs`).
+/// the target in every phase (`tests/load_steps.rs`).
 pub const DETECT_WINDOWS: [f64; 3] = [0.05, 0.08, 0.1];
 /// The finite-memory windows compared (s).
 pub const WINDOWS: [f64; 3] = [0.02, 0.05, 0.1];
@@ -195,7 +195,7 @@ pub fn firmware(which: usize, (x, y): (f64, f64)) -> Box<dyn StateEstimator> {
     }
 }
 
-/// The textbook variant the issue's first table was measured with, at the default: ODrive's
+/// The textbook variant the reference table was measured with, at the default: ODrive's
 /// PLL with a continuous phase detector, SimpleFOC differencing every sample (moteus: none).
 fn textbook(which: usize) -> Option<(&'static str, Box<dyn StateEstimator>)> {
     match which {

@@ -1,6 +1,6 @@
 //! `algobs compare --scenario offline`: `estimate --two-sided` against the Kalman filter's
-//! Rauch-Tung-Striebel smoother given the same A and B, on the three logs of issue 16's
-//! PyNumDiff table (`scripts/compare_pynumdiff.py`, which compares the model-free
+//! Rauch-Tung-Striebel smoother given the same A and B, on the three logs of the
+//! PyNumDiff comparison (`scripts/compare_pynumdiff.py`, which compares the model-free
 //! differentiators of PyNumDiff and scipy and needs Python; this scenario needs nothing but
 //! algobs and runs in seconds).
 //!
