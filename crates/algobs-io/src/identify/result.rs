@@ -279,3 +279,43 @@ impl IdentifyOptions {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_friction_is_one_of_its_two_forms() {
+        let fit = |n: usize| Fit {
+            p: (1..=n).map(|i| i as f64).collect(),
+            cov: vec![vec![1.0; n]; n],
+            residual_rms: 0.0,
+            relative_residual: 0.0,
+        };
+        let apart = Identification::from_fit(fit(4), Columns::Separate, 8, [0.5, 0.5], None);
+        let fields = |id: &Identification| (id.coulomb, id.offset, id.coulomb_plus_offset);
+        assert_eq!(fields(&apart), (Some(3.0), Some(4.0), None));
+        assert_eq!(
+            apart.friction(),
+            Some(Friction::Separate {
+                coulomb: 3.0,
+                offset: 4.0
+            })
+        );
+        let one = Identification::from_fit(fit(3), Columns::Combined, 8, [0.01, 0.99], None);
+        assert_eq!(fields(&one), (None, None, Some(3.0)));
+        assert_eq!(
+            one.friction(),
+            Some(Friction::Combined {
+                coulomb_plus_offset: 3.0
+            })
+        );
+        assert!(one.std.coulomb.is_nan() && one.std.offset == 1.0);
+        assert!(one.note.as_deref().unwrap().ends_with("(backward)"));
+        let neither = Identification {
+            coulomb_plus_offset: Some(1.0),
+            ..apart
+        };
+        assert_eq!(neither.friction(), None);
+    }
+}
