@@ -27,23 +27,8 @@ fn text(rows: &[[f64; 4]]) -> String {
 
 /// Velocity RMS against the truth over the rows at `t >= from` (every one estimated).
 fn rms_from(out: &Output, truth: &[[f64; 4]], from: f64) -> f64 {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let rows = fields(&String::from_utf8_lossy(&out.stdout));
-    assert_eq!(rows.len(), truth.len());
-    let (mut s, mut n) = (0.0, 0);
-    for (f, r) in rows.iter().zip(truth) {
-        if r[0] >= from {
-            assert_eq!(f[5], "1", "no estimate at t = {}", r[0]);
-            let e = f[3].parse::<f64>().unwrap() - r[3];
-            s += e * e;
-            n += 1;
-        }
-    }
-    (s / n as f64).sqrt()
+    assert_eq!(fields(&String::from_utf8_lossy(&out.stdout)).len(), truth.len());
+    velocity_rms(out, truth, 1.0, from)
 }
 
 fn log_1khz() -> Vec<[f64; 4]> {
