@@ -27,7 +27,10 @@ fn text(rows: &[[f64; 4]]) -> String {
 
 /// Velocity RMS against the truth over the rows at `t >= from` (every one estimated).
 fn rms_from(out: &Output, truth: &[[f64; 4]], from: f64) -> f64 {
-    assert_eq!(fields(&String::from_utf8_lossy(&out.stdout)).len(), truth.len());
+    assert_eq!(
+        fields(&String::from_utf8_lossy(&out.stdout)).len(),
+        truth.len()
+    );
     velocity_rms(out, truth, 1.0, from)
 }
 

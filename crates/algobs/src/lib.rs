@@ -79,6 +79,7 @@ pub mod estimator;
 pub mod finite_memory;
 pub mod friction;
 pub mod growing_window;
+pub mod linalg;
 pub mod params;
 mod phi;
 mod quadrature;

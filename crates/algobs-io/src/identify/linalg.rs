@@ -3,34 +3,20 @@
 //! 5x5 and a linear-algebra dependency would be larger than the code.
 
 /// The Cholesky factor `L` (`m = L L'`) of a symmetric positive definite matrix; `None` when
-/// a pivot is not positive beyond rounding (numerically singular) or not a number.
+/// a pivot is not positive beyond rounding (numerically singular) or not a number
+/// ([`algobs::linalg::cholesky`], on rows).
 pub fn cholesky(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     let n = m.len();
-    let mut l = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for j in 0..=i {
-            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
-            if i == j {
-                let d = m[i][i] - s;
-                let tiny = 1e-14 * m[i][i].abs().max(f64::MIN_POSITIVE);
-                if d.is_nan() || d <= tiny {
-                    return None;
-                }
-                l[i][i] = d.sqrt();
-            } else {
-                l[i][j] = (m[i][j] - s) / l[j][j];
-            }
-        }
-    }
-    Some(l)
+    let mut flat: Vec<f64> = m.iter().flat_map(|r| r.iter().copied()).collect();
+    algobs::linalg::cholesky(&mut flat, n).then(|| flat.chunks(n).map(<[f64]>::to_vec).collect())
 }
 
 /// Solve `L z = v` for a lower triangular `L` (forward substitution).
 pub fn forward(l: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
-    let mut z = vec![0.0; v.len()];
-    for i in 0..v.len() {
-        z[i] = (v[i] - (0..i).map(|j| l[i][j] * z[j]).sum::<f64>()) / l[i][i];
-    }
+    let n = v.len();
+    let flat: Vec<f64> = l.iter().flat_map(|r| r.iter().copied()).collect();
+    let mut z = v.to_vec();
+    algobs::linalg::forward(&flat, n, &mut z);
     z
 }
 
@@ -38,12 +24,13 @@ pub fn forward(l: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
 /// positive definite (numerically singular).
 pub fn cholesky_solve(m: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
-    let l = cholesky(m)?;
-    let y = forward(&l, b);
-    let mut x = vec![0.0; n];
-    for i in (0..n).rev() {
-        x[i] = (y[i] - (i + 1..n).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
+    let mut l: Vec<f64> = m.iter().flat_map(|r| r.iter().copied()).collect();
+    if !algobs::linalg::cholesky(&mut l, n) {
+        return None;
     }
+    let mut x = b.to_vec();
+    algobs::linalg::forward(&l, n, &mut x);
+    algobs::linalg::backward(&l, n, &mut x);
     Some(x)
 }
 

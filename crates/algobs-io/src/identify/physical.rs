@@ -24,7 +24,7 @@ pub struct Physical {
 
 /// A gain (force or torque per unit of input) that is not a finite number > 0.
 #[derive(Debug, thiserror::Error)]
-#[error("--gain {} must be a finite number > 0", algobs::params::Num(*_0))]
+#[error("{} must be a finite number > 0", crate::words::value(crate::words::Opt::Gain, algobs::params::Num(*_0)))]
 pub struct BadGain(pub f64);
 
 /// Check a gain for [`Identification::physical`], when given.

@@ -624,39 +624,15 @@ impl StateEstimator for LoadStepObserver {
 }
 
 /// The Cholesky factor `L` (`L L' = m`) of a symmetric positive definite matrix; `None` when
-/// it is not (to rounding).
-fn cholesky<const N: usize>(m: [[f64; N]; N]) -> Option<[[f64; N]; N]> {
-    let mut l = [[0.0; N]; N];
-    for i in 0..N {
-        for j in 0..=i {
-            let mut s = m[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if !(s > 1e-14 * m[i][i]) {
-                    return None;
-                }
-                l[i][i] = libm::sqrt(s);
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
-    }
-    Some(l)
+/// it is not (to rounding): [`crate::linalg::cholesky`].
+fn cholesky<const N: usize>(mut m: [[f64; N]; N]) -> Option<[[f64; N]; N]> {
+    crate::linalg::cholesky(m.as_flattened_mut(), N).then_some(m)
 }
 
-/// `L^-1 v`.
-fn forward<const N: usize>(l: &[[f64; N]; N], v: [f64; N]) -> [f64; N] {
-    let mut x = [0.0; N];
-    for i in 0..N {
-        let mut s = v[i];
-        for k in 0..i {
-            s -= l[i][k] * x[k];
-        }
-        x[i] = s / l[i][i];
-    }
-    x
+/// `L^-1 v` ([`crate::linalg::forward`]).
+fn forward<const N: usize>(l: &[[f64; N]; N], mut v: [f64; N]) -> [f64; N] {
+    crate::linalg::forward(l.as_flattened(), N, &mut v);
+    v
 }
 
 /// `(L L')^-1 v`.
