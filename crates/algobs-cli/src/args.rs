@@ -49,20 +49,26 @@ impl InputModelArg {
 #[derive(Args, Clone)]
 pub struct ColumnArgs {
     /// Name of the time column (seconds, or see --time-scale), or of the MAT variable (a
-    /// struct's field as s.t, a matrix's column as data:1, 1-based).
+    /// struct's field as s.t, a matrix's column as data:1, 1-based). Not used for an MCAP
+    /// file or a DataLog, whose samples carry their stamps.
     #[arg(long, default_value = "t")]
     pub time_col: String,
-    /// Name of the position column.
+    /// Name of the position column; in an MCAP file TOPIC.FIELD
+    /// (/joint_states.position[motor], an array's element by the message's name list or by
+    /// index), in a WPILib DataLog an entry (/motor/position, an array's element as
+    /// NAME[INDEX]).
     #[arg(long, default_value = "position")]
     pub position_col: String,
-    /// Name of the input column.
+    /// Name of the input column (as --position-col: /motor/voltage.data in an MCAP file).
     #[arg(long, default_value = "input")]
     pub input_col: String,
     /// The CSV delimiter: `,`, `;`, `tab` or any one character. Default: told from the header
     /// line (`,`, `;` or tab, whichever it holds).
     #[arg(long, value_parser = parse_delimiter, value_name = "CHAR")]
     pub delimiter: Option<u8>,
-    /// How the input acts between rows.
+    /// How the input acts between rows; where position and input are separate streams (MCAP
+    /// topics, DataLog entries), also how the input is aligned to the position's stamps
+    /// (hold: the last input at or before the stamp; smooth: interpolated).
     #[arg(long, value_enum, default_value = "smooth")]
     pub input_model: InputModelArg,
     /// A NaN or infinite position or input, a time that does not increase, or a gap in time
@@ -136,6 +142,7 @@ impl ColumnArgs {
             position: self.position_col.clone(),
             input: self.input_col.clone(),
             delimiter: self.delimiter,
+            input_model: self.input_model.model(),
         }
     }
 }
@@ -331,7 +338,7 @@ impl EstimateArgs {
 
 #[derive(Args)]
 pub struct IdentifyArgs {
-    /// The log (CSV with a header line, or a .mat file).
+    /// The log (CSV with a header line, a .mat file, MCAP, a WPILib DataLog, Parquet).
     #[arg(long)]
     pub input: PathBuf,
     #[command(flatten)]
@@ -346,6 +353,15 @@ pub struct IdentifyArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Also report WPILib SysId's gains kS, kV, kA (V = kS sgn(v) + kV v + kA a, in volts and
+    /// the position's unit). On a DataLog written by SysIdRoutineLog (and no column options)
+    /// the routine's tests are found in the log and fitted by output error.
+    #[arg(long)]
+    pub sysid: bool,
+    /// The motor of a SysIdRoutineLog routine (MOTOR of its voltage-MOTOR-NAME entries),
+    /// where the log holds several.
+    #[arg(long, value_name = "NAME")]
+    pub motor: Option<String>,
 }
 
 #[derive(Args)]

@@ -43,6 +43,9 @@ pub enum Opt {
     InputCol,
     Gain,
     MfWindow,
+    Sysid,
+    Motor,
+    Udp,
 }
 
 impl Opt {
@@ -79,6 +82,9 @@ impl Opt {
             Opt::InputCol => "input_col",
             Opt::Gain => "gain",
             Opt::MfWindow => "mf_window",
+            Opt::Sysid => "sysid",
+            Opt::Motor => "motor",
+            Opt::Udp => "udp",
         }
     }
 

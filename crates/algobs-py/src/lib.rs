@@ -409,6 +409,7 @@ fn read_log<'py>(
         position: position_col,
         input: input_col,
         delimiter,
+        ..Columns::default()
     };
     let log = detached(py, move || {
         read::read_log_with(&path, &columns, policy).map_err(PyErrLater::new)

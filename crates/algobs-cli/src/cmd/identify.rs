@@ -4,8 +4,8 @@ use super::{read_log, warn};
 use crate::args::IdentifyArgs;
 use algobs_io::identify::json::{IdentifyJson, UNITS};
 use algobs_io::identify::{
-    check_gain, identify, left_out_warning, window_for, IdentifyError, IdentifyOptions,
-    MIN_WINDOW_SAMPLES,
+    check_gain, identify, left_out_warning, window_for, Identification, IdentifyError,
+    IdentifyOptions, MIN_WINDOW_SAMPLES,
 };
 use algobs_io::pipeline;
 use algobs_io::read::BadSamples;
@@ -14,6 +14,15 @@ use std::fmt::Write as _;
 
 /// Run the command.
 pub fn run(args: &IdentifyArgs) -> Result<()> {
+    if args.sysid {
+        return super::sysid::run(args);
+    }
+    let (id, opts) = identified(args)?;
+    report(args, &id, &opts)
+}
+
+/// The model identified from the log, and the options it was identified with.
+pub fn identified(args: &IdentifyArgs) -> Result<(Identification, IdentifyOptions)> {
     check_gain(args.gain)?;
     let prep = args.columns.prep()?;
     let raw = read_log(&args.input, &args.columns)?;
@@ -47,9 +56,14 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     if prep.policy == BadSamples::Restart {
         warn(left_out_warning(&data, max_gap, &name));
     }
+    Ok((id, opts))
+}
+
+/// Print the identified model (text, or JSON with `--json`).
+fn report(args: &IdentifyArgs, id: &Identification, opts: &IdentifyOptions) -> Result<()> {
     let mut text = String::new();
     if args.json {
-        let out = IdentifyJson::new(&id, args.gain);
+        let out = IdentifyJson::new(id, args.gain);
         writeln!(text, "{}", serde_json::to_string_pretty(&out)?)?;
         return super::print(&text);
     }
@@ -130,7 +144,7 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
 }
 
 /// One parameter's line: its value, standard deviation and unit, or "not separable".
-fn row(text: &mut String, name: &str, v: Option<f64>, s: f64, unit: &str) {
+pub fn row(text: &mut String, name: &str, v: Option<f64>, s: f64, unit: &str) {
     let line = match v {
         Some(v) => format!("  {name:<14} = {v:>14.6} +- {s:<12.6} {unit}"),
         None => format!("  {name:<14} = {:>14}", "not separable"),

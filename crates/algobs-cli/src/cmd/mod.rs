@@ -10,6 +10,7 @@ pub mod paper;
 pub mod response;
 pub mod simulate;
 pub mod stream;
+pub mod sysid;
 
 use crate::args::ColumnArgs;
 use algobs_io::pipeline::check::Mismatch;

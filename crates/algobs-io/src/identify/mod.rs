@@ -87,6 +87,7 @@
 pub mod iv;
 pub mod json;
 pub mod linalg;
+pub mod sysid;
 
 use self::linalg::{cholesky, least_squares};
 use crate::read::Log;

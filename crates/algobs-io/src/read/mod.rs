@@ -10,15 +10,22 @@
 //! also kept as read ([`Stamp`]), so that subtracting the first loses no digit.
 
 use crate::words;
+use algobs::InputModel;
 use std::io;
 use std::path::Path;
 
+pub mod align;
+pub mod cdr;
 pub mod columns;
 pub mod csv;
 pub mod mat;
 pub mod mat5;
+pub mod mcap;
+pub mod parquet;
+pub mod routine;
 pub mod row;
 pub mod source;
+pub mod wpilog;
 
 pub use self::columns::log_from_columns;
 pub use self::csv::{parse_csv, parse_csv_with, read_csv, CsvRows, LogRow};
@@ -35,6 +42,9 @@ pub struct Columns {
     pub input: String,
     /// The CSV delimiter; `None`: told from the header ([`row::detect_delimiter`]).
     pub delimiter: Option<u8>,
+    /// How the input is aligned to the position's stamps where the two are separate streams
+    /// (MCAP topics, DataLog entries: [`align`]).
+    pub input_model: InputModel,
 }
 
 impl Default for Columns {
@@ -44,6 +54,7 @@ impl Default for Columns {
             position: "position".into(),
             input: "input".into(),
             delimiter: None,
+            input_model: InputModel::Smooth,
         }
     }
 }
@@ -412,6 +423,45 @@ pub enum LogError {
         /// The variable.
         variable: String,
     },
+    /// A named stream (an MCAP topic's field, a DataLog entry) is not in the log.
+    #[error(
+        "{source_name}: no {kind} named '{name}' ({role}); the log holds: {found}; give one with {}",
+        words::name(words::Opt::column_for(role))
+    )]
+    MissingStream {
+        /// The file.
+        source_name: String,
+        /// What was looked for: "topic field", "entry".
+        kind: &'static str,
+        /// The name looked for (quoted with [`row::preview`]).
+        name: String,
+        /// Which of position, input it was for.
+        role: &'static str,
+        /// What the log holds ([`row::preview_list`]).
+        found: String,
+    },
+    /// Not a readable file of its format (MCAP, DataLog, Parquet).
+    #[error("{source_name}: not a readable {format} file: {reason}")]
+    NotReadable {
+        /// The file.
+        source_name: String,
+        /// The format.
+        format: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// Position and input streams that share no time: no position stamp has an input.
+    #[error("{source_name}: no position sample of '{position}' ({} samples) has an input of '{input}' ({} samples) at or before its time (the streams do not overlap in time)", counts[0], counts[1])]
+    NoOverlap {
+        /// The file.
+        source_name: String,
+        /// The position stream.
+        position: String,
+        /// The input stream.
+        input: String,
+        /// Their numbers of samples.
+        counts: [usize; 2],
+    },
     /// Time does not increase strictly.
     #[error("{}, {}: time {value} does not increase (previous{}: {previous}); times must be strictly increasing", words::at(source_name, *line), words::column(source_name, column), if source_name == words::ARRAYS { "" } else { " row" })]
     TimeNotIncreasing {
@@ -428,7 +478,8 @@ pub enum LogError {
     },
 }
 
-/// Read a log from a file: a MATLAB level-5 MAT-file (by its header, whatever the name) or CSV.
+/// Read a log from a file: a MATLAB level-5 MAT-file, an MCAP file (ROS 2 messages), a WPILib
+/// DataLog or a Parquet file (each by its first bytes, whatever the name), or CSV.
 pub fn read_log(path: &Path, columns: &Columns) -> Result<Log, LogError> {
     read_log_with(path, columns, BadSamples::Error)
 }
@@ -450,6 +501,9 @@ pub fn read_source(
     match src.format {
         source::Format::Mat => parse_mat_with(&name, &src.bytes()?, columns, policy),
         source::Format::Csv => parse_csv_with(&name, src.reader, columns, policy),
+        source::Format::Mcap => mcap::parse_mcap(&name, &src.bytes()?, columns, policy),
+        source::Format::Wpilog => wpilog::parse_wpilog(&name, &src.bytes()?, columns, policy),
+        source::Format::Parquet => parquet::parse_parquet(&name, src.bytes()?, columns, policy),
     }
 }
 

@@ -1,6 +1,6 @@
 //! Where a log's bytes come from: a file, a pipe, a FIFO, standard input (the path `-`), each
-//! read once from its start, gzip-compressed or not; the format (CSV or a MAT-file) told from
-//! the first bytes, which are kept and read again from memory, so nothing needs to seek.
+//! read once from its start, gzip-compressed or not; the format (CSV, a MAT-file, MCAP,
+//! a WPILib DataLog, Parquet) told from the first bytes, which are kept and read again from memory, so nothing needs to seek.
 
 use super::LogError;
 use std::io::{self, Read};
@@ -10,11 +10,17 @@ use std::path::Path;
 pub const STDIN: &str = "-";
 
 /// The magic bytes that tell a format, the longest first.
-const MAGIC: [&[u8]; 3] = [
+const MAGIC: [&[u8]; 6] = [
     b"MATLAB 5.0 MAT-file",
     b"MATLAB 7.3 MAT-file",
+    MCAP_MAGIC,
+    b"WPILOG",
+    b"PAR1",
     &[0x1f, 0x8b],
 ];
+
+/// MCAP's magic bytes.
+pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 
 /// What a log's first bytes say it is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -23,6 +29,12 @@ pub enum Format {
     Csv,
     /// A MATLAB MAT-file (level 5, or the HDF5-based 7.3, which is refused when read).
     Mat,
+    /// An MCAP file (ROS 2 bags since Iron, Foxglove's recordings).
+    Mcap,
+    /// A WPILib DataLog (`.wpilog`).
+    Wpilog,
+    /// A Parquet file.
+    Parquet,
 }
 
 /// A log opened for reading: its name in messages, its format, its bytes from the start, and
@@ -82,7 +94,13 @@ pub fn open(path: &Path) -> Result<Source, LogError> {
         let s = path.to_string_lossy().to_ascii_lowercase();
         s.ends_with(".mat") || s.ends_with(".mat.gz")
     };
-    let format = if head.starts_with(b"MATLAB 5.0 MAT-file")
+    let format = if head.starts_with(MCAP_MAGIC) {
+        Format::Mcap
+    } else if head.starts_with(b"WPILOG") {
+        Format::Wpilog
+    } else if head.starts_with(b"PAR1") {
+        Format::Parquet
+    } else if head.starts_with(b"MATLAB 5.0 MAT-file")
         || head.starts_with(b"MATLAB 7.3 MAT-file")
         || named_mat
     {
