@@ -382,6 +382,11 @@ pub struct StreamArgs {
     pub strict: bool,
     #[command(flatten)]
     pub offline: OfflineArgs,
+    /// Also send each output row as one JSON object in a UDP datagram to HOST:PORT (for a live
+    /// plot: PlotJuggler's UDP server with the JSON parser, `timestamp` as its time field);
+    /// without a value PlotJuggler's default, 127.0.0.1:9870. stdout is written as before.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = "127.0.0.1:9870")]
+    pub udp: Option<String>,
 }
 
 /// `--two-sided`, `--std` and `--noise` (of `estimate` and `stream`).

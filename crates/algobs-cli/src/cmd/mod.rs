@@ -11,6 +11,7 @@ pub mod response;
 pub mod simulate;
 pub mod stream;
 pub mod sysid;
+pub mod udp;
 
 use crate::args::ColumnArgs;
 use algobs_io::pipeline::check::Mismatch;

@@ -54,9 +54,26 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     }
     // (gzip-compressed text is read decompressed.)
     let src = source::open(Path::new(source::STDIN))?;
-    if src.format == source::Format::Mat {
-        bail!("stdin holds a MAT-file: stream reads CSV text line by line; give the file to `algobs estimate --input FILE` (which reads MAT-files) instead");
+    let whole = match src.format {
+        source::Format::Csv => None,
+        source::Format::Mat => Some("a MAT-file"),
+        source::Format::Mcap => Some("an MCAP file"),
+        source::Format::Wpilog => Some("a WPILib DataLog"),
+        source::Format::Parquet => Some("a Parquet file"),
+    };
+    if let Some(what) = whole {
+        bail!("stdin holds {what}: stream reads CSV text line by line; give the file to `algobs estimate --input FILE` (which reads it whole) instead");
     }
+    let mut udp = args.udp.as_deref().map(super::udp::Udp::new).transpose()?;
+    let mut emit =
+        |out: &mut std::io::StdoutLock, header: &str, rows: &str| -> std::io::Result<()> {
+            writeln!(out, "{rows}")?;
+            if let Some(u) = udp.as_mut() {
+                u.send(header, rows);
+            }
+            Ok(())
+        };
+    let mut header = String::new();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut header_written = false;
@@ -77,10 +94,11 @@ pub fn run(args: &StreamArgs) -> Result<()> {
         warn(stream.pipeline().take_warnings());
         warn(mismatch(&mut stream));
         match pushed {
-            Ok(Some(row)) => writeln!(out, "{row}")?,
+            Ok(Some(row)) => emit(&mut out, &header, &row)?,
             Ok(None) => {
                 if !header_written {
-                    writeln!(out, "{}", stream.header())?;
+                    header = stream.header();
+                    writeln!(out, "{header}")?;
                     header_written = true;
                 }
             }
@@ -94,7 +112,7 @@ pub fn run(args: &StreamArgs) -> Result<()> {
                 // The rows that wait for their two-sided estimates come out first, as the end
                 // of their segment (as the rows before the error do without --two-sided).
                 if let Ok(Some(rows)) = stream.finish() {
-                    writeln!(out, "{rows}")?;
+                    emit(&mut out, &header, &rows)?;
                     out.flush()?;
                 }
                 return Err(e.into());
@@ -104,7 +122,7 @@ pub fn run(args: &StreamArgs) -> Result<()> {
     }
     // The rows still waiting for their two-sided estimates.
     if let Some(rows) = stream.finish()? {
-        writeln!(out, "{rows}")?;
+        emit(&mut out, &header, &rows)?;
         out.flush()?;
     }
     stream.pipeline().finish();
