@@ -17,7 +17,9 @@ fi
 
 venv=${ALGOBS_VENV:-target/py-venv}
 python=${PYTHON:-python3}
-deps=(pytest numpy scipy pandas dask distributed "maturin>=1.9.4,<2")
+# (mcap, mcap-ros2-support, robotpy-wpiutil, wpilib, pyarrow: the log formats' own writers, for
+# tests/test_formats.py and the guide's formats page.)
+deps=(pytest numpy scipy pandas dask distributed "maturin>=1.9.4,<2" mcap mcap-ros2-support robotpy-wpiutil wpilib pyarrow)
 
 echo "== Python: crates/algobs-py into $venv"
 if [ ! -x "$venv/bin/python" ]; then

@@ -65,6 +65,7 @@ pub fn parse_mcap(
     let wanted = [(&columns.position, "position"), (&columns.input, "input")];
     let mut series: Vec<Series> = wanted.iter().map(|(c, _)| Series::named(c)).collect();
     let mut topics: BTreeMap<String, Topic> = BTreeMap::new();
+    let mut failed = [false; 2];
     let stream =
         mcap::MessageStream::new(bytes).map_err(|e| not_readable(source_name, e.to_string()))?;
     for m in stream {
@@ -140,12 +141,13 @@ pub fn parse_mcap(
                     series[j].t.push(stamp(&value, m.log_time));
                     series[j].v.push(x);
                 }
-                None => return Err(missing(source_name, &topics, wanted[j])),
+                // (Listed with every topic once the file is read.)
+                None => failed[j] = true,
             }
         }
     }
     for (j, s) in series.iter().enumerate() {
-        if s.t.is_empty() {
+        if s.t.is_empty() || failed[j] {
             return Err(missing(source_name, &topics, wanted[j]));
         }
     }
