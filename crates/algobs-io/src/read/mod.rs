@@ -21,6 +21,7 @@ pub mod csv;
 pub mod mat;
 pub mod mat5;
 pub mod mcap;
+#[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod routine;
 pub mod row;
@@ -503,7 +504,16 @@ pub fn read_source(
         source::Format::Csv => parse_csv_with(&name, src.reader, columns, policy),
         source::Format::Mcap => mcap::parse_mcap(&name, &src.bytes()?, columns, policy),
         source::Format::Wpilog => wpilog::parse_wpilog(&name, &src.bytes()?, columns, policy),
+        #[cfg(feature = "parquet")]
         source::Format::Parquet => parquet::parse_parquet(&name, src.bytes()?, columns, policy),
+        #[cfg(not(feature = "parquet"))]
+        source::Format::Parquet => Err(LogError::NotReadable {
+            source_name: name,
+            format: "Parquet",
+            reason:
+                "this build of algobs has no Parquet reader (its feature `parquet` was left out)"
+                    .into(),
+        }),
     }
 }
 
