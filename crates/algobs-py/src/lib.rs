@@ -375,9 +375,11 @@ fn identify<'py>(
     })
 }
 
-/// A log read by the CLI's reader (CSV or MAT): (t, position, input).
+/// A log read by the CLI's reader (CSV, MAT, MCAP, DataLog, Parquet): (t, position, input);
+/// `input_model` aligns an input stream to the position's stamps (MCAP, DataLog).
 #[pyfunction]
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+#[pyo3(signature = (path, time_col, position_col, input_col, delimiter, on_bad_sample, input_model="smooth"))]
 fn read_log<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -386,12 +388,14 @@ fn read_log<'py>(
     input_col: String,
     delimiter: Option<String>,
     on_bad_sample: &str,
+    input_model: &str,
 ) -> PyResult<(
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
 )> {
     let policy = policy(on_bad_sample)?;
+    let model = self::input_model(input_model)?;
     let delimiter = match delimiter.as_deref() {
         None => None,
         Some("tab" | "\t") => Some(b'\t'),
@@ -409,7 +413,7 @@ fn read_log<'py>(
         position: position_col,
         input: input_col,
         delimiter,
-        ..Columns::default()
+        input_model: model,
     };
     let log = detached(py, move || {
         read::read_log_with(&path, &columns, policy).map_err(PyErrLater::new)

@@ -143,3 +143,16 @@ def test_stream_udp_sends_each_row_as_json(cli, tmp_path, base_log):
             else:
                 # the same text as stdout
                 assert f'"{key}": {v}' in text and obj[key] == float(v)
+
+
+def test_read_log_reads_the_formats_with_their_alignment(tmp_path):
+    need("mcap_ros2")
+    import algobs
+
+    lw.write_mcap(tmp_path / "r.mcap", [(k * 10**6, float(k)) for k in range(8)], [(0, 1.0), (4 * 10**6, 5.0)])
+    cols = dict(position_col="/joint_states.position[motor]", input_col="/motor/voltage.data")
+    held = algobs.read_log(tmp_path / "r.mcap", input_model="hold", **cols)
+    np.testing.assert_array_equal(held.input, [1, 1, 1, 1, 5, 5, 5, 5])
+    np.testing.assert_allclose(held.t, np.arange(8) * 1e-3, rtol=0, atol=1e-15)
+    smooth = algobs.read_log(tmp_path / "r.mcap", **cols)
+    np.testing.assert_array_equal(smooth.input, [1, 2, 3, 4, 5])

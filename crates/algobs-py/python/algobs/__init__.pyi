@@ -113,6 +113,7 @@ def read_log(
     input_col: str = ...,
     delimiter: Optional[str] = ...,
     on_bad_sample: BadSampleName = ...,
+    input_model: InputModelName = ...,
 ) -> Log: ...
 
 class Simulation:

@@ -391,17 +391,23 @@ def read_log(
     input_col: str = "input",
     delimiter: Optional[str] = None,
     on_bad_sample: str = "error",
+    input_model: str = "smooth",
 ) -> Log:
     """Read a motor log with the CLI's reader: a CSV file with a header (``,``, ``;`` or tab,
-    told from the header, or ``delimiter``; ``#`` lines skipped, names matched in any case)
-    or a MATLAB level-5 MAT-file (``-v6``/``-v7``; a struct's field as ``s.t``, a matrix's
-    column as ``data:2``). Raises ValueError naming the file, the line and the column for a
+    told from the header, or ``delimiter``; ``#`` lines skipped, names matched in any case),
+    a MATLAB level-5 MAT-file (``-v6``/``-v7``; a struct's field as ``s.t``, a matrix's
+    column as ``data:2``), an MCAP file of ROS 2 messages (columns ``TOPIC.FIELD``, e.g.
+    ``/joint_states.position[motor]``), a WPILib DataLog (columns are entries) or a Parquet
+    file; where position and input are separate streams, the input is aligned to the
+    position's stamps by ``input_model`` (``"hold"``: the last input at or before each stamp;
+    ``"smooth"``: interpolated). Raises ValueError naming the file, the line and the column for a
     bad log (a missing column, text, NaN, unsorted time, ...). Returns a :class:`Log`
     (iterable as ``t, position, input = read_log(...)``)."""
     import os
 
     t, x, u = _algobs.read_log(
-        os.fspath(path), str(time_col), str(position_col), str(input_col), delimiter, str(on_bad_sample)
+        os.fspath(path), str(time_col), str(position_col), str(input_col), delimiter, str(on_bad_sample),
+        str(input_model),
     )
     return Log(t, x, u, os.fspath(path))
 
