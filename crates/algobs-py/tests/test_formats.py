@@ -96,8 +96,9 @@ def test_a_missing_topic_or_entry_lists_what_the_log_holds(cli, tmp_path, base_l
 def test_identify_sysid_on_a_sysidroutinelog_routine(cli, tmp_path):
     need("wpilib")
     log = tmp_path / "arm.wpilog"
-    subprocess.run([sys.executable, ROOT / "examples" / "python" / "sysid_routine.py", log], check=True,
-                   capture_output=True)
+    w = subprocess.run([sys.executable, ROOT / "examples" / "python" / "sysid_routine.py", log],
+                       capture_output=True, text=True)
+    assert w.returncode == 0, w.stderr
     r = run_cli(cli, "identify", "--sysid", "--input", log, "--json")
     s = json.loads(r.stdout)["sysid"]
     turn = 2 * math.pi
