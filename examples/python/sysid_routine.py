@@ -93,9 +93,10 @@ def routine(path, rate=50.0, counts=2048):
     # every record (its size stops changing).
     wpilib.DataLogManager.getLog().flush()
     out = os.path.join(out_dir, "routine.wpilog")
+    # (The thread creates the file when it gets to it: under load, after the loop has run.)
     size = -1
-    while size != os.path.getsize(out) or size == 0:
-        size = os.path.getsize(out)
+    while not os.path.exists(out) or size != os.path.getsize(out) or size == 0:
+        size = os.path.getsize(out) if os.path.exists(out) else -1
         time.sleep(0.3)
     wpilib.DataLogManager.stop()
     shutil.move(out, path)
