@@ -45,6 +45,7 @@ pub mod linalg;
 mod modulator;
 mod physical;
 mod result;
+pub mod sysid;
 pub mod trajectory;
 mod verdict;
 mod windows;
