@@ -126,6 +126,17 @@ type Columns5<'py> = (
     Bound<'py, PyArray1<bool>>,
 );
 
+/// A numpy array of `n` zeros of `dtype`, by numpy itself: where the memory cannot be had,
+/// numpy's `MemoryError` (not a panic).
+fn zeros<'py, T: numpy::Element>(
+    py: Python<'py>,
+    n: usize,
+    dtype: &str,
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let a = py.import("numpy")?.getattr("zeros")?.call1((n, dtype))?;
+    Ok(a.cast_into::<PyArray1<T>>()?)
+}
+
 /// The results of the rows, written into the output arrays (NaN where not ready).
 pub(crate) struct Out<'a> {
     pub(crate) velocity: &'a mut [f64],
@@ -242,11 +253,11 @@ fn estimate<'py>(
     // page faults than fresh vectors), written without the GIL.
     let n = t.len();
     let arrays: Columns5<'py> = (
-        PyArray1::zeros(py, n, false),
-        PyArray1::zeros(py, n, false),
-        PyArray1::zeros(py, n, false),
-        PyArray1::zeros(py, n, false),
-        PyArray1::zeros(py, n, false),
+        zeros(py, n, "float64")?,
+        zeros(py, n, "float64")?,
+        zeros(py, n, "float64")?,
+        zeros(py, n, "bool")?,
+        zeros(py, n, "bool")?,
     );
     let warnings = {
         let (mut v, mut a, mut d) = (

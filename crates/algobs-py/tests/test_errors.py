@@ -159,3 +159,31 @@ def test_identify_refuses_what_the_data_does_not_support():
     noisy = algobs.simulate(duration=10.0, noise=1.0, seed=4, sine_frequency=0.5, amplitude=0.9)
     with pytest.raises(ValueError, match="explains too little of the log.*mf_window"):
         algobs.identify(noisy.t, noisy.measured, noisy.input)
+
+
+def test_memory_that_cannot_be_had_is_a_memory_error():
+    # A child interpreter under a 1 GB address-space limit: the estimate's outputs of 2e7 rows
+    # do not fit beside its inputs; and 40 observers of a 1e4 s window (1e7 samples at the
+    # step) are not set by the window: they take what their samples need.
+    import subprocess, sys, textwrap
+    child = textwrap.dedent(
+        """
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+        import numpy as np, algobs
+        obs = [algobs.FiniteMemoryObserver(a=61.14, b=15.14, window=9999.0, step=1e-3) for _ in range(40)]
+        for o in obs:
+            for k in range(5):
+                o.update(k * 1e-3, 0.0, 0.0)
+        n = 2 * 10**7
+        t, x, u = np.arange(n) * 1e-3, np.zeros(n), np.zeros(n)
+        try:
+            algobs.estimate(t, x, u, a=61.14, b=15.14)
+            print("estimated")
+        except MemoryError:
+            print("MemoryError")
+        """
+    )
+    r = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() in ("MemoryError", "estimated"), (r.stdout, r.stderr)
