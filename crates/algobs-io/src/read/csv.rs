@@ -1,5 +1,6 @@
 //! Reading CSV logs.
 
+use super::fast;
 use super::row::{self, FieldError, Header};
 use super::{BadSamples, Columns, Log, LogError, Stamp};
 use crate::write;
@@ -64,15 +65,39 @@ type Source<R> = LineEnds<io::Chain<io::Cursor<Vec<u8>>, io::BufReader<R>>>;
 /// ([`row::detect_delimiter`]); blank lines and lines that start with `#` are skipped; a row
 /// with more fields than the header, a field that is not UTF-8 and a last row without a line
 /// end (the data cut inside it) are errors naming the line; the time must increase strictly.
+/// The common log (no quotes, `\n` or `\r\n` line ends, numbers) is read by a fast path
+/// ([`super::fast`]) until a line it does not take; the `csv` crate's reader reads the rest
+/// (or all of a log whose header holds a quote), the rows and errors alike either way.
 pub struct CsvRows<R: Read> {
+    mode: Mode<R>,
+    state: State,
+}
+
+enum Mode<R: Read> {
+    Fast(fast::Body<io::BufReader<R>>),
+    General(General<R>),
+    /// (Only while the one gives way to the other.)
+    Switching,
+}
+
+/// The `csv` crate's reader, from the start of the data or from a line of the fast path's.
+struct General<R: Read> {
     rdr: ::csv::Reader<Source<R>>,
+    /// The record's buffers, kept from row to row.
+    bytes: Option<::csv::ByteRecord>,
+    /// Added to the reader's line numbers and byte positions: the log's.
+    line_shift: u64,
+    byte_shift: u64,
+}
+
+/// What the rows' checks keep, whichever path reads them.
+struct State {
     name: String,
+    delimiter: u8,
     width: usize,
     idx: [Option<usize>; 3],
     names: [String; 3],
     policy: BadSamples,
-    /// The record's buffers, kept from row to row.
-    bytes: Option<::csv::ByteRecord>,
     last_data: Option<u64>,
     prev: Option<(f64, Stamp)>,
     rows: u64,
@@ -85,6 +110,16 @@ impl<R: Read> CsvRows<R> {
         reader: R,
         columns: &Columns,
         policy: BadSamples,
+    ) -> Result<Self, LogError> {
+        Self::open(source_name, reader, columns, policy, true)
+    }
+
+    fn open(
+        source_name: &str,
+        reader: R,
+        columns: &Columns,
+        policy: BadSamples,
+        fast: bool,
     ) -> Result<Self, LogError> {
         let name = || source_name.to_string();
         let io_err = |error: io::Error| LogError::Io {
@@ -108,12 +143,27 @@ impl<R: Read> CsvRows<R> {
                     reason,
                 }
             })?;
-        let ends = LineEnds::new(io::Cursor::new(head).chain(reader));
-        let mut rdr = row::builder(delimiter).from_reader(ends);
-        let header_bytes = rdr
-            .byte_headers()
-            .map_err(|e| csv_err(source_name, e))?
-            .clone();
+        let (header_bytes, mode) = match fast_header(&head, delimiter).filter(|_| fast) {
+            Some(header) => {
+                let body = fast::Body::new(reader, delimiter, &head);
+                (header, Mode::Fast(body))
+            }
+            None => {
+                let ends = LineEnds::new(io::Cursor::new(head).chain(reader));
+                let mut rdr = row::builder(delimiter).from_reader(ends);
+                let header = rdr
+                    .byte_headers()
+                    .map_err(|e| csv_err(source_name, e, 0))?
+                    .clone();
+                let general = General {
+                    rdr,
+                    bytes: Some(::csv::ByteRecord::new()),
+                    line_shift: 0,
+                    byte_shift: 0,
+                };
+                (header, Mode::General(general))
+            }
+        };
         let header_line = header_bytes.position().map_or(1, |p| p.line());
         let header = Header::new(&text(header_bytes).map_err(|reason| LogError::BadRow {
             source_name: name(),
@@ -140,9 +190,9 @@ impl<R: Read> CsvRows<R> {
             Some(find(&columns.position, "position")?),
             Some(find(&columns.input, "input")?),
         ];
-        Ok(Self {
-            rdr,
+        let state = State {
             name: name(),
+            delimiter,
             width: header.len(),
             idx,
             names: [
@@ -151,16 +201,20 @@ impl<R: Read> CsvRows<R> {
                 columns.input.clone(),
             ],
             policy,
-            bytes: Some(::csv::ByteRecord::new()),
             last_data: None,
             prev: None,
             rows: 0,
-        })
+        };
+        Ok(Self { mode, state })
     }
 
     /// The bytes read so far (for progress).
     pub fn bytes_read(&self) -> u64 {
-        self.rdr.position().byte()
+        match &self.mode {
+            Mode::Fast(body) => body.bytes_read(),
+            Mode::General(g) => g.byte_shift + g.rdr.position().byte(),
+            Mode::Switching => 0,
+        }
     }
 
     /// The next row; `None` at the end (a file without rows is an error).
@@ -176,48 +230,188 @@ impl<R: Read> CsvRows<R> {
         &mut self,
         mut echo: Option<&mut String>,
     ) -> Result<Option<LogRow>, LogError> {
-        let name = || self.name.clone();
-        let bad_row = |line: u64, reason: String| LogError::BadRow {
+        let (line, vals, stamp) = loop {
+            match &mut self.mode {
+                Mode::Fast(body) => {
+                    let st = &mut self.state;
+                    let idx = st.idx.map(|i| i.unwrap_or(usize::MAX));
+                    let next = body.next(st.width, idx).map_err(|e| st.io(e))?;
+                    match next {
+                        fast::Next::Row(r) => {
+                            if let Some(out) = echo.as_deref_mut() {
+                                if fast::echoed(&r.texts) {
+                                    push_texts(out, &r.texts);
+                                }
+                            }
+                            st.last_data = Some(r.line);
+                            break (r.line, r.values, r.stamp);
+                        }
+                        fast::Next::End => return st.end(false),
+                        fast::Next::Other => self.to_general()?,
+                    }
+                }
+                Mode::General(g) => match g.next(&mut self.state, echo.as_deref_mut())? {
+                    Some(r) => break r,
+                    None => return self.state.end(g.rdr.get_ref().cut_inside_a_row()),
+                },
+                Mode::Switching => unreachable!("the reader is always set"),
+            }
+        };
+        self.state.accept(line, vals, stamp)
+    }
+
+    /// The rest of the data (from the fast path's line on) for the general reader.
+    fn to_general(&mut self) -> Result<(), LogError> {
+        let Mode::Fast(body) = std::mem::replace(&mut self.mode, Mode::Switching) else {
+            unreachable!("only the fast path gives way");
+        };
+        let (text, reader, line_shift, byte_shift) = body.rest();
+        let ends = LineEnds::new(io::Cursor::new(text).chain(reader));
+        let mut rdr = row::builder(self.state.delimiter).from_reader(ends);
+        // Its own first line.
+        rdr.byte_headers()
+            .map_err(|e| csv_err(&self.state.name, e, line_shift))?;
+        self.mode = Mode::General(General {
+            rdr,
+            bytes: Some(::csv::ByteRecord::new()),
+            line_shift,
+            byte_shift,
+        });
+        Ok(())
+    }
+}
+
+/// Test access to the general reader alone (the reference for the fast path).
+#[cfg(test)]
+pub(crate) fn general_rows<R: Read>(
+    source_name: &str,
+    reader: R,
+    columns: &Columns,
+    policy: BadSamples,
+) -> Result<CsvRows<R>, LogError> {
+    CsvRows::open(source_name, reader, columns, policy, false)
+}
+
+/// The header record of `head` (the lines up to and including the header line), when the
+/// fast path can read the rows after it:
+/// [`fast::simple_head`], and the header is the only record of `head` (not a record of the
+/// lines after it, as after a first line that the reader takes for a comment).
+fn fast_header(head: &[u8], delimiter: u8) -> Option<::csv::ByteRecord> {
+    if !fast::simple_head(head, delimiter) {
+        return None;
+    }
+    let mut rdr = row::builder(delimiter).from_reader(head);
+    let header = rdr.byte_headers().ok()?.clone();
+    let mut more = ::csv::ByteRecord::new();
+    match rdr.read_byte_record(&mut more) {
+        Ok(false) if !header.is_empty() => Some(header),
+        _ => None,
+    }
+}
+
+/// `t,position,input` from their texts.
+fn push_texts(out: &mut String, texts: &[&str; 3]) {
+    out.push_str(texts[0]);
+    for t in &texts[1..] {
+        out.push(',');
+        out.push_str(t);
+    }
+}
+
+impl State {
+    fn io(&self, e: io::Error) -> LogError {
+        LogError::Io {
+            source_name: self.name.clone(),
+            error: io::Error::other(e.to_string()),
+        }
+    }
+
+    fn bad_row(&self, line: u64, reason: String) -> LogError {
+        LogError::BadRow {
             source_name: self.name.clone(),
             line,
             reason,
-        };
+        }
+    }
+
+    /// The end of the data: an error if it is cut inside a row, or if there was no row.
+    fn end(&self, cut: bool) -> Result<Option<LogRow>, LogError> {
+        if let (Some(line), true) = (self.last_data, cut) {
+            return Err(self.bad_row(line, row::NO_LINE_END.into()));
+        }
+        if self.rows == 0 {
+            return Err(LogError::NoRows {
+                source_name: self.name.clone(),
+            });
+        }
+        Ok(None)
+    }
+
+    /// A row read: the time must increase (unless bad samples are kept).
+    fn accept(
+        &mut self,
+        line: u64,
+        vals: [f64; 3],
+        stamp: Stamp,
+    ) -> Result<Option<LogRow>, LogError> {
+        if let (Some((prev, prev_stamp)), BadSamples::Error) = (self.prev, self.policy) {
+            if stamp.since(&prev_stamp) <= 0.0 {
+                return Err(LogError::TimeNotIncreasing {
+                    source_name: self.name.clone(),
+                    line,
+                    column: self.names[0].clone(),
+                    value: vals[0],
+                    previous: prev,
+                });
+            }
+        }
+        self.prev = Some((vals[0], stamp));
+        self.rows += 1;
+        Ok(Some(LogRow {
+            line,
+            stamp,
+            t: vals[0],
+            position: vals[1],
+            input: vals[2],
+        }))
+    }
+}
+
+impl<R: Read> General<R> {
+    /// The next row's line, values and stamp; `None` at the end of the data.
+    fn next(
+        &mut self,
+        st: &mut State,
+        mut echo: Option<&mut String>,
+    ) -> Result<Option<(u64, [f64; 3], Stamp)>, LogError> {
+        let name = || st.name.clone();
         loop {
             let mut bytes = self.bytes.take().unwrap_or_default();
             if !self
                 .rdr
                 .read_byte_record(&mut bytes)
-                .map_err(|e| csv_err(&self.name, e))?
+                .map_err(|e| csv_err(&st.name, e, self.line_shift))?
             {
-                if let (Some(line), true) = (self.last_data, self.rdr.get_ref().cut_inside_a_row())
-                {
-                    return Err(bad_row(line, row::NO_LINE_END.into()));
-                }
-                if self.rows == 0 {
-                    return Err(LogError::NoRows {
-                        source_name: name(),
-                    });
-                }
                 return Ok(None);
             }
-            let line = bytes.position().map_or(0, |p| p.line());
-            let record = text(bytes).map_err(|r| bad_row(line, r))?;
+            let line = bytes.position().map_or(0, |p| p.line()) + self.line_shift;
+            let record = text(bytes).map_err(|r| st.bad_row(line, r))?;
             if row::is_blank(&record) {
-                self.last_data = None;
+                st.last_data = None;
                 self.bytes = Some(record.into_byte_record());
                 continue;
             }
-            self.last_data = Some(line);
-            if record.len() > self.width {
-                return Err(bad_row(line, row::long_row(record.len(), self.width)));
+            st.last_data = Some(line);
+            if record.len() > st.width {
+                return Err(st.bad_row(line, row::long_row(record.len(), st.width)));
             }
-            let names = &self.names;
-            let r = row::parse_row(&record, self.idx, 0.0, self.policy).map_err(|e| match e {
+            let names = &st.names;
+            let r = row::parse_row(&record, st.idx, 0.0, st.policy).map_err(|e| match e {
                 FieldError::Short { column, found } => LogError::ShortRow {
                     source_name: name(),
                     line,
                     found,
-                    expected: self.width,
+                    expected: st.width,
                     column: names[column].clone(),
                 },
                 FieldError::NotANumber { column, text } => LogError::NotANumber {
@@ -233,45 +427,21 @@ impl<R: Read> CsvRows<R> {
                     text,
                 },
             })?;
-            let (vals, stamp) = (r.values, r.stamp);
             if let Some(out) = echo.as_deref_mut() {
-                let texts = self
+                let texts = st
                     .idx
                     .map(|i| i.and_then(|i| record.get(i)).map(row::trim).unwrap_or(""));
                 if texts.iter().all(|t| write::is_shortest(t)) {
-                    out.push_str(texts[0]);
-                    for t in &texts[1..] {
-                        out.push(',');
-                        out.push_str(t);
-                    }
+                    push_texts(out, &texts);
                 }
             }
             self.bytes = Some(record.into_byte_record());
-            if let (Some((prev, prev_stamp)), BadSamples::Error) = (self.prev, self.policy) {
-                if stamp.since(&prev_stamp) <= 0.0 {
-                    return Err(LogError::TimeNotIncreasing {
-                        source_name: name(),
-                        line,
-                        column: names[0].clone(),
-                        value: vals[0],
-                        previous: prev,
-                    });
-                }
-            }
-            self.prev = Some((vals[0], stamp));
-            self.rows += 1;
-            return Ok(Some(LogRow {
-                line,
-                stamp,
-                t: vals[0],
-                position: vals[1],
-                input: vals[2],
-            }));
+            return Ok(Some((line, r.values, r.stamp)));
         }
     }
 }
 
-fn csv_err(source_name: &str, e: ::csv::Error) -> LogError {
+fn csv_err(source_name: &str, e: ::csv::Error, line_shift: u64) -> LogError {
     match e.kind() {
         ::csv::ErrorKind::Io(_) => LogError::Io {
             source_name: source_name.to_string(),
@@ -279,7 +449,7 @@ fn csv_err(source_name: &str, e: ::csv::Error) -> LogError {
         },
         _ => LogError::Csv {
             source_name: source_name.to_string(),
-            line: e.position().map_or(0, |p| p.line()),
+            line: e.position().map_or(0, |p| p.line()) + line_shift,
             message: e.to_string(),
         },
     }
