@@ -1,21 +1,29 @@
-//! `estimate` on a CSV file in bounded memory: the rows are read and parsed on a thread of
-//! their own ([`CsvRows`], in chunks, with the texts of the echoed columns where they are the
-//! numbers' shortest forms), estimated and formatted on the caller's, and written as they
-//! come, so that the peak memory does not grow with the log and the parsing runs beside
-//! the estimator. The rows, their checks and the output bytes are those of
-//! [`super::run`] and [`super::write_rows`] on the whole log (and of `stream`).
+//! `estimate` on a CSV file in bounded memory, in three stages that run side by side: the
+//! rows are read and parsed on a thread of their own ([`CsvRows`], in chunks, with the texts
+//! of the echoed columns where they are the numbers' shortest forms), estimated on the
+//! caller's thread (the pipeline is sequential), formatted by a pool of threads (chunk by
+//! chunk, [`super::text`]) and written on the caller's thread in their order as they come, so
+//! that the peak memory does not grow with the log. The rows, their checks and the output
+//! bytes are those of [`super::run`] and [`super::write_rows`] on the whole log (and of
+//! `stream`).
 
-use super::{Output, Pipeline, PipelineError};
+use super::{text, Output, Pipeline, PipelineError};
 use crate::read::source::Source;
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow, Stamp};
 use crate::run::WindowTooLong;
+use algobs::Estimate;
+use std::collections::BTreeMap;
 use std::io::{self, Write};
-use std::sync::mpsc;
+use std::sync::{mpsc, Mutex};
 
-/// Rows per chunk between the reading thread and the estimator.
-const CHUNK: usize = 4096;
-/// Output bytes gathered before each write.
-const FLUSH: usize = 1 << 16;
+/// Rows per chunk.
+const CHUNK: usize = 8192;
+/// Chunks read ahead of the estimator.
+const READ_AHEAD: usize = 3;
+/// Chunks estimated and not yet written, at most.
+const IN_FLIGHT: usize = 6;
+/// Formatting threads, at most.
+const FORMATTERS: usize = 3;
 
 /// Why estimating a file stopped.
 #[derive(Debug, thiserror::Error)]
@@ -65,45 +73,31 @@ pub fn estimate_csv(
     let total = src.size.unwrap_or(0);
     // The header is read here: a missing column fails before anything is written.
     let mut rows = CsvRows::new(&name, src.reader, columns, policy)?;
-    let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(4);
+    let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(READ_AHEAD);
+    // The chunks written, back to the reader.
+    let (free_tx, free_rx) = mpsc::channel::<Chunk>();
+    let (job_tx, job_rx) = mpsc::sync_channel::<Job>(IN_FLIGHT);
+    let job_rx = Mutex::new(job_rx);
+    let (done_tx, done_rx) = mpsc::channel::<Job>();
+    let restart = pipe.prep().policy == BadSamples::Restart;
+    let formatters = std::thread::available_parallelism().map_or(1, |n| n.get().min(FORMATTERS));
     std::thread::scope(|scope| {
-        scope.spawn(move || loop {
-            let mut chunk = Chunk {
-                rows: Vec::with_capacity(CHUNK),
-                echo: String::with_capacity(64 * CHUNK),
-                ends: Vec::with_capacity(CHUNK),
-                read: 0,
-            };
-            let end = loop {
-                match rows.next_row_echo(Some(&mut chunk.echo)) {
-                    Ok(Some(r)) => {
-                        chunk.rows.push(r);
-                        chunk.ends.push(chunk.echo.len());
-                        if chunk.rows.len() == CHUNK {
-                            break Ok(false);
-                        }
-                    }
-                    Ok(None) => break Ok(true),
-                    Err(e) => break Err(e),
-                }
-            };
-            chunk.read = rows.bytes_read();
-            let stop = !matches!(end, Ok(false));
-            let sent = match end {
-                Err(e) if chunk.rows.is_empty() => tx.send(Err(e)),
-                Err(e) => tx.send(Ok(chunk)).and_then(|_| tx.send(Err(e))),
-                Ok(_) => tx.send(Ok(chunk)),
-            };
-            // The estimator stopped listening (an error of its own): stop reading.
-            if stop || sent.is_err() {
-                break;
-            }
-        });
+        scope.spawn(move || read(&mut rows, &tx, &free_rx));
+        for _ in 0..formatters {
+            let (jobs, done) = (&job_rx, done_tx.clone());
+            scope.spawn(move || format(jobs, &done, restart));
+        }
+        // (Only the formatters send: the channel ends with them.)
+        drop(done_tx);
         let time_scale = pipe.prep().time_scale;
-        let result = consume(&rx, pipe, out, total, each, progress);
-        // Unblock the reader if it is still sending.
-        drop(rx);
-        let (pipe, first, last) = result?;
+        let stages = Stages {
+            rx,
+            jobs: job_tx,
+            done: done_rx,
+            free: free_tx,
+        };
+        // (Dropping the channels on the way out stops the other threads.)
+        let (pipe, first, last) = consume(stages, pipe, out, total, each, progress)?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
             WindowTooLong::check(w, last.since(&first) * time_scale.unwrap_or(1.0), false)?;
@@ -114,64 +108,197 @@ pub fn estimate_csv(
 
 type Consumed = (Pipeline, Option<Stamp>, Option<Stamp>);
 
-/// Rows read, with their echoed columns' text (formatted on the reading thread).
+/// Rows read, with their echoed columns' text (taken on the reading thread).
+#[derive(Default)]
 struct Chunk {
     rows: Vec<LogRow>,
     /// The rows' `t,position,input` texts, one after the other.
     echo: String,
-    /// Where each row's text ends in `echo`.
+    /// Where each row's text ends in `echo` (where it starts: no text, the row's numbers are
+    /// formatted).
     ends: Vec<usize>,
     /// Bytes of the file read so far.
     read: u64,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A chunk estimated, to format: its rows' estimates and `restarted` flags, and the text
+/// they are appended to.
+struct Job {
+    /// The chunk's place in the log.
+    seq: u64,
+    chunk: Chunk,
+    estimates: Vec<(Estimate, bool)>,
+    text: Vec<u8>,
+}
+
+/// The reading thread: chunks of rows until the end, an error, or the estimator stops
+/// listening (an error of its own).
+fn read<R: io::Read>(
+    rows: &mut CsvRows<R>,
+    tx: &mpsc::SyncSender<Result<Chunk, LogError>>,
+    free: &mpsc::Receiver<Chunk>,
+) {
+    loop {
+        let mut chunk = free.try_recv().unwrap_or_default();
+        chunk.rows.clear();
+        chunk.echo.clear();
+        chunk.ends.clear();
+        let end = loop {
+            match rows.next_row_echo(Some(&mut chunk.echo)) {
+                Ok(Some(r)) => {
+                    chunk.rows.push(r);
+                    chunk.ends.push(chunk.echo.len());
+                    if chunk.rows.len() == CHUNK {
+                        break Ok(false);
+                    }
+                }
+                Ok(None) => break Ok(true),
+                Err(e) => break Err(e),
+            }
+        };
+        chunk.read = rows.bytes_read();
+        let stop = !matches!(end, Ok(false));
+        let sent = match end {
+            Err(e) if chunk.rows.is_empty() => tx.send(Err(e)),
+            Err(e) => tx.send(Ok(chunk)).and_then(|_| tx.send(Err(e))),
+            Ok(_) => tx.send(Ok(chunk)),
+        };
+        if stop || sent.is_err() {
+            return;
+        }
+    }
+}
+
+/// A formatting thread: each job's rows appended to its text, until the jobs end.
+fn format(jobs: &Mutex<mpsc::Receiver<Job>>, done: &mpsc::Sender<Job>, restart: bool) {
+    loop {
+        let job = jobs.lock().map(|rx| rx.recv());
+        let Ok(Ok(mut job)) = job else { return };
+        let (chunk, text) = (&job.chunk, &mut job.text);
+        text.reserve(chunk.rows.len() * 96);
+        let mut start = 0;
+        for ((r, &end), (e, restarted)) in chunk.rows.iter().zip(&chunk.ends).zip(&job.estimates) {
+            if end > start {
+                // The texts as read are the numbers' shortest forms.
+                text.extend_from_slice(chunk.echo[start..end].as_bytes());
+            } else {
+                text::push_row(text, r.t, r.position, r.input);
+            }
+            start = end;
+            text::push_tail(text, e, restart.then_some(*restarted));
+            text.push(b'\n');
+        }
+        if done.send(job).is_err() {
+            return;
+        }
+    }
+}
+
+/// The channels of the caller's thread.
+struct Stages {
+    /// Chunks read.
+    rx: mpsc::Receiver<Result<Chunk, LogError>>,
+    /// Chunks estimated, to the formatters.
+    jobs: mpsc::SyncSender<Job>,
+    /// Chunks formatted.
+    done: mpsc::Receiver<Job>,
+    /// Chunks written, back to the reader.
+    free: mpsc::Sender<Chunk>,
+}
+
+/// The formatted chunks, written in their order; their buffers kept for the next ones.
+struct Writer {
+    next: u64,
+    waiting: BTreeMap<u64, Job>,
+    texts: Vec<Vec<u8>>,
+    estimates: Vec<Vec<(Estimate, bool)>>,
+}
+
+impl Writer {
+    /// Write the chunks formatted so far, waiting for the next while more than `most` of the
+    /// `sent` are not yet written.
+    fn collect(
+        &mut self,
+        stages: &Stages,
+        sent: u64,
+        most: u64,
+        out: &mut dyn Write,
+    ) -> Result<(), FileError> {
+        loop {
+            let job = if sent - self.next > most {
+                stages
+                    .done
+                    .recv()
+                    .expect("the formatting threads run until the jobs end")
+            } else {
+                match stages.done.try_recv() {
+                    Ok(job) => job,
+                    Err(_) => return Ok(()),
+                }
+            };
+            self.waiting.insert(job.seq, job);
+            while let Some(mut job) = self.waiting.remove(&self.next) {
+                out.write_all(&job.text).map_err(FileError::Write)?;
+                self.next += 1;
+                job.text.clear();
+                self.texts.push(job.text);
+                self.estimates.push(job.estimates);
+                // (The reader may have ended.)
+                let _ = stages.free.send(job.chunk);
+            }
+        }
+    }
+}
+
 fn consume(
-    rx: &mpsc::Receiver<Result<Chunk, LogError>>,
+    stages: Stages,
     mut pipe: Pipeline,
     out: &mut dyn Write,
     total: u64,
     each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Consumed, FileError> {
-    let mut text = String::with_capacity(2 * FLUSH);
-    let (mut first, mut last) = (None, None);
-    let write = |out: &mut dyn Write, text: &mut String| {
-        out.write_all(text.as_bytes()).map_err(FileError::Write)?;
-        text.clear();
-        Ok::<(), FileError>(())
+    let mut writer = Writer {
+        next: 0,
+        waiting: BTreeMap::new(),
+        texts: Vec::new(),
+        estimates: Vec::new(),
     };
-    for msg in rx.iter() {
+    let (mut first, mut last) = (None, None);
+    let mut sent = 0;
+    for msg in stages.rx.iter() {
         let chunk = msg?;
+        let mut text = writer.texts.pop().unwrap_or_default();
         if first.is_none() {
-            text.push_str(&pipe.header(false));
-            text.push('\n');
+            text.extend_from_slice(pipe.header(false).as_bytes());
+            text.push(b'\n');
             first = chunk.rows.first().map(|r| r.stamp);
         }
-        let mut start = 0;
-        for (r, &end) in chunk.rows.iter().zip(&chunk.ends) {
+        let mut estimates = writer.estimates.pop().unwrap_or_default();
+        estimates.clear();
+        for r in &chunk.rows {
             let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
             each(r, &o);
-            if end > start {
-                // The texts as read are the numbers' shortest forms.
-                text.push_str(&chunk.echo[start..end]);
-                pipe.push_tail(&mut text, &o, None);
-            } else {
-                pipe.push_line(&mut text, r.t, r.position, r.input, &o, None);
-            }
-            start = end;
-            text.push('\n');
-            if text.len() >= FLUSH {
-                write(out, &mut text)?;
-            }
+            estimates.push((o.estimate, o.restarted));
         }
         last = chunk.rows.last().map(|r| r.stamp).or(last);
-        progress(Progress {
-            read: chunk.read,
-            total,
-        });
+        let read = chunk.read;
+        let job = Job {
+            seq: sent,
+            chunk,
+            estimates,
+            text,
+        };
+        stages
+            .jobs
+            .send(job)
+            .expect("the formatting threads run until the jobs end");
+        sent += 1;
+        writer.collect(&stages, sent, IN_FLIGHT as u64, out)?;
+        progress(Progress { read, total });
     }
-    write(out, &mut text)?;
+    // (The formatters finish the jobs sent.)
+    writer.collect(&stages, sent, 0, out)?;
     out.flush().map_err(FileError::Write)?;
     pipe.finish();
     Ok((pipe, first, last))

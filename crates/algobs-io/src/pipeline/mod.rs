@@ -26,6 +26,7 @@ pub mod check;
 pub mod columns;
 pub mod file;
 mod prep;
+mod text;
 
 pub use self::prep::*;
 
