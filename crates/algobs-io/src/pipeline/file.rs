@@ -113,7 +113,7 @@ type Consumed = (Pipeline, Option<Stamp>, Option<Stamp>);
 struct Chunk {
     rows: Vec<LogRow>,
     /// The rows' `t,position,input` texts, one after the other.
-    echo: String,
+    echo: Vec<u8>,
     /// Where each row's text ends in `echo` (where it starts: no text, the row's numbers are
     /// formatted).
     ends: Vec<usize>,
@@ -180,7 +180,7 @@ fn format(jobs: &Mutex<mpsc::Receiver<Job>>, done: &mpsc::Sender<Job>, restart: 
         for ((r, &end), (e, restarted)) in chunk.rows.iter().zip(&chunk.ends).zip(&job.estimates) {
             if end > start {
                 // The texts as read are the numbers' shortest forms.
-                text.extend_from_slice(chunk.echo[start..end].as_bytes());
+                text.extend_from_slice(&chunk.echo[start..end]);
             } else {
                 text::push_row(text, r.t, r.position, r.input);
             }

@@ -228,7 +228,7 @@ impl<R: Read> CsvRows<R> {
     /// formatting; nothing otherwise.
     pub fn next_row_echo(
         &mut self,
-        mut echo: Option<&mut String>,
+        mut echo: Option<&mut Vec<u8>>,
     ) -> Result<Option<LogRow>, LogError> {
         let (line, vals, stamp) = loop {
             match &mut self.mode {
@@ -239,8 +239,8 @@ impl<R: Read> CsvRows<R> {
                     match next {
                         fast::Next::Row(r) => {
                             if let Some(out) = echo.as_deref_mut() {
-                                if fast::echoed(&r.texts) {
-                                    push_texts(out, &r.texts);
+                                if r.shortest {
+                                    push_texts(out, r.texts);
                                 }
                             }
                             st.last_data = Some(r.line);
@@ -310,11 +310,11 @@ fn fast_header(head: &[u8], delimiter: u8) -> Option<::csv::ByteRecord> {
 }
 
 /// `t,position,input` from their texts.
-fn push_texts(out: &mut String, texts: &[&str; 3]) {
-    out.push_str(texts[0]);
+fn push_texts(out: &mut Vec<u8>, texts: [&[u8]; 3]) {
+    out.extend_from_slice(texts[0]);
     for t in &texts[1..] {
-        out.push(',');
-        out.push_str(t);
+        out.push(b',');
+        out.extend_from_slice(t);
     }
 }
 
@@ -382,7 +382,7 @@ impl<R: Read> General<R> {
     fn next(
         &mut self,
         st: &mut State,
-        mut echo: Option<&mut String>,
+        mut echo: Option<&mut Vec<u8>>,
     ) -> Result<Option<(u64, [f64; 3], Stamp)>, LogError> {
         let name = || st.name.clone();
         loop {
@@ -432,7 +432,7 @@ impl<R: Read> General<R> {
                     .idx
                     .map(|i| i.and_then(|i| record.get(i)).map(row::trim).unwrap_or(""));
                 if texts.iter().all(|t| write::is_shortest(t)) {
-                    push_texts(out, &texts);
+                    push_texts(out, texts.map(str::as_bytes));
                 }
             }
             self.bytes = Some(record.into_byte_record());

@@ -69,7 +69,10 @@ pub(super) struct FastRow<'a> {
     /// The time as read.
     pub stamp: Stamp,
     /// The three fields' texts, trimmed.
-    pub texts: [&'a str; 3],
+    pub texts: [&'a [u8]; 3],
+    /// Whether each text is what [`write::number`] prints for its value
+    /// ([`write::is_shortest`]).
+    pub shortest: bool,
 }
 
 /// What the fast path read next.
@@ -104,9 +107,7 @@ impl<R: Read> Body<R> {
         self.base + self.pos as u64
     }
 
-    /// The next row: `width` is the header's, `idx` the fields of time, position and input;
-    /// a non-finite position or input is taken when `non_finite` (else left to the general
-    /// reader, as every error is).
+    /// The next row: `width` is the header's, `idx` the fields of time, position and input.
     pub fn next(&mut self, width: usize, idx: [usize; 3]) -> io::Result<Next<'_>> {
         let Some(end) = self.line_end()? else {
             return Ok(if self.pos == self.len {
@@ -121,22 +122,14 @@ impl<R: Read> Body<R> {
         if crlf {
             text = &text[..text.len() - 1];
         }
-        let Ok(text) = std::str::from_utf8(text) else {
-            return Ok(Next::Other);
-        };
-        let Some((values, stamp, texts)) = parse_line(text, delimiter, width, idx) else {
+        let Some(row) = parse_line(text, delimiter, width, idx) else {
             return Ok(Next::Other);
         };
         let line = self.line - u64::from(self.after_crlf);
         self.pos = end + 1;
         self.line += 1;
         self.after_crlf = crlf;
-        Ok(Next::Row(FastRow {
-            line,
-            values,
-            stamp,
-            texts,
-        }))
+        Ok(Next::Row(FastRow { line, ..row }))
     }
 
     /// Where the next line's `\n` is in `buf`, reading more when needed; `None` at the end of
@@ -192,30 +185,28 @@ impl<R: Read> Body<R> {
 
 /// Read one line (no line end): its values, the time's stamp and the three texts; `None` for a
 /// line the fast path does not take.
-fn parse_line(
-    line: &str,
-    delimiter: u8,
-    width: usize,
-    idx: [usize; 3],
-) -> Option<([f64; 3], Stamp, [&str; 3])> {
-    let b = line.as_bytes();
+fn parse_line(b: &[u8], delimiter: u8, width: usize, idx: [usize; 3]) -> Option<FastRow<'_>> {
     if b.is_empty() || b[0] == super::row::COMMENT {
         return None;
     }
-    let mut values = [0.0; 3];
-    let mut stamp = Stamp { int: 0, frac: 0.0 };
-    let mut texts = [""; 3];
+    let mut row = FastRow {
+        line: 0,
+        values: [0.0; 3],
+        stamp: Stamp { int: 0, frac: 0.0 },
+        texts: [&[]; 3],
+        shortest: true,
+    };
     let mut found = 0;
     let (mut start, mut field) = (0, 0);
     loop {
-        let column = idx.iter().position(|&i| i == field);
-        let end = match column {
+        let end = match idx.iter().position(|&i| i == field) {
             Some(c) => {
                 let (n, end) = number(b, start, delimiter, c == 0)?;
-                values[c] = n.value;
-                texts[c] = &line[n.text.0..n.text.1];
+                row.values[c] = n.value;
+                row.texts[c] = &b[n.text.0..n.text.1];
+                row.shortest &= n.shortest;
                 if c == 0 {
-                    stamp = n.stamp;
+                    row.stamp = n.stamp;
                 }
                 found += 1;
                 end
@@ -229,18 +220,23 @@ fn parse_line(
         start = end + 1;
     }
     // Too many fields, or too few for the columns: the general reader's errors.
-    (field <= width && found == 3).then_some((values, stamp, texts))
+    (field <= width && found == 3).then_some(row)
 }
 
 /// The end of the field that starts at `start` (at the delimiter or the line's end); `None`
-/// for a quote or a `\r` in it.
+/// for a quote or a `\r` in it, or text that is not UTF-8.
 fn skip_field(b: &[u8], start: usize, delimiter: u8) -> Option<usize> {
     let mut i = start;
+    let mut ascii = true;
     while i < b.len() && b[i] != delimiter {
         if b[i] == b'"' || b[i] == b'\r' {
             return None;
         }
+        ascii &= b[i].is_ascii();
         i += 1;
+    }
+    if !ascii {
+        std::str::from_utf8(&b[start..i]).ok()?;
     }
     Some(i)
 }
@@ -250,12 +246,15 @@ struct Number {
     value: f64,
     /// Its text (trimmed): start and end.
     text: (usize, usize),
+    /// Whether the text is what [`write::number`] prints for the value.
+    shortest: bool,
     /// Its stamp (for the time column).
     stamp: Stamp,
 }
 
-/// A plain decimal's digits: the significant ones as an integer (at most 19 of them), how
-/// many there are, and the end of the run.
+/// A run of decimal digits from `i` on, added to `m`: `m` with the significant digits (at most
+/// 19 of them: the first that is not zero and after, on top of `count` already there), their
+/// count, and the run's end.
 fn digits(b: &[u8], mut i: usize, mut m: u64, mut count: u32) -> (u64, u32, usize) {
     while i < b.len() && b[i].is_ascii_digit() {
         let d = u64::from(b[i] - b'0');
@@ -288,17 +287,16 @@ fn number(b: &[u8], start: usize, delimiter: u8, stamp: bool) -> Option<(Number,
         i += 1;
     }
     let from = i;
-    let neg = i < b.len() && b[i] == b'-';
-    if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
-        i += 1;
-    }
+    let sign = b.get(i).copied().filter(|&c| c == b'-' || c == b'+');
+    i += usize::from(sign.is_some());
     let int_start = i;
-    let (m, count, int_end) = digits(b, i, 0, 0);
-    let (mut m, mut count, mut frac) = (m, count, None);
+    let (mut m, mut count, int_end) = digits(b, i, 0, 0);
+    let mut frac = None;
     i = int_end;
-    if i < b.len() && b[i] == b'.' {
-        let (m2, c2, end) = digits(b, i + 1, m, count);
-        (m, count, frac) = (m2, c2, Some((i + 1, end)));
+    if b.get(i) == Some(&b'.') {
+        let end;
+        (m, count, end) = digits(b, i + 1, m, count);
+        frac = Some((i + 1, end));
         i = end;
     }
     let to = i;
@@ -306,53 +304,87 @@ fn number(b: &[u8], start: usize, delimiter: u8, stamp: bool) -> Option<(Number,
         i += 1;
     }
     let frac_len = frac.map_or(0, |(s, e)| e - s);
-    let plain = int_end - int_start + frac_len > 0 && (i == b.len() || b[i] == delimiter);
-    if !plain {
+    if int_end - int_start + frac_len == 0 || (i < b.len() && b[i] != delimiter) {
         return other(b, start, delimiter, stamp);
     }
-    // (Plain text is ASCII: a `str` of it is one.)
-    let text = std::str::from_utf8(&b[from..to]).ok()?;
+    let neg = sign == Some(b'-');
     let value = match exact(m, count, frac_len) {
         Some(v) if neg => -v,
         Some(v) => v,
-        None => text.parse::<f64>().ok().filter(|v| v.is_finite())?,
+        // (Plain text is ASCII.)
+        None => std::str::from_utf8(&b[from..to])
+            .ok()?
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())?,
     };
-    let stamp = if !stamp {
-        Stamp { int: 0, frac: 0.0 }
-    } else if int_end - int_start > 18 {
-        Stamp::from_f64(value)
+    let int = &b[int_start..int_end];
+    let frac = frac.map(|(s, e)| &b[s..e]);
+    let stamp = if stamp {
+        plain_stamp(neg, int, frac, value)?
     } else {
-        let int = b[int_start..int_end]
-            .iter()
-            .fold(0i64, |a, &d| a * 10 + i64::from(d - b'0'));
-        let frac = match frac {
-            None => 0.0,
-            Some((s, e)) if s == e => 0.0,
-            Some((s, e)) => {
-                let (f, c, _) = digits(b, s, 0, 0);
-                match exact(f, c, e - s) {
-                    Some(f) => f,
-                    None => std::str::from_utf8(&b[s - 1..e]).ok()?.parse().ok()?,
-                }
-            }
-        };
-        if neg {
-            Stamp {
-                int: -int,
-                frac: -frac,
-            }
-        } else {
-            Stamp { int, frac }
-        }
+        Stamp { int: 0, frac: 0.0 }
     };
+    let shortest = sign != Some(b'+') && shortest(int, frac);
+    let text = (from, to);
     Some((
         Number {
             value,
-            text: (from, to),
+            text,
+            shortest,
             stamp,
         },
         i,
     ))
+}
+
+/// [`Stamp::parse`] of a plain decimal (its sign, integer and fraction digits, value).
+fn plain_stamp(neg: bool, int: &[u8], frac: Option<&[u8]>, value: f64) -> Option<Stamp> {
+    if int.len() > 18 {
+        return Some(Stamp::from_f64(value));
+    }
+    let whole = int.iter().fold(0i64, |a, &d| a * 10 + i64::from(d - b'0'));
+    let part = match frac {
+        None | Some([]) => 0.0,
+        Some(f) => {
+            // ".ddd", parsed on its own.
+            let (m, count, _) = digits(f, 0, 0, 0);
+            match exact(m, count, f.len()) {
+                Some(x) => x,
+                None => format!(".{}", std::str::from_utf8(f).ok()?).parse().ok()?,
+            }
+        }
+    };
+    Some(if neg {
+        Stamp {
+            int: -whole,
+            frac: -part,
+        }
+    } else {
+        Stamp {
+            int: whole,
+            frac: part,
+        }
+    })
+}
+
+/// [`write::is_shortest`] of a plain decimal without a `+` (its integer and fraction digits).
+fn shortest(int: &[u8], frac: Option<&[u8]>) -> bool {
+    if int.is_empty() || int.len() > 16 || (int.len() > 1 && int[0] == b'0') {
+        return false;
+    }
+    let frac = match frac {
+        Some(f) if f.last().is_none_or(|&d| d == b'0') => return false,
+        Some(f) => f,
+        None => &[],
+    };
+    let (lead, sig) = if int == b"0" {
+        let zeros = frac.iter().take_while(|&&c| c == b'0').count();
+        (zeros, frac.len() - zeros)
+    } else {
+        (0, int.len() + frac.len())
+    };
+    lead <= 4 && sig <= 15
 }
 
 /// [`number`] for a field that is not a plain decimal (an exponent, say): `str::parse` and
@@ -372,15 +404,11 @@ fn other(b: &[u8], start: usize, delimiter: u8, stamp: bool) -> Option<(Number, 
         Number {
             value,
             text: (from, from + text.len()),
+            shortest: write::is_shortest(text),
             stamp,
         },
         end,
     ))
-}
-
-/// Whether each of a row's texts is what [`write::number`] prints for its value.
-pub(super) fn echoed(texts: &[&str; 3]) -> bool {
-    texts.iter().all(|t| write::is_shortest(t))
 }
 
 #[cfg(test)]

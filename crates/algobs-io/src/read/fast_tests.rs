@@ -78,6 +78,7 @@ fn numbers_are_str_parse_and_stamps_are_stamp_parse() {
                 assert_eq!(n.value.to_bits(), v.to_bits(), "{text:?}");
                 let t = text.trim();
                 assert_eq!(&text[n.text.0..n.text.1], t, "{text:?}");
+                assert_eq!(n.shortest, crate::write::is_shortest(t), "{text:?}");
                 let s = Stamp::parse(t, v);
                 assert_eq!(n.stamp.int, s.int, "{text:?}");
                 assert_eq!(n.stamp.frac.to_bits(), s.frac.to_bits(), "{text:?}");
@@ -106,14 +107,14 @@ impl std::io::Read for Trickle<'_> {
     }
 }
 
-type Read = Result<Vec<(LogRow, String)>, String>;
+type Read = Result<Vec<(LogRow, Vec<u8>)>, String>;
 
 /// Every row (bit for bit, with its echo) or the error's words.
 fn all<R: std::io::Read>(rows: Result<CsvRows<R>, LogError>) -> Read {
     let mut rows = rows.map_err(|e| e.to_string())?;
     let mut out = Vec::new();
     loop {
-        let mut echo = String::new();
+        let mut echo = Vec::new();
         match rows.next_row_echo(Some(&mut echo)) {
             Ok(Some(r)) => out.push((r, echo)),
             Ok(None) => return Ok(out),

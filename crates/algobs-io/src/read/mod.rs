@@ -135,7 +135,12 @@ impl Stamp {
 
     /// `self - earlier` in the log's time unit.
     pub fn since(&self, earlier: &Stamp) -> f64 {
-        (self.int as i128 - earlier.int as i128) as f64 + (self.frac - earlier.frac)
+        // (The same rounding of the same integer either way; the `i64` one is cheaper.)
+        let whole = match self.int.checked_sub(earlier.int) {
+            Some(d) => d as f64,
+            None => (self.int as i128 - earlier.int as i128) as f64,
+        };
+        whole + (self.frac - earlier.frac)
     }
 }
 
