@@ -143,19 +143,7 @@ fn read<R: io::Read>(
         chunk.rows.clear();
         chunk.echo.clear();
         chunk.ends.clear();
-        let end = loop {
-            match rows.next_row_echo(Some(&mut chunk.echo)) {
-                Ok(Some(r)) => {
-                    chunk.rows.push(r);
-                    chunk.ends.push(chunk.echo.len());
-                    if chunk.rows.len() == CHUNK {
-                        break Ok(false);
-                    }
-                }
-                Ok(None) => break Ok(true),
-                Err(e) => break Err(e),
-            }
-        };
+        let end = rows.next_rows(CHUNK, &mut chunk.rows, &mut chunk.echo, &mut chunk.ends);
         chunk.read = rows.bytes_read();
         let stop = !matches!(end, Ok(false));
         let sent = match end {

@@ -143,11 +143,8 @@ impl<R: Read> CsvRows<R> {
                     reason,
                 }
             })?;
-        let (header_bytes, mode) = match fast_header(&head, delimiter).filter(|_| fast) {
-            Some(header) => {
-                let body = fast::Body::new(reader, delimiter, &head);
-                (header, Mode::Fast(body))
-            }
+        let (header_bytes, start) = match fast_header(&head, delimiter).filter(|_| fast) {
+            Some(header) => (header, Err((reader, head))),
             None => {
                 let ends = LineEnds::new(io::Cursor::new(head).chain(reader));
                 let mut rdr = row::builder(delimiter).from_reader(ends);
@@ -161,7 +158,7 @@ impl<R: Read> CsvRows<R> {
                     line_shift: 0,
                     byte_shift: 0,
                 };
-                (header, Mode::General(general))
+                (header, Ok(Mode::General(general)))
             }
         };
         let header_line = header_bytes.position().map_or(1, |p| p.line());
@@ -190,6 +187,10 @@ impl<R: Read> CsvRows<R> {
             Some(find(&columns.position, "position")?),
             Some(find(&columns.input, "input")?),
         ];
+        let mode = start.unwrap_or_else(|(reader, head)| {
+            let idx = idx.map(|i| i.unwrap_or(usize::MAX));
+            Mode::Fast(fast::Body::new(reader, delimiter, &head, header.len(), idx))
+        });
         let state = State {
             name: name(),
             delimiter,
@@ -234,8 +235,7 @@ impl<R: Read> CsvRows<R> {
             match &mut self.mode {
                 Mode::Fast(body) => {
                     let st = &mut self.state;
-                    let idx = st.idx.map(|i| i.unwrap_or(usize::MAX));
-                    let next = body.next(st.width, idx).map_err(|e| st.io(e))?;
+                    let next = body.next().map_err(|e| st.io(e))?;
                     match next {
                         fast::Next::Row(r) => {
                             if let Some(out) = echo.as_deref_mut() {
@@ -257,7 +257,54 @@ impl<R: Read> CsvRows<R> {
                 Mode::Switching => unreachable!("the reader is always set"),
             }
         };
-        self.state.accept(line, vals, stamp)
+        self.state.row(line, vals, stamp).map(Some)
+    }
+
+    /// Rows appended to `rows` until there are `max`, as [`CsvRows::next_row_echo`] reads
+    /// them (with the texts appended to `echo`, and where each row's text ends in `ends`):
+    /// `Ok(true)` at the end of the data, `Ok(false)` at `max` rows; on an error, the rows
+    /// before it are in `rows`.
+    pub fn next_rows(
+        &mut self,
+        max: usize,
+        rows: &mut Vec<LogRow>,
+        echo: &mut Vec<u8>,
+        ends: &mut Vec<usize>,
+    ) -> Result<bool, LogError> {
+        while let Mode::Fast(body) = &mut self.mode {
+            let st = &mut self.state;
+            loop {
+                if rows.len() >= max {
+                    return Ok(false);
+                }
+                match body.next().map_err(|e| st.io(e))? {
+                    fast::Next::Row(r) => {
+                        if r.shortest {
+                            match r.joined {
+                                Some(joined) => echo.extend_from_slice(joined),
+                                None => push_texts(echo, r.texts),
+                            }
+                        }
+                        st.last_data = Some(r.line);
+                        rows.push(st.row(r.line, r.values, r.stamp)?);
+                        ends.push(echo.len());
+                    }
+                    fast::Next::End => return st.end(false).map(|_| true),
+                    fast::Next::Other => break,
+                }
+            }
+            self.to_general()?;
+        }
+        while rows.len() < max {
+            match self.next_row_echo(Some(echo))? {
+                Some(r) => {
+                    rows.push(r);
+                    ends.push(echo.len());
+                }
+                None => return Ok(true),
+            }
+        }
+        Ok(false)
     }
 
     /// The rest of the data (from the fast path's line on) for the general reader.
@@ -348,12 +395,8 @@ impl State {
     }
 
     /// A row read: the time must increase (unless bad samples are kept).
-    fn accept(
-        &mut self,
-        line: u64,
-        vals: [f64; 3],
-        stamp: Stamp,
-    ) -> Result<Option<LogRow>, LogError> {
+    #[inline]
+    fn row(&mut self, line: u64, vals: [f64; 3], stamp: Stamp) -> Result<LogRow, LogError> {
         if let (Some((prev, prev_stamp)), BadSamples::Error) = (self.prev, self.policy) {
             if stamp.since(&prev_stamp) <= 0.0 {
                 return Err(LogError::TimeNotIncreasing {
@@ -367,13 +410,13 @@ impl State {
         }
         self.prev = Some((vals[0], stamp));
         self.rows += 1;
-        Ok(Some(LogRow {
+        Ok(LogRow {
             line,
             stamp,
             t: vals[0],
             position: vals[1],
             input: vals[2],
-        }))
+        })
     }
 }
 

@@ -10,6 +10,7 @@
 //! general `csv` reader, which reads them as it would have from the start and words its errors
 //! ([`Body::rest`]); so every log reads alike through either path.
 
+use super::decimal::{checked, digits, exact, shortest, Shortest, MOST_DECIMALS, POW10_U64};
 use super::Stamp;
 use crate::write;
 use std::io::{self, Read};
@@ -18,21 +19,13 @@ use std::io::{self, Read};
 const BLOCK: usize = 1 << 18;
 /// The longest line the fast path reads; a longer one goes to the general reader.
 const LONGEST: usize = 1 << 20;
-/// `2^53`: integers up to it are exact in an `f64`.
-const EXACT: u64 = 1 << 53;
-/// The powers of ten that are exact in an `f64`.
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
-
 /// Whether the lines up to and including the header line (`head`) let the fast path read
 /// the rows after them: they end with a line end, hold no quote and no `\r` but before a
-/// `\n`, and the delimiter is ASCII. (The caller also checks that the header is their only
-/// record.)
+/// `\n`, and the delimiter is an ASCII byte that is not a quote, a line end or `#`. (The
+/// caller also checks that the header is their only record.)
 pub(super) fn simple_head(head: &[u8], delimiter: u8) -> bool {
     delimiter.is_ascii()
-        && delimiter != b'"'
+        && !matches!(delimiter, b'"' | b'\n' | b'\r' | super::row::COMMENT)
         && head.ends_with(b"\n")
         && !head.contains(&b'"')
         && head
@@ -47,6 +40,8 @@ pub(super) struct Body<R> {
     buf: Vec<u8>,
     /// The start of the next line in `buf`.
     pos: usize,
+    /// The end of the last whole line in `buf` (after its `\n`).
+    lines: usize,
     /// The bytes of `buf` read.
     len: usize,
     eof: bool,
@@ -58,7 +53,12 @@ pub(super) struct Body<R> {
     /// Bytes of the data before `buf[0]`.
     base: u64,
     delimiter: u8,
+    /// Each field's column: 0, 1, 2 for time, position and input, [`IGNORED`] for the others.
+    columns: Vec<u8>,
 }
+
+/// A field that is none of time, position and input.
+const IGNORED: u8 = u8::MAX;
 
 /// A row as the fast path read it.
 pub(super) struct FastRow<'a> {
@@ -73,6 +73,8 @@ pub(super) struct FastRow<'a> {
     /// Whether each text is what [`write::number`] prints for its value
     /// ([`write::is_shortest`]).
     pub shortest: bool,
+    /// The three texts with a comma between each, when the line holds them so.
+    pub joined: Option<&'a [u8]>,
 }
 
 /// What the fast path read next.
@@ -87,18 +89,27 @@ pub(super) enum Next<'a> {
 
 impl<R: Read> Body<R> {
     /// The rows of `reader`, the data after `head` (the lines up to the header's, which end
-    /// with a line end).
-    pub fn new(reader: R, delimiter: u8, head: &[u8]) -> Self {
+    /// with a line end) whose header has `width` fields, time, position and input in the
+    /// fields `idx`.
+    pub fn new(reader: R, delimiter: u8, head: &[u8], width: usize, idx: [usize; 3]) -> Self {
+        let mut columns = vec![IGNORED; width];
+        for (c, &i) in idx.iter().enumerate().rev() {
+            if let Some(f) = columns.get_mut(i) {
+                *f = c as u8;
+            }
+        }
         Self {
             reader,
             buf: vec![0; BLOCK],
             pos: 0,
+            lines: 0,
             len: 0,
             eof: false,
             line: 1 + memchr::memchr_iter(b'\n', head).count() as u64,
             after_crlf: head.ends_with(b"\r\n"),
             base: head.len() as u64,
             delimiter,
+            columns,
         }
     }
 
@@ -107,60 +118,75 @@ impl<R: Read> Body<R> {
         self.base + self.pos as u64
     }
 
-    /// The next row: `width` is the header's, `idx` the fields of time, position and input.
-    pub fn next(&mut self, width: usize, idx: [usize; 3]) -> io::Result<Next<'_>> {
-        let Some(end) = self.line_end()? else {
-            return Ok(if self.pos == self.len {
-                Next::End
-            } else {
-                Next::Other
-            });
-        };
-        let (start, delimiter) = (self.pos, self.delimiter);
-        let mut text = &self.buf[start..end];
-        let crlf = text.last() == Some(&b'\r');
-        if crlf {
-            text = &text[..text.len() - 1];
+    /// The next row.
+    #[inline]
+    pub fn next(&mut self) -> io::Result<Next<'_>> {
+        if self.pos >= self.lines {
+            self.fill()?;
+            if self.pos >= self.lines {
+                return Ok(if self.pos == self.len && self.eof {
+                    Next::End
+                } else {
+                    Next::Other
+                });
+            }
         }
-        let Some(row) = parse_line(text, delimiter, width, idx) else {
+        let b = &self.buf[self.pos..self.lines];
+        let mut row = Parsed::default();
+        let Some((end, crlf)) = parse_line(b, self.delimiter, &self.columns, &mut row) else {
             return Ok(Next::Other);
         };
         let line = self.line - u64::from(self.after_crlf);
-        self.pos = end + 1;
+        self.pos += end + 1;
         self.line += 1;
         self.after_crlf = crlf;
-        Ok(Next::Row(FastRow { line, ..row }))
+        let [t, x, u] = row.texts;
+        let joined =
+            (self.delimiter == b',' && x.0 == t.1 + 1 && u.0 == x.1 + 1).then(|| &b[t.0..u.1]);
+        Ok(Next::Row(FastRow {
+            line,
+            values: row.values,
+            stamp: row.stamp,
+            texts: row.texts.map(|(from, to)| &b[from..to]),
+            shortest: row.shortest,
+            joined,
+        }))
     }
 
-    /// Where the next line's `\n` is in `buf`, reading more when needed; `None` at the end of
-    /// the data or for a line over [`LONGEST`].
-    fn line_end(&mut self) -> io::Result<Option<usize>> {
-        loop {
-            if let Some(k) = memchr::memchr(b'\n', &self.buf[self.pos..self.len]) {
-                return Ok(Some(self.pos + k));
-            }
-            if self.eof {
-                return Ok(None);
-            }
+    /// Read until `buf` holds a whole line after `pos`, the end of the data, or a line over
+    /// [`LONGEST`].
+    fn fill(&mut self) -> io::Result<()> {
+        while !self.eof {
             if self.pos > 0 {
                 self.buf.copy_within(self.pos..self.len, 0);
                 self.base += self.pos as u64;
                 self.len -= self.pos;
                 self.pos = 0;
+                self.lines = 0;
             }
             if self.len == self.buf.len() {
                 if self.len >= LONGEST {
-                    return Ok(None);
+                    return Ok(());
                 }
                 self.buf.resize(2 * self.len, 0);
             }
-            match self.reader.read(&mut self.buf[self.len..]) {
-                Ok(0) => self.eof = true,
-                Ok(n) => self.len += n,
-                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+            let n = match self.reader.read(&mut self.buf[self.len..]) {
+                Ok(n) => n,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(e),
+            };
+            if n == 0 {
+                self.eof = true;
+            }
+            if let Some(k) = memchr::memrchr(b'\n', &self.buf[self.len..self.len + n]) {
+                self.lines = self.len + k + 1;
+            }
+            self.len += n;
+            if self.lines > self.pos {
+                return Ok(());
             }
         }
+        Ok(())
     }
 
     /// The data from the next line on for the general reader, after one line of its own that
@@ -183,53 +209,78 @@ impl<R: Read> Body<R> {
     }
 }
 
-/// Read one line (no line end): its values, the time's stamp and the three texts; `None` for a
-/// line the fast path does not take.
-fn parse_line(b: &[u8], delimiter: u8, width: usize, idx: [usize; 3]) -> Option<FastRow<'_>> {
-    if b.is_empty() || b[0] == super::row::COMMENT {
-        return None;
-    }
-    let mut row = FastRow {
-        line: 0,
-        values: [0.0; 3],
-        stamp: Stamp { int: 0, frac: 0.0 },
-        texts: [&[]; 3],
-        shortest: true,
-    };
-    let mut found = 0;
-    let (mut start, mut field) = (0, 0);
-    loop {
-        let end = match idx.iter().position(|&i| i == field) {
-            Some(c) => {
-                let (n, end) = number(b, start, delimiter, c == 0)?;
-                row.values[c] = n.value;
-                row.texts[c] = &b[n.text.0..n.text.1];
-                row.shortest &= n.shortest;
-                if c == 0 {
-                    row.stamp = n.stamp;
-                }
-                found += 1;
-                end
-            }
-            None => skip_field(b, start, delimiter)?,
-        };
-        field += 1;
-        if end == b.len() {
-            break;
-        }
-        start = end + 1;
-    }
-    // Too many fields, or too few for the columns: the general reader's errors.
-    (field <= width && found == 3).then_some(row)
+/// Where a field ends.
+#[derive(Clone, Copy)]
+enum Stop {
+    /// At a delimiter (at this index).
+    Field(usize),
+    /// At the line end: the index of its `\n`, and whether `\r` came before it.
+    Line(usize, bool),
 }
 
-/// The end of the field that starts at `start` (at the delimiter or the line's end); `None`
-/// for a quote or a `\r` in it, or text that is not UTF-8.
-fn skip_field(b: &[u8], start: usize, delimiter: u8) -> Option<usize> {
+/// The field end at `b[i]`: a delimiter, `\n` or `\r\n`; `None` for any other byte. (`b` ends
+/// with a `\n`.)
+fn stop(b: &[u8], i: usize, delimiter: u8) -> Option<Stop> {
+    match b[i] {
+        c if c == delimiter => Some(Stop::Field(i)),
+        b'\n' => Some(Stop::Line(i, false)),
+        b'\r' if b[i + 1] == b'\n' => Some(Stop::Line(i + 1, true)),
+        _ => None,
+    }
+}
+
+/// A line's numbers as [`parse_line`] reads them.
+struct Parsed {
+    values: [f64; 3],
+    stamp: Stamp,
+    /// Where the three texts are in the line.
+    texts: [(usize, usize); 3],
+    shortest: bool,
+}
+
+impl Default for Parsed {
+    fn default() -> Self {
+        Self {
+            values: [0.0; 3],
+            stamp: Stamp { int: 0, frac: 0.0 },
+            texts: [(0, 0); 3],
+            shortest: true,
+        }
+    }
+}
+
+/// Read the line at the start of `b` (which ends with a `\n`) into `row`: the index of its
+/// `\n` and whether `\r` came before it; `None` for a line the fast path does not take.
+fn parse_line(b: &[u8], delimiter: u8, columns: &[u8], row: &mut Parsed) -> Option<(usize, bool)> {
+    if b[0] == super::row::COMMENT {
+        return None;
+    }
+    let mut found = 0;
+    let mut start = 0;
+    for &c in columns {
+        let stop = if c == IGNORED {
+            skip_field(b, start, delimiter)?
+        } else {
+            found += 1;
+            number(b, start, delimiter, usize::from(c), row)?
+        };
+        match stop {
+            Stop::Field(i) => start = i + 1,
+            // Too few fields for the columns: the general reader's error.
+            Stop::Line(end, crlf) => return (found == 3).then_some((end, crlf)),
+        }
+    }
+    // More fields than the header: the general reader's error.
+    None
+}
+
+/// The end of the field that starts at `start`; `None` for a quote or a lone `\r` in it, or
+/// text that is not UTF-8.
+fn skip_field(b: &[u8], start: usize, delimiter: u8) -> Option<Stop> {
     let mut i = start;
     let mut ascii = true;
-    while i < b.len() && b[i] != delimiter {
-        if b[i] == b'"' || b[i] == b'\r' {
+    while b[i] != delimiter && b[i] != b'\n' && b[i] != b'\r' {
+        if b[i] == b'"' {
             return None;
         }
         ascii &= b[i].is_ascii();
@@ -238,177 +289,138 @@ fn skip_field(b: &[u8], start: usize, delimiter: u8) -> Option<usize> {
     if !ascii {
         std::str::from_utf8(&b[start..i]).ok()?;
     }
-    Some(i)
+    stop(b, i, delimiter)
 }
 
-/// A number read from a field.
-struct Number {
-    value: f64,
-    /// Its text (trimmed): start and end.
-    text: (usize, usize),
-    /// Whether the text is what [`write::number`] prints for the value.
-    shortest: bool,
-    /// Its stamp (for the time column).
-    stamp: Stamp,
+/// Whether `c` is space in a field: ASCII whitespace other than the delimiter and the line
+/// ends (a `\r` is a line end to the general reader).
+#[inline(always)]
+fn space(c: u8, delimiter: u8) -> bool {
+    matches!(c, b' ' | b'\t' | b'\x0c') && c != delimiter
 }
 
-/// A run of decimal digits from `i` on, added to `m`: `m` with the significant digits (at most
-/// 19 of them: the first that is not zero and after, on top of `count` already there), their
-/// count, and the run's end.
-fn digits(b: &[u8], mut i: usize, mut m: u64, mut count: u32) -> (u64, u32, usize) {
-    while i < b.len() && b[i].is_ascii_digit() {
-        let d = u64::from(b[i] - b'0');
-        if m != 0 || d != 0 {
-            if count < 19 {
-                m = m * 10 + d;
-            }
-            count += 1;
-        }
-        i += 1;
-    }
-    (m, count, i)
-}
-
-/// `m / 10^k` correctly rounded, when both are exact in an `f64` (one rounding, that of the
-/// division); `None` otherwise.
-fn exact(m: u64, count: u32, k: usize) -> Option<f64> {
-    (count <= 19 && m <= EXACT && k < POW10.len()).then(|| m as f64 / POW10[k])
-}
-
-/// The field that starts at `start`, trimmed of ASCII whitespace, as a finite number: its
-/// value as `str::parse` gives it, its text, the field's end, and for the time (`stamp`) the
-/// stamp that [`Stamp::parse`] gives; `None` for a field that is not a finite number or holds
-/// a quote or a `\r`.
-fn number(b: &[u8], start: usize, delimiter: u8, stamp: bool) -> Option<(Number, usize)> {
-    // (A `\r` is a line end to the general reader: not space here.)
-    let space = |c: u8| c != delimiter && matches!(c, b' ' | b'\t' | b'\x0c');
+/// The field that starts at `start`, trimmed of ASCII whitespace, as a finite number into
+/// `row`'s column `c` (0, 1, 2: time, position, input): its value as `str::parse` gives it,
+/// its text, whether that is [`write::is_shortest`], and for the time the stamp that
+/// [`Stamp::parse`] gives; returns where the field ends; `None` for a field that is not a
+/// finite number or holds a quote or a lone `\r`.
+#[inline(always)]
+fn number(b: &[u8], start: usize, delimiter: u8, c: usize, row: &mut Parsed) -> Option<Stop> {
     let mut i = start;
-    while i < b.len() && space(b[i]) {
+    while space(b[i], delimiter) {
         i += 1;
     }
     let from = i;
-    let sign = b.get(i).copied().filter(|&c| c == b'-' || c == b'+');
-    i += usize::from(sign.is_some());
+    let (neg, plus) = (b[i] == b'-', b[i] == b'+');
+    i += usize::from(neg || plus);
     let int_start = i;
-    let (mut m, mut count, int_end) = digits(b, i, 0, 0);
-    let mut frac = None;
-    i = int_end;
-    if b.get(i) == Some(&b'.') {
-        let end;
-        (m, count, end) = digits(b, i + 1, m, count);
-        frac = Some((i + 1, end));
-        i = end;
+    let (whole, int_end) = digits(b, i, 0);
+    let (mut part, mut frac_end) = (0, int_end);
+    if b[int_end] == b'.' {
+        (part, frac_end) = digits(b, int_end + 1, 0);
     }
-    let to = i;
-    while i < b.len() && space(b[i]) {
-        i += 1;
+    let (ni, k) = (int_end - int_start, frac_end - (int_end + 1).min(frac_end));
+    let mut j = frac_end;
+    while space(b[j], delimiter) {
+        j += 1;
     }
-    let frac_len = frac.map_or(0, |(s, e)| e - s);
-    if int_end - int_start + frac_len == 0 || (i < b.len() && b[i] != delimiter) {
-        return other(b, start, delimiter, stamp);
-    }
-    let neg = sign == Some(b'-');
-    let value = match exact(m, count, frac_len) {
-        Some(v) if neg => -v,
-        Some(v) => v,
+    let stop = match stop(b, j, delimiter) {
+        Some(stop) if ni + k > 0 => stop,
+        _ => return other(b, start, delimiter, c, row),
+    };
+    let frac = (b[int_end] == b'.').then(|| &b[int_end + 1..frac_end]);
+    let form = if plus {
+        Shortest::No
+    } else {
+        shortest(&b[int_start..int_end], frac)
+    };
+    // The significant digits, when at most 19 (below 10^19: exact in a `u64`).
+    let significant = if ni + k <= 19 {
+        Some(whole * POW10_U64[k] + part)
+    } else {
+        let zeros = || frac.map_or(0, |f| f.iter().take_while(|&&d| d == b'0').count());
+        (whole == 0 && k <= MOST_DECIMALS && k - zeros() <= 19).then_some(part)
+    };
+    row.values[c] = if let Some(m) = significant {
+        let v = if form == Shortest::Check {
+            let (v, ok) = checked(m, k);
+            row.shortest &= ok;
+            v
+        } else {
+            row.shortest &= form == Shortest::Yes;
+            exact(m, k)
+        };
+        if neg {
+            -v
+        } else {
+            v
+        }
+    } else {
+        row.shortest &= form == Shortest::Yes;
         // (Plain text is ASCII.)
-        None => std::str::from_utf8(&b[from..to])
+        std::str::from_utf8(&b[from..frac_end])
             .ok()?
             .parse::<f64>()
             .ok()
-            .filter(|v| v.is_finite())?,
+            .filter(|v| v.is_finite())?
     };
-    let int = &b[int_start..int_end];
-    let frac = frac.map(|(s, e)| &b[s..e]);
-    let stamp = if stamp {
-        plain_stamp(neg, int, frac, value)?
-    } else {
-        Stamp { int: 0, frac: 0.0 }
-    };
-    let shortest = sign != Some(b'+') && shortest(int, frac);
-    let text = (from, to);
-    Some((
-        Number {
-            value,
-            text,
-            shortest,
-            stamp,
-        },
-        i,
-    ))
+    row.texts[c] = (from, frac_end);
+    if c == 0 {
+        row.stamp = plain_stamp(neg, ni, whole, frac, part, row.values[0])?;
+    }
+    Some(stop)
 }
 
-/// [`Stamp::parse`] of a plain decimal (its sign, integer and fraction digits, value).
-fn plain_stamp(neg: bool, int: &[u8], frac: Option<&[u8]>, value: f64) -> Option<Stamp> {
-    if int.len() > 18 {
+/// [`Stamp::parse`] of a plain decimal: its sign, number of integer digits and their value,
+/// its fraction digits and their value, and the number's value.
+fn plain_stamp(
+    neg: bool,
+    ni: usize,
+    whole: u64,
+    frac: Option<&[u8]>,
+    part: u64,
+    value: f64,
+) -> Option<Stamp> {
+    if ni > 18 {
         return Some(Stamp::from_f64(value));
     }
-    let whole = int.iter().fold(0i64, |a, &d| a * 10 + i64::from(d - b'0'));
-    let part = match frac {
+    // The integer and the fraction (".ddd") on their own.
+    let f = match frac {
         None | Some([]) => 0.0,
-        Some(f) => {
-            // ".ddd", parsed on its own.
-            let (m, count, _) = digits(f, 0, 0, 0);
-            match exact(m, count, f.len()) {
-                Some(x) => x,
-                None => format!(".{}", std::str::from_utf8(f).ok()?).parse().ok()?,
-            }
-        }
+        Some(f) if f.len() <= 19 => exact(part, f.len()),
+        Some(f) => format!(".{}", std::str::from_utf8(f).ok()?).parse().ok()?,
     };
+    let int = whole as i64;
     Some(if neg {
         Stamp {
-            int: -whole,
-            frac: -part,
+            int: -int,
+            frac: -f,
         }
     } else {
-        Stamp {
-            int: whole,
-            frac: part,
-        }
+        Stamp { int, frac: f }
     })
-}
-
-/// [`write::is_shortest`] of a plain decimal without a `+` (its integer and fraction digits).
-fn shortest(int: &[u8], frac: Option<&[u8]>) -> bool {
-    if int.is_empty() || int.len() > 16 || (int.len() > 1 && int[0] == b'0') {
-        return false;
-    }
-    let frac = match frac {
-        Some(f) if f.last().is_none_or(|&d| d == b'0') => return false,
-        Some(f) => f,
-        None => &[],
-    };
-    let (lead, sig) = if int == b"0" {
-        let zeros = frac.iter().take_while(|&&c| c == b'0').count();
-        (zeros, frac.len() - zeros)
-    } else {
-        (0, int.len() + frac.len())
-    };
-    lead <= 4 && sig <= 15
 }
 
 /// [`number`] for a field that is not a plain decimal (an exponent, say): `str::parse` and
 /// [`Stamp::parse`] on its trimmed text.
-fn other(b: &[u8], start: usize, delimiter: u8, stamp: bool) -> Option<(Number, usize)> {
-    let end = skip_field(b, start, delimiter)?;
+#[inline(never)]
+fn other(b: &[u8], start: usize, delimiter: u8, c: usize, row: &mut Parsed) -> Option<Stop> {
+    let stop = skip_field(b, start, delimiter)?;
+    let end = match stop {
+        Stop::Field(i) => i,
+        Stop::Line(i, crlf) => i - usize::from(crlf),
+    };
     let field = std::str::from_utf8(&b[start..end]).ok()?;
     let text = super::row::trim(field);
     let value = text.parse::<f64>().ok().filter(|v| v.is_finite())?;
     let from = start + (text.as_ptr() as usize - field.as_ptr() as usize);
-    let stamp = if stamp {
-        Stamp::parse(text, value)
-    } else {
-        Stamp { int: 0, frac: 0.0 }
-    };
-    Some((
-        Number {
-            value,
-            text: (from, from + text.len()),
-            shortest: write::is_shortest(text),
-            stamp,
-        },
-        end,
-    ))
+    row.values[c] = value;
+    row.texts[c] = (from, from + text.len());
+    row.shortest &= write::is_shortest(text);
+    if c == 0 {
+        row.stamp = Stamp::parse(text, value);
+    }
+    Some(stop)
 }
 
 #[cfg(test)]

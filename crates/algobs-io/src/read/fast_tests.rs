@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::read::csv::general_rows;
+use crate::read::decimal::divided;
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow};
 
 /// A small random generator (xorshift).
@@ -68,26 +69,132 @@ fn numbers_are_str_parse_and_stamps_are_stamp_parse() {
         if k % 7 == 0 {
             text = format!(" {text}\t");
         }
-        let b = text.as_bytes();
+        let end = if k % 3 == 0 { "\r\n" } else { "\n" };
+        // (More bytes after the line end, or not: digits are read eight bytes at a time.)
+        let line = format!("{text}{end}{}", &"0123456789"[..k % 11]);
+        let b = line.as_bytes();
+        let len = text.len() + end.len();
         let want = text.trim().parse::<f64>().ok().filter(|v| v.is_finite());
-        let got = number(b, 0, b',', true);
+        let mut row = Parsed::default();
+        let got = number(b, 0, b',', 0, &mut row);
         match (want, got) {
             (None, None) => {}
-            (Some(v), Some((n, end))) => {
-                assert_eq!(end, b.len(), "{text:?}");
-                assert_eq!(n.value.to_bits(), v.to_bits(), "{text:?}");
+            (Some(v), Some(end)) => {
+                assert!(matches!(end, Stop::Line(e, _) if e == len - 1), "{text:?}");
+                assert_eq!(row.values[0].to_bits(), v.to_bits(), "{text:?}");
                 let t = text.trim();
-                assert_eq!(&text[n.text.0..n.text.1], t, "{text:?}");
-                assert_eq!(n.shortest, crate::write::is_shortest(t), "{text:?}");
+                assert_eq!(&line[row.texts[0].0..row.texts[0].1], t, "{text:?}");
+                // (The fast path also takes the texts of 16 and 17 digits that are.)
+                if crate::write::is_shortest(t) {
+                    assert!(row.shortest, "{text:?}");
+                }
+                if row.shortest {
+                    assert_eq!(crate::write::number(v), t, "{text:?}");
+                }
                 let s = Stamp::parse(t, v);
-                assert_eq!(n.stamp.int, s.int, "{text:?}");
-                assert_eq!(n.stamp.frac.to_bits(), s.frac.to_bits(), "{text:?}");
+                assert_eq!(row.stamp.int, s.int, "{text:?}");
+                assert_eq!(row.stamp.frac.to_bits(), s.frac.to_bits(), "{text:?}");
                 plain += usize::from(!t.contains(['e', 'E']));
             }
-            (w, g) => panic!("{text:?}: {w:?} {:?}", g.map(|g| g.0.value)),
+            (w, _) => panic!("{text:?}: {w:?} {:?}", row.values[0]),
         }
     }
     assert!(plain > 200_000, "{plain}");
+}
+
+#[test]
+fn big_mantissas_divide_as_str_parse() {
+    let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+    for n in 0..2_000_000u64 {
+        // Mantissas over 2^53 of up to 19 digits, near ties and powers too.
+        let mut m = (1 << 53) + 1 + rng.below(u64::MAX - (1 << 53) - 1);
+        if n % 4 == 0 {
+            m = (1 << 53) + rng.below(1 << 20) * (1 + rng.below(1 << 30));
+        }
+        if m >= 10_000_000_000_000_000_000 {
+            m /= 10;
+        }
+        let k = rng.below(23) as usize;
+        let text = format!("{m}e-{k}");
+        let want: f64 = text.parse().unwrap();
+        assert_eq!(exact(m, k).to_bits(), want.to_bits(), "{text}");
+        assert_eq!(divided(m, k).to_bits(), want.to_bits(), "{text}");
+        assert_eq!(checked(m, k).0.to_bits(), want.to_bits(), "{text}");
+        let small = m >> (11 + rng.below(50));
+        let text = format!("{small}e-{k}");
+        assert_eq!(
+            exact(small, k).to_bits(),
+            text.parse::<f64>().unwrap().to_bits()
+        );
+        assert_eq!(
+            checked(small.max(1), k).0,
+            format!("{}e-{k}", small.max(1)).parse().unwrap()
+        );
+    }
+    // Exact ties and their neighbours: odd multiples of 5^k just over 2^53 and 2^54.
+    for k in 0..4u32 {
+        for j in 0..4000u64 {
+            for t in [(1u64 << 53) + j, (1 << 54) + j] {
+                let m = t * 5u64.pow(k);
+                let text = format!("{m}e-{k}");
+                let want: f64 = text.parse().unwrap();
+                assert_eq!(divided(m, k as usize).to_bits(), want.to_bits(), "{text}");
+            }
+        }
+    }
+}
+
+#[test]
+fn echoed_texts_are_what_number_prints() {
+    // Texts of 16 and 17 digits: ryu's (the shortest, to echo) and others near them (a digit
+    // off, one more, one less), read as the fast path does: taken as echoed only where
+    // `write::number` prints them.
+    let mut rng = Rng(0x5851_F42D_4C95_7F2D);
+    let significant = |t: &str| t.replace('.', "").trim_start_matches('0').len();
+    let (mut long, mut long_echoed, mut near) = (0, 0, 0);
+    for n in 0..300_000u64 {
+        let e = rng.below(21) as i32 - 5;
+        let x = (1.0 + rng.below(1 << 52) as f64 / (1u64 << 52) as f64) * 10f64.powi(e);
+        let x = if n % 3 == 0 { x.next_up() } else { x };
+        let ryu = crate::write::number(x);
+        if significant(&ryu) < 16 || ryu.contains('e') {
+            continue;
+        }
+        let last = *ryu.as_bytes().last().unwrap();
+        let cut = &ryu[..ryu.len() - 1];
+        let mut texts = vec![ryu.clone(), cut.to_string()];
+        for d in [1u8, 2, 5, 9] {
+            texts.push(format!(
+                "{cut}{}",
+                char::from(b'0' + (last - b'0' + d) % 10)
+            ));
+        }
+        texts.push(format!("{ryu}{}", 1 + rng.below(9)));
+        for (j, text) in texts.iter().enumerate() {
+            let line = format!("{text}\n");
+            let mut row = Parsed::default();
+            if number(line.as_bytes(), 0, b',', 1, &mut row).is_none() {
+                continue;
+            }
+            let v: f64 = text.parse().unwrap();
+            assert_eq!(row.values[1].to_bits(), v.to_bits(), "{text}");
+            if row.shortest {
+                assert_eq!(&crate::write::number(v), text, "{text} ({ryu})");
+            }
+            if j == 0 {
+                (long, long_echoed) = (long + 1, long_echoed + usize::from(row.shortest));
+            } else if significant(text) >= 16 && &crate::write::number(v) != text {
+                near += 1;
+                assert!(!row.shortest);
+            }
+        }
+    }
+    // Nearly all of ryu's are taken, and many others were refused.
+    assert!(
+        long > 150_000 && long_echoed as f64 > 0.97 * long as f64,
+        "{long_echoed} of {long}"
+    );
+    assert!(near > 500_000, "{near}");
 }
 
 /// Reads at most a few bytes at a time.
@@ -123,6 +230,27 @@ fn all<R: std::io::Read>(rows: Result<CsvRows<R>, LogError>) -> Read {
     }
 }
 
+/// [`all`] by [`CsvRows::next_rows`], `max` rows at a time.
+fn chunked<R: std::io::Read>(rows: Result<CsvRows<R>, LogError>, max: usize) -> Read {
+    let mut rows = rows.map_err(|e| e.to_string())?;
+    let mut out = Vec::new();
+    loop {
+        let (mut got, mut echo, mut ends) = (Vec::new(), Vec::new(), Vec::new());
+        let end = rows.next_rows(max, &mut got, &mut echo, &mut ends);
+        assert_eq!(got.len(), ends.len());
+        let mut start = 0;
+        for (r, &e) in got.iter().zip(&ends) {
+            out.push((*r, echo[start..e].to_vec()));
+            start = e;
+        }
+        match end {
+            Ok(true) => return Ok(out),
+            Ok(false) => assert_eq!(got.len(), max),
+            Err(e) => return Err(format!("{e} after {} rows", out.len())),
+        }
+    }
+}
+
 fn same(a: &Read, b: &Read, text: &str) {
     match (a, b) {
         (Ok(a), Ok(b)) => {
@@ -137,7 +265,15 @@ fn same(a: &Read, b: &Read, text: &str) {
                     )
                 };
                 assert_eq!(bits(x), bits(y), "{text:?}");
-                assert_eq!(ex, ey, "{text:?}");
+                if ex != ey {
+                    // One echoes what the other formats (the same text).
+                    let printed = [x.t, x.position, x.input]
+                        .map(crate::write::number)
+                        .join(",");
+                    let echoed = if ex.is_empty() { ey } else { ex };
+                    assert!(ex.is_empty() || ey.is_empty(), "{text:?}");
+                    assert_eq!(echoed, printed.as_bytes(), "{text:?}");
+                }
             }
         }
         _ => assert_eq!(a, b, "{text:?}"),
@@ -245,6 +381,9 @@ fn the_fast_path_reads_as_the_general_reader() {
                 &want,
                 &shown,
             );
+            let max = 1 + rng.below(20) as usize;
+            let got = chunked(CsvRows::new("x", &text[..], &columns, policy), max);
+            same(&got, &want, &shown);
             fast_rows += want.as_ref().map_or(0, |r| r.len());
         }
     }
@@ -274,4 +413,23 @@ fn long_logs_cross_the_blocks() {
         BadSamples::Error,
     ));
     same(&got, &want, "long");
+}
+
+#[test]
+#[ignore]
+fn bench_parse_line() {
+    let path = std::env::var("FAST_BENCH").unwrap();
+    let data = std::fs::read(path).unwrap();
+    let start = data.iter().position(|&b| b == b'\n').unwrap() + 1;
+    let cols = [0u8, 1, 2];
+    let t = std::time::Instant::now();
+    let (mut pos, mut n, mut s) = (start, 0, 0.0);
+    while pos < data.len() {
+        let mut row = Parsed::default();
+        let (end, _) = parse_line(&data[pos..], b',', &cols, &mut row).unwrap();
+        s += row.values[1];
+        n += 1;
+        pos += end + 1;
+    }
+    eprintln!("{n} rows {:?} {s}", t.elapsed());
 }

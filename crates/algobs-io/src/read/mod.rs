@@ -14,6 +14,7 @@ use std::path::Path;
 
 pub mod columns;
 pub mod csv;
+mod decimal;
 mod fast;
 pub mod mat;
 pub mod mat5;
