@@ -273,27 +273,17 @@ impl<R: Read> CsvRows<R> {
     ) -> Result<bool, LogError> {
         while let Mode::Fast(body) = &mut self.mode {
             let st = &mut self.state;
-            loop {
-                if rows.len() >= max {
-                    return Ok(false);
-                }
-                match body.next().map_err(|e| st.io(e))? {
-                    fast::Next::Row(r) => {
-                        if r.shortest {
-                            match r.joined {
-                                Some(joined) => echo.extend_from_slice(joined),
-                                None => push_texts(echo, r.texts),
-                            }
-                        }
-                        st.last_data = Some(r.line);
-                        rows.push(st.row(r.line, r.values, r.stamp)?);
-                        ends.push(echo.len());
-                    }
-                    fast::Next::End => return st.end(false).map(|_| true),
-                    fast::Next::Other => break,
-                }
+            let row = |line, vals, stamp| {
+                st.last_data = Some(line);
+                st.row(line, vals, stamp)
+            };
+            match body.rows(max, rows, echo, ends, row) {
+                Ok(fast::Fill::Full) => return Ok(false),
+                Ok(fast::Fill::End) => return self.state.end(false).map(|_| true),
+                Ok(fast::Fill::Other) => self.to_general()?,
+                Err(Failed::Io(e)) => return Err(self.state.io(e)),
+                Err(Failed::Log(e)) => return Err(e),
             }
-            self.to_general()?;
         }
         while rows.len() < max {
             match self.next_row_echo(Some(echo))? {
@@ -356,6 +346,24 @@ fn fast_header(head: &[u8], delimiter: u8) -> Option<::csv::ByteRecord> {
     }
 }
 
+/// Why the fast path's rows stopped: reading, or a row.
+enum Failed {
+    Io(io::Error),
+    Log(LogError),
+}
+
+impl From<LogError> for Failed {
+    fn from(e: LogError) -> Self {
+        Failed::Log(e)
+    }
+}
+
+impl From<io::Error> for Failed {
+    fn from(e: io::Error) -> Self {
+        Failed::Io(e)
+    }
+}
+
 /// `t,position,input` from their texts.
 fn push_texts(out: &mut Vec<u8>, texts: [&[u8]; 3]) {
     out.extend_from_slice(texts[0]);
@@ -396,7 +404,12 @@ impl State {
 
     /// A row read: the time must increase (unless bad samples are kept).
     #[inline]
-    fn row(&mut self, line: u64, vals: [f64; 3], stamp: Stamp) -> Result<LogRow, LogError> {
+    fn row<E: From<LogError>>(
+        &mut self,
+        line: u64,
+        vals: [f64; 3],
+        stamp: Stamp,
+    ) -> Result<LogRow, E> {
         if let (Some((prev, prev_stamp)), BadSamples::Error) = (self.prev, self.policy) {
             if stamp.since(&prev_stamp) <= 0.0 {
                 return Err(LogError::TimeNotIncreasing {
@@ -405,7 +418,8 @@ impl State {
                     column: self.names[0].clone(),
                     value: vals[0],
                     previous: prev,
-                });
+                }
+                .into());
             }
         }
         self.prev = Some((vals[0], stamp));

@@ -11,7 +11,7 @@
 //! ([`Body::rest`]); so every log reads alike through either path.
 
 use super::decimal::{checked, digits, exact, shortest, Shortest, MOST_DECIMALS, POW10_U64};
-use super::Stamp;
+use super::{LogRow, Stamp};
 use crate::write;
 use std::io::{self, Read};
 
@@ -73,8 +73,16 @@ pub(super) struct FastRow<'a> {
     /// Whether each text is what [`write::number`] prints for its value
     /// ([`write::is_shortest`]).
     pub shortest: bool,
-    /// The three texts with a comma between each, when the line holds them so.
-    pub joined: Option<&'a [u8]>,
+}
+
+/// Why [`Body::rows`] stopped.
+pub(super) enum Fill {
+    /// At the rows asked for.
+    Full,
+    /// At the end of the data, after a line end.
+    End,
+    /// At a line the fast path does not take: the general reader reads the rest.
+    Other,
 }
 
 /// What the fast path read next.
@@ -140,17 +148,67 @@ impl<R: Read> Body<R> {
         self.pos += end + 1;
         self.line += 1;
         self.after_crlf = crlf;
-        let [t, x, u] = row.texts;
-        let joined =
-            (self.delimiter == b',' && x.0 == t.1 + 1 && u.0 == x.1 + 1).then(|| &b[t.0..u.1]);
         Ok(Next::Row(FastRow {
             line,
             values: row.values,
             stamp: row.stamp,
             texts: row.texts.map(|(from, to)| &b[from..to]),
             shortest: row.shortest,
-            joined,
         }))
+    }
+
+    /// Rows appended to `rows` until there are `max` ([`Fill::Full`]), the end of the data
+    /// ([`Fill::End`]) or a line the fast path does not take ([`Fill::Other`]): each made by
+    /// `row` from its line (as the `csv` reader numbers it), values and stamp (or its error),
+    /// its texts appended to `echo` where they are echoed, and where they end in `ends`.
+    #[inline]
+    pub fn rows<E>(
+        &mut self,
+        max: usize,
+        rows: &mut Vec<LogRow>,
+        echo: &mut Vec<u8>,
+        ends: &mut Vec<usize>,
+        mut row: impl FnMut(u64, [f64; 3], Stamp) -> Result<LogRow, E>,
+    ) -> Result<Fill, E>
+    where
+        E: From<io::Error>,
+    {
+        let mut parsed = Parsed::default();
+        while rows.len() < max {
+            if self.pos >= self.lines {
+                self.fill()?;
+                if self.pos >= self.lines {
+                    let end = self.pos == self.len && self.eof;
+                    return Ok(if end { Fill::End } else { Fill::Other });
+                }
+            }
+            let b = &self.buf[self.pos..self.lines];
+            parsed.shortest = true;
+            let Some((end, crlf)) = parse_line(b, self.delimiter, &self.columns, &mut parsed)
+            else {
+                return Ok(Fill::Other);
+            };
+            if parsed.shortest {
+                let [t, x, u] = parsed.texts;
+                if self.delimiter == b',' && x.0 == t.1 + 1 && u.0 == x.1 + 1 {
+                    echo.extend_from_slice(&b[t.0..u.1]);
+                } else {
+                    for (k, (from, to)) in parsed.texts.into_iter().enumerate() {
+                        if k > 0 {
+                            echo.push(b',');
+                        }
+                        echo.extend_from_slice(&b[from..to]);
+                    }
+                }
+            }
+            let line = self.line - u64::from(self.after_crlf);
+            rows.push(row(line, parsed.values, parsed.stamp)?);
+            ends.push(echo.len());
+            self.pos += end + 1;
+            self.line += 1;
+            self.after_crlf = crlf;
+        }
+        Ok(Fill::Full)
     }
 
     /// Read until `buf` holds a whole line after `pos`, the end of the data, or a line over
@@ -314,7 +372,17 @@ fn number(b: &[u8], start: usize, delimiter: u8, c: usize, row: &mut Parsed) -> 
     let (neg, plus) = (b[i] == b'-', b[i] == b'+');
     i += usize::from(neg || plus);
     let int_start = i;
-    let (whole, int_end) = digits(b, i, 0);
+    // (The integer part is short: digit by digit.)
+    let mut whole = 0u64;
+    loop {
+        let d = b[i].wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        whole = whole.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let int_end = i;
     let (mut part, mut frac_end) = (0, int_end);
     if b[int_end] == b'.' {
         (part, frac_end) = digits(b, int_end + 1, 0);
