@@ -73,6 +73,20 @@ pub struct ModelCheck {
     done: bool,
     /// The span the verdict came from (s).
     span: f64,
+    /// Whether the verdict's work is left to the caller ([`ModelCheck::defer`]), and that work.
+    defer: bool,
+    deferred: Option<Judgement>,
+}
+
+/// The work of a verdict, an identification on the log's first seconds, to do apart
+/// ([`ModelCheck::defer`]): [`Judgement::verdict`] is what [`ModelCheck::push`] or
+/// [`ModelCheck::finish`] would have returned.
+#[derive(Clone, Debug)]
+pub struct Judgement {
+    a: f64,
+    b: f64,
+    opts: IdentifyOptions,
+    log: Log,
 }
 
 impl ModelCheck {
@@ -88,7 +102,21 @@ impl ModelCheck {
             log: Log::default(),
             done: false,
             span: 0.0,
+            defer: false,
+            deferred: None,
         }
+    }
+
+    /// Leave the verdict's work to the caller: [`ModelCheck::push`] and [`ModelCheck::finish`]
+    /// then return `None` where they would judge, and [`ModelCheck::take_deferred`] gives the
+    /// work (to run on another thread beside the rows that follow).
+    pub fn defer(&mut self) {
+        self.defer = true;
+    }
+
+    /// The verdict's work left by [`ModelCheck::defer`], once.
+    pub fn take_deferred(&mut self) -> Option<Judgement> {
+        self.deferred.take()
     }
 
     /// The seconds of log the verdict came from.
@@ -145,15 +173,33 @@ impl ModelCheck {
         }
         // Windows for at least 10 equations.
         self.opts.window = (span / 10.0).min(IdentifyOptions::default().window);
-        let id = identify(&log, &self.opts).ok()?;
+        let judgement = Judgement {
+            a: self.a,
+            b: self.b,
+            opts: self.opts,
+            log,
+        };
+        if self.defer {
+            self.deferred = Some(judgement);
+            return None;
+        }
+        judgement.verdict()
+    }
+}
+
+impl Judgement {
+    /// The verdict: how the log contradicts the model, if it does.
+    pub fn verdict(self) -> Option<Mismatch> {
+        let Judgement { a, b, opts, log } = self;
+        let id = identify(&log, &opts).ok()?;
         let sure = |x: f64, s: f64| x.is_finite() && s.is_finite() && x.abs() > 3.0 * s;
         if !sure(id.a, id.std.a) || !(id.relative_residual < 0.5) {
             return None;
         }
-        let r = id.a / self.a;
+        let r = id.a / a;
         let near = |x: f64, y: f64| (x / y - 1.0).abs() < 0.05;
         let deg = 180.0 / std::f64::consts::PI;
-        let (a, given) = (id.a, self.a);
+        let (a, given) = (id.a, a);
         if r < 0.0 {
             return Some(Mismatch::InputSign { a, given });
         }
@@ -164,12 +210,9 @@ impl ModelCheck {
         if !(r <= FACTOR && r >= 1.0 / FACTOR) {
             return Some(Mismatch::Scale { a, given });
         }
-        let rb = id.b / self.b;
-        if self.b > 0.0 && sure(id.b, id.std.b) && !(rb <= FACTOR && rb >= 1.0 / FACTOR) {
-            return Some(Mismatch::Viscous {
-                b: id.b,
-                given: self.b,
-            });
+        let rb = id.b / b;
+        if b > 0.0 && sure(id.b, id.std.b) && !(rb <= FACTOR && rb >= 1.0 / FACTOR) {
+            return Some(Mismatch::Viscous { b: id.b, given: b });
         }
         None
     }

@@ -97,7 +97,7 @@ pub fn estimate_csv(
             free: free_tx,
         };
         // (Dropping the channels on the way out stops the other threads.)
-        let (pipe, first, last) = consume(stages, pipe, out, total, each, progress)?;
+        let (pipe, first, last) = consume(scope, stages, pipe, out, total, each, progress)?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
             WindowTooLong::check(w, last.since(&first) * time_scale.unwrap_or(1.0), false)?;
@@ -238,7 +238,8 @@ impl Writer {
     }
 }
 
-fn consume(
+fn consume<'scope>(
+    scope: &'scope std::thread::Scope<'scope, '_>,
     stages: Stages,
     mut pipe: Pipeline,
     out: &mut dyn Write,
@@ -254,6 +255,9 @@ fn consume(
     };
     let (mut first, mut last) = (None, None);
     let mut sent = 0;
+    // The model check's identification runs beside the rows that follow it.
+    pipe.defer_model_check();
+    let mut judging = None;
     for msg in stages.rx.iter() {
         let chunk = msg?;
         let mut text = writer.texts.pop().unwrap_or_default();
@@ -268,6 +272,9 @@ fn consume(
             let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
             each(r, &o);
             estimates.push((o.estimate, o.restarted));
+        }
+        if let Some(judgement) = pipe.take_model_check() {
+            judging = Some(scope.spawn(move || judgement.verdict()));
         }
         last = chunk.rows.last().map(|r| r.stamp).or(last);
         let read = chunk.read;
@@ -289,5 +296,12 @@ fn consume(
     writer.collect(&stages, sent, 0, out)?;
     out.flush().map_err(FileError::Write)?;
     pipe.finish();
+    // (A log shorter than the check's span is judged at its end.)
+    if let Some(judgement) = pipe.take_model_check() {
+        pipe.add_mismatch(judgement.verdict());
+    }
+    if let Some(judging) = judging {
+        pipe.add_mismatch(judging.join().expect("the model check does not panic"));
+    }
     Ok((pipe, first, last))
 }

@@ -115,6 +115,25 @@ impl Pipeline {
         ));
     }
 
+    /// Leave the model check's identification to the caller ([`check::ModelCheck::defer`]):
+    /// [`Pipeline::take_model_check`] gives it when it is due, [`Pipeline::add_mismatch`]
+    /// takes its verdict.
+    pub fn defer_model_check(&mut self) {
+        if let Some(c) = self.check.as_mut() {
+            c.defer();
+        }
+    }
+
+    /// The model check's work when it is due ([`Pipeline::defer_model_check`]), once.
+    pub fn take_model_check(&mut self) -> Option<check::Judgement> {
+        self.check.as_mut()?.take_deferred()
+    }
+
+    /// The verdict of the work of [`Pipeline::take_model_check`].
+    pub fn add_mismatch(&mut self, mismatch: Option<check::Mismatch>) {
+        self.mismatch = self.mismatch.or(mismatch);
+    }
+
     /// The model check's verdict, once it is known ([`Pipeline::finish`] at the end of a log
     /// shorter than [`check::CHECK_SPAN`]); `None` when the log agrees with the model or
     /// carries too little to say. Taken once.
