@@ -1,11 +1,11 @@
-//! `estimate` on a CSV file in bounded memory, in three stages that run side by side: the
-//! rows are read and parsed on a thread of their own ([`CsvRows`], in chunks, with the texts
-//! of the echoed columns where they are the numbers' shortest forms), estimated on the
-//! caller's thread (the pipeline is sequential), formatted by a pool of threads (chunk by
-//! chunk, [`super::text`]) and written on the caller's thread in their order as they come, so
-//! that the peak memory does not grow with the log. The rows, their checks and the output
-//! bytes are those of [`super::run`] and [`super::write_rows`] on the whole log (and of
-//! `stream`).
+//! `estimate` on a CSV file in bounded memory, in four stages that run side by side, chunk
+//! by chunk: the rows are read and parsed on a thread of their own ([`CsvRows`], with the
+//! texts of the echoed columns where they are the numbers' shortest forms), estimated on
+//! another (the pipeline is sequential; the model check's identification beside it), formatted
+//! by a pool of threads ([`super::text`]) and written on the caller's thread in their order as
+//! they come, so that the peak memory does not grow with the log. The rows, their checks and
+//! the output bytes are those of [`super::run`] and [`super::write_rows`] on the whole log (and
+//! of `stream`).
 
 use super::{text, Output, Pipeline, PipelineError};
 use crate::read::source::Source;
@@ -15,6 +15,7 @@ use algobs::Estimate;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::sync::{mpsc, Mutex};
+use std::thread::Scope;
 
 /// Rows per chunk.
 const CHUNK: usize = 8192;
@@ -56,8 +57,8 @@ pub struct Progress {
 /// pipeline is returned for its warnings and counts. A finite `window` longer than the log
 /// (`--window`) is an error at the end, after the rows were written (a file output written
 /// with [`crate::write::write_atomically`] is then not created). `each` sees every row and its
-/// results (e.g. a [`crate::decimate::Decimator`] for a figure); `progress` is called after
-/// each chunk of rows.
+/// results, in order, on the estimating thread (e.g. a [`crate::decimate::Decimator`] for a
+/// figure); `progress` is called after each chunk of rows written.
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_csv(
     src: Source,
@@ -66,7 +67,7 @@ pub fn estimate_csv(
     pipe: Pipeline,
     window: Option<f64>,
     out: &mut dyn Write,
-    each: &mut dyn FnMut(&LogRow, &Output),
+    each: &mut (dyn FnMut(&LogRow, &Output) + Send),
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Pipeline, FileError> {
     let name = src.name.clone();
@@ -74,30 +75,28 @@ pub fn estimate_csv(
     // The header is read here: a missing column fails before anything is written.
     let mut rows = CsvRows::new(&name, src.reader, columns, policy)?;
     let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(READ_AHEAD);
-    // The chunks written, back to the reader.
+    // The chunks written, back to the reader; their buffers, back to the estimator.
     let (free_tx, free_rx) = mpsc::channel::<Chunk>();
+    let (spare_tx, spare_rx) = mpsc::channel::<(Vec<u8>, Vec<(Estimate, bool)>)>();
     let (job_tx, job_rx) = mpsc::sync_channel::<Job>(IN_FLIGHT);
     let job_rx = Mutex::new(job_rx);
     let (done_tx, done_rx) = mpsc::channel::<Job>();
     let restart = pipe.prep().policy == BadSamples::Restart;
     let formatters = std::thread::available_parallelism().map_or(1, |n| n.get().min(FORMATTERS));
+    let time_scale = pipe.prep().time_scale;
     std::thread::scope(|scope| {
         scope.spawn(move || read(&mut rows, &tx, &free_rx));
         for _ in 0..formatters {
             let (jobs, done) = (&job_rx, done_tx.clone());
             scope.spawn(move || format(jobs, &done, restart));
         }
-        // (Only the formatters send: the channel ends with them.)
+        // (Only the formatters send: the channel ends with them, after the estimator's end.)
         drop(done_tx);
-        let time_scale = pipe.prep().time_scale;
-        let stages = Stages {
-            rx,
-            jobs: job_tx,
-            done: done_rx,
-            free: free_tx,
-        };
-        // (Dropping the channels on the way out stops the other threads.)
-        let (pipe, first, last) = consume(scope, stages, pipe, out, total, each, progress)?;
+        let estimator = scope.spawn(move || estimate(scope, rx, job_tx, &spare_rx, pipe, each));
+        // (Owned here: leaving on an error drops them, which stops the other threads.)
+        let (done_rx, free_tx, spare_tx) = (done_rx, free_tx, spare_tx);
+        write(&done_rx, &free_tx, &spare_tx, out, total, progress)?;
+        let (pipe, first, last) = estimator.join().expect("the estimator does not panic")?;
         if let (Some(w), Some(first), Some(last)) = (window.filter(|w| w.is_finite()), first, last)
         {
             WindowTooLong::check(w, last.since(&first) * time_scale.unwrap_or(1.0), false)?;
@@ -157,6 +156,73 @@ fn read<R: io::Read>(
     }
 }
 
+/// The estimating thread: each chunk's rows through the pipeline, then to the formatters,
+/// until the rows end (or an error, or the writer stops: its channels closed). The
+/// identification of the model check runs on a thread of its own beside the rows after it.
+fn estimate<'scope>(
+    scope: &'scope Scope<'scope, '_>,
+    rx: mpsc::Receiver<Result<Chunk, LogError>>,
+    jobs: mpsc::SyncSender<Job>,
+    spare: &mpsc::Receiver<(Vec<u8>, Vec<(Estimate, bool)>)>,
+    mut pipe: Pipeline,
+    each: &mut (dyn FnMut(&LogRow, &Output) + Send),
+) -> Result<Consumed, FileError> {
+    let (mut first, mut last) = (None, None);
+    let mut sent = 0u64;
+    pipe.defer_model_check();
+    let mut judging = None;
+    for msg in rx.iter() {
+        let chunk = msg?;
+        // At most IN_FLIGHT + 2 buffers: wait for the writer's beyond them.
+        let buffers = if sent < IN_FLIGHT as u64 + 2 {
+            spare.try_recv().ok()
+        } else {
+            spare.recv().ok()
+        };
+        let Some((mut text, mut estimates)) =
+            buffers.or_else(|| (sent < IN_FLIGHT as u64 + 2).then(|| (Vec::new(), Vec::new())))
+        else {
+            // The writer stopped (an error of its own).
+            break;
+        };
+        text.clear();
+        estimates.clear();
+        if first.is_none() {
+            text.extend_from_slice(pipe.header(false).as_bytes());
+            text.push(b'\n');
+            first = chunk.rows.first().map(|r| r.stamp);
+        }
+        for r in &chunk.rows {
+            let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
+            each(r, &o);
+            estimates.push((o.estimate, o.restarted));
+        }
+        if let Some(judgement) = pipe.take_model_check() {
+            judging = Some(scope.spawn(move || judgement.verdict()));
+        }
+        last = chunk.rows.last().map(|r| r.stamp).or(last);
+        let job = Job {
+            seq: sent,
+            chunk,
+            estimates,
+            text,
+        };
+        if jobs.send(job).is_err() {
+            break;
+        }
+        sent += 1;
+    }
+    pipe.finish();
+    // (A log shorter than the check's span is judged at its end.)
+    if let Some(judgement) = pipe.take_model_check() {
+        pipe.add_mismatch(judgement.verdict());
+    }
+    if let Some(judging) = judging {
+        pipe.add_mismatch(judging.join().expect("the model check does not panic"));
+    }
+    Ok((pipe, first, last))
+}
+
 /// A formatting thread: each job's rows appended to its text, until the jobs end.
 fn format(jobs: &Mutex<mpsc::Receiver<Job>>, done: &mpsc::Sender<Job>, restart: bool) {
     loop {
@@ -182,126 +248,31 @@ fn format(jobs: &Mutex<mpsc::Receiver<Job>>, done: &mpsc::Sender<Job>, restart: 
     }
 }
 
-/// The channels of the caller's thread.
-struct Stages {
-    /// Chunks read.
-    rx: mpsc::Receiver<Result<Chunk, LogError>>,
-    /// Chunks estimated, to the formatters.
-    jobs: mpsc::SyncSender<Job>,
-    /// Chunks formatted.
-    done: mpsc::Receiver<Job>,
-    /// Chunks written, back to the reader.
-    free: mpsc::Sender<Chunk>,
-}
-
-/// The formatted chunks, written in their order; their buffers kept for the next ones.
-struct Writer {
-    next: u64,
-    waiting: BTreeMap<u64, Job>,
-    texts: Vec<Vec<u8>>,
-    estimates: Vec<Vec<(Estimate, bool)>>,
-}
-
-impl Writer {
-    /// Write the chunks formatted so far, waiting for the next while more than `most` of the
-    /// `sent` are not yet written.
-    fn collect(
-        &mut self,
-        stages: &Stages,
-        sent: u64,
-        most: u64,
-        out: &mut dyn Write,
-    ) -> Result<(), FileError> {
-        loop {
-            let job = if sent - self.next > most {
-                stages
-                    .done
-                    .recv()
-                    .expect("the formatting threads run until the jobs end")
-            } else {
-                match stages.done.try_recv() {
-                    Ok(job) => job,
-                    Err(_) => return Ok(()),
-                }
-            };
-            self.waiting.insert(job.seq, job);
-            while let Some(mut job) = self.waiting.remove(&self.next) {
-                out.write_all(&job.text).map_err(FileError::Write)?;
-                self.next += 1;
-                job.text.clear();
-                self.texts.push(job.text);
-                self.estimates.push(job.estimates);
-                // (The reader may have ended.)
-                let _ = stages.free.send(job.chunk);
-            }
-        }
-    }
-}
-
-fn consume<'scope>(
-    scope: &'scope std::thread::Scope<'scope, '_>,
-    stages: Stages,
-    mut pipe: Pipeline,
+/// The caller's thread: the formatted chunks written in their order, until the formatters
+/// end; each chunk back to the reader and its buffers to the estimator.
+fn write(
+    done: &mpsc::Receiver<Job>,
+    free: &mpsc::Sender<Chunk>,
+    spare: &mpsc::Sender<(Vec<u8>, Vec<(Estimate, bool)>)>,
     out: &mut dyn Write,
     total: u64,
-    each: &mut dyn FnMut(&LogRow, &Output),
     progress: &mut dyn FnMut(Progress),
-) -> Result<Consumed, FileError> {
-    let mut writer = Writer {
-        next: 0,
-        waiting: BTreeMap::new(),
-        texts: Vec::new(),
-        estimates: Vec::new(),
-    };
-    let (mut first, mut last) = (None, None);
-    let mut sent = 0;
-    // The model check's identification runs beside the rows that follow it.
-    pipe.defer_model_check();
-    let mut judging = None;
-    for msg in stages.rx.iter() {
-        let chunk = msg?;
-        let mut text = writer.texts.pop().unwrap_or_default();
-        if first.is_none() {
-            text.extend_from_slice(pipe.header(false).as_bytes());
-            text.push(b'\n');
-            first = chunk.rows.first().map(|r| r.stamp);
+) -> Result<(), FileError> {
+    let mut next = 0;
+    let mut waiting = BTreeMap::new();
+    for job in done.iter() {
+        waiting.insert(job.seq, job);
+        while let Some(job) = waiting.remove(&next) {
+            out.write_all(&job.text).map_err(FileError::Write)?;
+            next += 1;
+            progress(Progress {
+                read: job.chunk.read,
+                total,
+            });
+            // (The reader and the estimator may have ended.)
+            let _ = spare.send((job.text, job.estimates));
+            let _ = free.send(job.chunk);
         }
-        let mut estimates = writer.estimates.pop().unwrap_or_default();
-        estimates.clear();
-        for r in &chunk.rows {
-            let o = pipe.push(r.line, r.stamp, r.position, r.input)?;
-            each(r, &o);
-            estimates.push((o.estimate, o.restarted));
-        }
-        if let Some(judgement) = pipe.take_model_check() {
-            judging = Some(scope.spawn(move || judgement.verdict()));
-        }
-        last = chunk.rows.last().map(|r| r.stamp).or(last);
-        let read = chunk.read;
-        let job = Job {
-            seq: sent,
-            chunk,
-            estimates,
-            text,
-        };
-        stages
-            .jobs
-            .send(job)
-            .expect("the formatting threads run until the jobs end");
-        sent += 1;
-        writer.collect(&stages, sent, IN_FLIGHT as u64, out)?;
-        progress(Progress { read, total });
     }
-    // (The formatters finish the jobs sent.)
-    writer.collect(&stages, sent, 0, out)?;
-    out.flush().map_err(FileError::Write)?;
-    pipe.finish();
-    // (A log shorter than the check's span is judged at its end.)
-    if let Some(judgement) = pipe.take_model_check() {
-        pipe.add_mismatch(judgement.verdict());
-    }
-    if let Some(judging) = judging {
-        pipe.add_mismatch(judging.join().expect("the model check does not panic"));
-    }
-    Ok((pipe, first, last))
+    out.flush().map_err(FileError::Write)
 }
