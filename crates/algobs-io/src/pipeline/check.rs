@@ -15,6 +15,7 @@
 use crate::identify::{identify, IdentifyOptions};
 use crate::read::Log;
 use algobs::InputModel;
+use std::cmp::Ordering::{Greater, Less};
 
 /// The seconds of log the check identifies on (the same in a stream and a file).
 pub const CHECK_SPAN: f64 = 10.0;
@@ -130,7 +131,12 @@ impl ModelCheck {
         if self.done {
             return None;
         }
-        if self.log.t.last().is_some_and(|&last| !(t > last)) {
+        if self
+            .log
+            .t
+            .last()
+            .is_some_and(|&last| t.partial_cmp(&last) != Some(Greater))
+        {
             // (A bad row at the time of the one before: left out.)
             return None;
         }
@@ -193,7 +199,7 @@ impl Judgement {
         let Judgement { a, b, opts, log } = self;
         let id = identify(&log, &opts).ok()?;
         let sure = |x: f64, s: f64| x.is_finite() && s.is_finite() && x.abs() > 3.0 * s;
-        if !sure(id.a, id.std.a) || !(id.relative_residual < 0.5) {
+        if !sure(id.a, id.std.a) || id.relative_residual.partial_cmp(&0.5) != Some(Less) {
             return None;
         }
         let r = id.a / a;
@@ -207,11 +213,11 @@ impl Judgement {
             let degrees = r > 1.0;
             return Some(Mismatch::Degrees { a, given, degrees });
         }
-        if !(r <= FACTOR && r >= 1.0 / FACTOR) {
+        if !(1.0 / FACTOR..=FACTOR).contains(&r) {
             return Some(Mismatch::Scale { a, given });
         }
         let rb = id.b / b;
-        if b > 0.0 && sure(id.b, id.std.b) && !(rb <= FACTOR && rb >= 1.0 / FACTOR) {
+        if b > 0.0 && sure(id.b, id.std.b) && !(1.0 / FACTOR..=FACTOR).contains(&rb) {
             return Some(Mismatch::Viscous { b: id.b, given: b });
         }
         None

@@ -17,6 +17,9 @@ use std::io::{self, Write};
 use std::sync::{mpsc, Mutex};
 use std::thread::Scope;
 
+/// A chunk's output buffers: its text and its rows' estimates (with their `restarted` flags).
+type Buffers = (Vec<u8>, Vec<(Estimate, bool)>);
+
 /// Rows per chunk.
 const CHUNK: usize = 8192;
 /// Chunks read ahead of the estimator.
@@ -77,7 +80,7 @@ pub fn estimate_csv(
     let (tx, rx) = mpsc::sync_channel::<Result<Chunk, LogError>>(READ_AHEAD);
     // The chunks written, back to the reader; their buffers, back to the estimator.
     let (free_tx, free_rx) = mpsc::channel::<Chunk>();
-    let (spare_tx, spare_rx) = mpsc::channel::<(Vec<u8>, Vec<(Estimate, bool)>)>();
+    let (spare_tx, spare_rx) = mpsc::channel::<Buffers>();
     let (job_tx, job_rx) = mpsc::sync_channel::<Job>(IN_FLIGHT);
     let job_rx = Mutex::new(job_rx);
     let (done_tx, done_rx) = mpsc::channel::<Job>();
@@ -163,15 +166,14 @@ fn estimate<'scope>(
     scope: &'scope Scope<'scope, '_>,
     rx: mpsc::Receiver<Result<Chunk, LogError>>,
     jobs: mpsc::SyncSender<Job>,
-    spare: &mpsc::Receiver<(Vec<u8>, Vec<(Estimate, bool)>)>,
+    spare: &mpsc::Receiver<Buffers>,
     mut pipe: Pipeline,
     each: &mut (dyn FnMut(&LogRow, &Output) + Send),
 ) -> Result<Consumed, FileError> {
     let (mut first, mut last) = (None, None);
-    let mut sent = 0u64;
     pipe.defer_model_check();
     let mut judging = None;
-    for msg in rx.iter() {
+    for (sent, msg) in (0u64..).zip(rx.iter()) {
         let chunk = msg?;
         // At most IN_FLIGHT + 2 buffers: wait for the writer's beyond them.
         let buffers = if sent < IN_FLIGHT as u64 + 2 {
@@ -210,7 +212,6 @@ fn estimate<'scope>(
         if jobs.send(job).is_err() {
             break;
         }
-        sent += 1;
     }
     pipe.finish();
     // (A log shorter than the check's span is judged at its end.)
@@ -253,7 +254,7 @@ fn format(jobs: &Mutex<mpsc::Receiver<Job>>, done: &mpsc::Sender<Job>, restart: 
 fn write(
     done: &mpsc::Receiver<Job>,
     free: &mpsc::Sender<Chunk>,
-    spare: &mpsc::Sender<(Vec<u8>, Vec<(Estimate, bool)>)>,
+    spare: &mpsc::Sender<Buffers>,
     out: &mut dyn Write,
     total: u64,
     progress: &mut dyn FnMut(Progress),

@@ -87,7 +87,9 @@ mod tests {
             xs.push(f64::from_bits(y));
             // Exponents of 1e-5..1e16 (binary 2^-17..2^54), any mantissa, either sign.
             let e = 1023 - 17 + (y >> 56) % 72;
-            xs.push(f64::from_bits((y & (1 << 63 | (1 << 52) - 1)) | e << 52));
+            xs.push(f64::from_bits(
+                (y & ((1 << 63) | ((1 << 52) - 1))) | (e << 52),
+            ));
             // Short decimals (the digits a log's arithmetic gives).
             xs.push((y % 1_000_000) as f64 / 10f64.powi((y >> 40) as i32 % 9));
         }

@@ -247,7 +247,7 @@ impl<R: Read> CsvRows<R> {
                             break (r.line, r.values, r.stamp);
                         }
                         fast::Next::End => return st.end(false),
-                        fast::Next::Other => self.to_general()?,
+                        fast::Next::Other => self.hand_over()?,
                     }
                 }
                 Mode::General(g) => match g.next(&mut self.state, echo.as_deref_mut())? {
@@ -280,7 +280,7 @@ impl<R: Read> CsvRows<R> {
             match body.rows(max, rows, echo, ends, row) {
                 Ok(fast::Fill::Full) => return Ok(false),
                 Ok(fast::Fill::End) => return self.state.end(false).map(|_| true),
-                Ok(fast::Fill::Other) => self.to_general()?,
+                Ok(fast::Fill::Other) => self.hand_over()?,
                 Err(Failed::Io(e)) => return Err(self.state.io(e)),
                 Err(Failed::Log(e)) => return Err(e),
             }
@@ -298,7 +298,7 @@ impl<R: Read> CsvRows<R> {
     }
 
     /// The rest of the data (from the fast path's line on) for the general reader.
-    fn to_general(&mut self) -> Result<(), LogError> {
+    fn hand_over(&mut self) -> Result<(), LogError> {
         let Mode::Fast(body) = std::mem::replace(&mut self.mode, Mode::Switching) else {
             unreachable!("only the fast path gives way");
         };

@@ -66,7 +66,7 @@ pub fn open(path: &Path) -> Result<Source, LogError> {
         if meta.is_dir() {
             return Err(io_err(io::Error::other("is a directory")));
         }
-        let size = meta.is_file().then(|| meta.len());
+        let size = meta.is_file().then_some(meta.len());
         (Box::new(file), size)
     };
     let (head, raw) = sniff(raw).map_err(io_err)?;
