@@ -80,10 +80,12 @@ pub(super) fn exact(m: u64, k: usize) -> f64 {
 #[inline(never)]
 pub(super) fn divided(m: u64, k: usize) -> f64 {
     let d = u128::from(POW5[k]);
-    // `m 2^s / d` is in `(2^63, 2^65)`.
-    let s = m.leading_zeros() + 128 - d.leading_zeros();
+    // `m 2^s / d` is in `(2^62, 2^64)`: a quotient of one `u64` (one hardware division).
+    let s = m.leading_zeros() + 127 - d.leading_zeros();
     let n = u128::from(m) << s;
-    let (q, r) = (n / d, n % d);
+    // (One division: the remainder from it.)
+    let q = n / d;
+    let r = n - q * d;
     let shift = 128 - q.leading_zeros() - 53;
     let mut mantissa = (q >> shift) as u64;
     let (rest, half) = (q & ((1 << shift) - 1), 1u128 << (shift - 1));
@@ -150,9 +152,11 @@ pub(super) fn shortest(int: &[u8], frac: Option<&[u8]>) -> Shortest {
 /// two), which only costs the formatting.
 pub(super) fn checked(m: u64, k: usize) -> (f64, bool) {
     let d = u128::from(POW5[k]);
-    let s = m.leading_zeros() + 128 - d.leading_zeros();
+    let s = m.leading_zeros() + 127 - d.leading_zeros();
     let n = u128::from(m) << s;
-    let (q, r) = (n / d, n % d);
+    // (One division: the remainder from it.)
+    let q = n / d;
+    let r = n - q * d;
     let shift = 128 - q.leading_zeros() - 53;
     let mut mantissa = (q >> shift) as u64;
     let (rest, half) = (q & ((1 << shift) - 1), 1u128 << (shift - 1));
