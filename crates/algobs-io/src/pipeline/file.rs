@@ -277,3 +277,7 @@ fn write(
     }
     out.flush().map_err(FileError::Write)
 }
+
+#[cfg(test)]
+#[path = "file_tests.rs"]
+mod tests;

@@ -225,8 +225,9 @@ impl<R: Read> CsvRows<R> {
 
     /// [`CsvRows::next_row`], appending to `echo` the row's time, position and input texts
     /// (`t,position,input`, no line end) when each is what [`crate::write::number`] prints for
-    /// its value ([`crate::write::is_shortest`]), so that `estimate` echoes them without
-    /// formatting; nothing otherwise.
+    /// its value ([`crate::write::is_shortest`]; on the fast path also texts of 16 and 17
+    /// digits shown to be), so that `estimate` echoes them without formatting; nothing
+    /// otherwise.
     pub fn next_row_echo(
         &mut self,
         mut echo: Option<&mut Vec<u8>>,

@@ -1,8 +1,9 @@
 //! The fast path of [`super::CsvRows`] for the common log: after a header line without quotes,
-//! lines of unquoted fields ended by `\n` or `\r\n`, found with `memchr` in large blocks and
-//! their numbers read in one pass over their digits (a plain decimal of at most 19 significant
-//! digits that fits the `f64` mantissa is one exact division; any other number is
-//! `str::parse`'s, so the values are always those of `str::parse`).
+//! lines of unquoted fields ended by `\n` or `\r\n`, read from large blocks (whose last whole
+//! line `memrchr` finds) in one pass over each line's bytes to its end, the numbers' digits
+//! eight bytes at a time ([`super::decimal`]: the value of a plain decimal of at most 19
+//! significant digits from one exact division, or from integers where the mantissa is too
+//! long; any other number is `str::parse`'s; so the values are always those of `str::parse`).
 //!
 //! A line the fast path does not take (a quote, a comment, a blank line, a lone `\r`, text
 //! that is not UTF-8, a field that is not a finite number, a row of the wrong length, the data

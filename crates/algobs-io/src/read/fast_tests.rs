@@ -414,22 +414,3 @@ fn long_logs_cross_the_blocks() {
     ));
     same(&got, &want, "long");
 }
-
-#[test]
-#[ignore]
-fn bench_parse_line() {
-    let path = std::env::var("FAST_BENCH").unwrap();
-    let data = std::fs::read(path).unwrap();
-    let start = data.iter().position(|&b| b == b'\n').unwrap() + 1;
-    let cols = [0u8, 1, 2];
-    let t = std::time::Instant::now();
-    let (mut pos, mut n, mut s) = (start, 0, 0.0);
-    while pos < data.len() {
-        let mut row = Parsed::default();
-        let (end, _) = parse_line(&data[pos..], b',', &cols, &mut row).unwrap();
-        s += row.values[1];
-        n += 1;
-        pos += end + 1;
-    }
-    eprintln!("{n} rows {:?} {s}", t.elapsed());
-}
