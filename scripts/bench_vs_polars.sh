@@ -7,7 +7,9 @@
 # What each side's time covers:
 #   polars: inside one Python process, from before `read_csv` to after `write_csv` (the
 #           interpreter's start-up and the imports excluded); two runs one after the other in
-#           that process, the best taken;
+#           that process, the best taken (`polars_s`); and that plus the imports of numpy and
+#           polars in that process (`+imports_s`, what the script timed before: "from the
+#           imports on");
 #   algobs: the wall time of the whole `algobs estimate --input LOG --a 61.14 --b 15.14
 #           --output OUT` command (process start to exit, the output file renamed into place);
 #           two runs, the best taken; its peak resident memory (the larger of the two).
@@ -62,7 +64,7 @@ PY
     fi
 }
 load() { uptime | sed 's/.*load average: //; s/,.*//'; }
-printf '%-9s %-6s %9s %9s %7s %9s %s\n' rows numbers polars_s algobs_s ratio peak_MB "load (1 min: polars, algobs)"
+printf '%-9s %-6s %9s %10s %9s %7s %7s %8s %s\n' rows numbers polars_s +imports_s algobs_s ratio ratio_i peak_MB "load (1 min: polars, algobs)"
 for style in short full; do
     log="$dir/$style.csv"
     [ "$(wc -l <"$log")" -eq $((rows + 1)) ] || { echo "$style: not $rows rows" >&2; exit 1; }
@@ -70,7 +72,7 @@ for style in short full; do
     # outputs during the timing.)
     sync
     l1=$(load)
-    read -r p1 p2 _imports < <($py scripts/bench_vs_polars.py "$log" "$dir/polars.csv" 2)
+    read -r p1 p2 imports < <($py scripts/bench_vs_polars.py "$log" "$dir/polars.csv" 2)
     sync
     l2=$(load)
     read -r a1 m1 < <(measure $algobs estimate --input "$log" --a 61.14 --b 15.14 --output "$dir/algobs.csv")
@@ -78,12 +80,15 @@ for style in short full; do
     read -r a2 m2 < <(measure $algobs estimate --input "$log" --a 61.14 --b 15.14 --output "$dir/algobs.csv")
     [ "$(head -1 "$dir/algobs.csv")" = "$(head -1 "$dir/polars.csv")" ] || echo "warning: the headers differ" >&2
     [ "$(wc -l <"$dir/algobs.csv")" -eq $((rows + 1)) ] || echo "warning: algobs wrote another row count" >&2
-    $py - "$rows" "$style" "$p1" "$p2" "$a1" "$a2" "$m1" "$m2" "$l1" "$l2" <<'PY'
+    $py - "$rows" "$style" "$p1" "$p2" "$imports" "$a1" "$a2" "$m1" "$m2" "$l1" "$l2" <<'PY'
 import sys
-rows, style, p1, p2, a1, a2, m1, m2, l1, l2 = sys.argv[1:]
+rows, style, p1, p2, imports, a1, a2, m1, m2, l1, l2 = sys.argv[1:]
 p, a = min(float(p1), float(p2)), min(float(a1), float(a2))
+pi = p + float(imports)
 peak = max(int(m1), int(m2)) / 1024
-print(f"{rows:<9} {style:<6} {p:9.3f} {a:9.3f} {a / p:7.2f} {peak:9.1f} {l1}, {l2}")
+print(f"{rows:<9} {style:<6} {p:9.3f} {pi:10.3f} {a:9.3f} {a / p:7.2f} {a / pi:7.2f} {peak:8.1f} {l1}, {l2}")
 PY
 done
-echo "(polars: best of 2 runs in one Python process, read_csv to write_csv; algobs: best of 2 whole commands; ratio = algobs / polars)"
+echo "(polars_s: best of 2 runs in one Python process, read_csv to write_csv; +imports_s: that plus the"
+echo " process's imports of numpy and polars; algobs_s: best of 2 whole commands; ratio = algobs_s /"
+echo " polars_s, ratio_i = algobs_s / +imports_s; peak: algobs' peak resident memory)"
