@@ -64,20 +64,54 @@ pub(super) fn digits(b: &[u8], mut i: usize, mut m: u64) -> (u64, usize) {
 }
 
 /// `m / 10^k` correctly rounded (to nearest, ties to even) for `k <= 22`: one division of
-/// `f64`s where both are exact, else [`divided`].
+/// `f64`s where both are exact, else [`corrected`].
 #[inline(always)]
 pub(super) fn exact(m: u64, k: usize) -> f64 {
     if m <= EXACT {
         // (Below 2^63: the signed conversion is the same and one instruction.)
         m as i64 as f64 / POW10[k]
     } else {
-        divided(m, k)
+        corrected(m, k).0
     }
 }
 
+/// [`checked`] by products instead of an integer division (which costs several times as
+/// much): the `f64` quotient `m / 10^k` (an ulp or two off at most for a long `m`), moved by
+/// an ulp while its exact error (in integers: `m 2^(S+1) - mantissa 5^k 2^(t+S+1)`, for the
+/// value `mantissa 2^e2` and `t = e2 + k`) says it is not the nearest; at the edge of a binade
+/// (where the ulp below is half) and after three moves, [`checked`] itself.
+pub(super) fn corrected(m: u64, k: usize) -> (f64, bool) {
+    let d = i128::from(POW5[k]);
+    let mut v = m as f64 / POW10[k];
+    for _ in 0..3 {
+        let bits = v.to_bits();
+        let mantissa = (bits & ((1 << 52) - 1)) | (1 << 52);
+        let biased = (bits >> 52) as i32;
+        if mantissa == 1 << 52 || biased == 0 || biased == 0x7ff {
+            break;
+        }
+        // v = mantissa 2^e2; all below times 2^(S+1), S the bits that make them integers.
+        let t = biased - 1075 + k as i32;
+        let s = (-t).max(0) as u32;
+        let e = (i128::from(m) << (s + 1)) - ((i128::from(mantissa) * d) << (t + s as i32 + 1));
+        // Half an ulp.
+        let h = d << (t + s as i32);
+        if e.abs() < h || (e.abs() == h && mantissa & 1 == 0) {
+            // The nearest: is the decimal `m 10^-k` ryu's for it (see `checked`)?
+            let (one, last) = (1i128 << (s + 1), i128::from((m % 10) as u8));
+            let ok =
+                last != 0 && e.abs() < one / 2 && last * one - e > h && e + (10 - last) * one > h;
+            return (v, ok);
+        }
+        v = if e > 0 { v.next_up() } else { v.next_down() };
+    }
+    checked(m, k)
+}
+
 /// `m / 10^k` correctly rounded for `2^53 < m` and `k <= 22`: `m / 5^k` in integers, to 64
-/// bits and more and a remainder, rounded to 53 bits, times `2^-k`.
-#[inline(never)]
+/// bits and more and a remainder, rounded to 53 bits, times `2^-k` (the reference of the
+/// tests; [`checked`] is the same with its verdict).
+#[cfg(test)]
 pub(super) fn divided(m: u64, k: usize) -> f64 {
     let d = u128::from(POW5[k]);
     // `m 2^s / d` is in `(2^62, 2^64)`: a quotient of one `u64` (one hardware division).

@@ -11,7 +11,7 @@
 //! general `csv` reader, which reads them as it would have from the start and words its errors
 //! ([`Body::rest`]); so every log reads alike through either path.
 
-use super::decimal::{checked, digits, exact, shortest, Shortest, MOST_DECIMALS, POW10_U64};
+use super::decimal::{corrected, digits, exact, shortest, Shortest, MOST_DECIMALS, POW10_U64};
 use super::{LogRow, Stamp};
 use crate::write;
 use std::io::{self, Read};
@@ -412,7 +412,7 @@ fn number(b: &[u8], start: usize, delimiter: u8, c: usize, row: &mut Parsed) -> 
     };
     row.values[c] = if let Some(m) = significant {
         let v = if form == Shortest::Check {
-            let (v, ok) = checked(m, k);
+            let (v, ok) = corrected(m, k);
             row.shortest &= ok;
             v
         } else {

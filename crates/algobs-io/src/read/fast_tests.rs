@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::read::csv::general_rows;
-use crate::read::decimal::divided;
+use crate::read::decimal::{checked, divided};
 use crate::read::{BadSamples, Columns, CsvRows, LogError, LogRow};
 
 /// A small random generator (xorshift).
@@ -120,6 +120,7 @@ fn big_mantissas_divide_as_str_parse() {
         assert_eq!(exact(m, k).to_bits(), want.to_bits(), "{text}");
         assert_eq!(divided(m, k).to_bits(), want.to_bits(), "{text}");
         assert_eq!(checked(m, k).0.to_bits(), want.to_bits(), "{text}");
+        assert_eq!(corrected(m, k), checked(m, k), "{text}");
         let small = m >> (11 + rng.below(50));
         let text = format!("{small}e-{k}");
         assert_eq!(
@@ -130,6 +131,7 @@ fn big_mantissas_divide_as_str_parse() {
             checked(small.max(1), k).0,
             format!("{}e-{k}", small.max(1)).parse().unwrap()
         );
+        assert_eq!(corrected(small.max(1), k), checked(small.max(1), k));
     }
     // Exact ties and their neighbours: odd multiples of 5^k just over 2^53 and 2^54.
     for k in 0..4u32 {
@@ -139,6 +141,7 @@ fn big_mantissas_divide_as_str_parse() {
                 let text = format!("{m}e-{k}");
                 let want: f64 = text.parse().unwrap();
                 assert_eq!(divided(m, k as usize).to_bits(), want.to_bits(), "{text}");
+                assert_eq!(corrected(m, k as usize), checked(m, k as usize), "{text}");
             }
         }
     }
