@@ -14,7 +14,7 @@
 #           --output OUT` command (process start to exit, the output file renamed into place);
 #           two runs, the best taken; its peak resident memory (the larger of the two).
 # The load (`uptime`) is printed with each measurement: the machine may be shared.
-# usage: scripts/bench_vs_polars.sh [ROWS]   (default 2000000)
+# usage: [ALGOBS=PATH] scripts/bench_vs_polars.sh [ROWS]   (default 2000000)
 # polars and numpy are installed with pip into a venv under target/ when missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,8 +27,13 @@ if ! $py -c "import polars, numpy" 2>/dev/null; then
         "$venv/bin/python" -m pip install --quiet polars numpy
     py="$venv/bin/python"
 fi
-cargo build --release -q -p algobs-cli
-algobs=./target/release/algobs
+# ALGOBS=PATH times another build of algobs (an older commit's, say) instead of this tree's.
+if [ -n "${ALGOBS:-}" ]; then
+    algobs=$ALGOBS
+else
+    cargo build --release -q -p algobs-cli
+    algobs=./target/release/algobs
+fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 # The short numbers: a sine-driven motion (the values only need to be realistic numbers).
