@@ -76,7 +76,14 @@ mod tests {
         ];
         for k in -20..20 {
             let p = 10f64.powi(k);
-            xs.extend([p, -p, p.next_up(), p.next_down(), 5.0 * p, 1.5 * p]);
+            xs.extend([
+                p,
+                -p,
+                f64::from_bits(p.to_bits() + 1),
+                f64::from_bits(p.to_bits() - 1),
+                5.0 * p,
+                1.5 * p,
+            ]);
         }
         for _ in 0..n {
             z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);

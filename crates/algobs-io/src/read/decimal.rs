@@ -103,7 +103,8 @@ pub(super) fn corrected(m: u64, k: usize) -> (f64, bool) {
                 last != 0 && e.abs() < one / 2 && last * one - e > h && e + (10 - last) * one > h;
             return (v, ok);
         }
-        v = if e > 0 { v.next_up() } else { v.next_down() };
+        // (The neighbour above or below: v is positive and normal.)
+        v = f64::from_bits(if e > 0 { bits + 1 } else { bits - 1 });
     }
     checked(m, k)
 }

@@ -158,7 +158,11 @@ fn echoed_texts_are_what_number_prints() {
     for n in 0..300_000u64 {
         let e = rng.below(21) as i32 - 5;
         let x = (1.0 + rng.below(1 << 52) as f64 / (1u64 << 52) as f64) * 10f64.powi(e);
-        let x = if n % 3 == 0 { x.next_up() } else { x };
+        let x = if n % 3 == 0 {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            x
+        };
         let ryu = crate::write::number(x);
         if significant(&ryu) < 16 || ryu.contains('e') {
             continue;
