@@ -8,8 +8,7 @@
 #   polars: inside one Python process, from before `read_csv` to after `write_csv` (the
 #           interpreter's start-up and the imports excluded); two runs one after the other in
 #           that process, the best taken (`polars_s`); and that plus the imports of numpy and
-#           polars in that process (`+imports_s`, what the script timed before: "from the
-#           imports on");
+#           polars in that process (`+imports_s`: the time from the imports on);
 #   algobs: the wall time of the whole `algobs estimate --input LOG --a 61.14 --b 15.14
 #           --output OUT` command (process start to exit, the output file renamed into place);
 #           two runs, the best taken; its peak resident memory (the larger of the two).

@@ -1,7 +1,7 @@
-//! The streamed path against the whole-log path of before on random logs: the fast reader,
-//! the echoed texts, the threads and the byte formatting of [`estimate_csv`] against the
-//! general reader (the `csv` crate and `str::parse`), [`super::super::run`] and
-//! [`super::super::write_rows`] (`String`s by `write::push_number`), byte for byte.
+//! The streamed path against the whole-log path on random logs: the fast reader, the echoed
+//! texts, the threads and the byte formatting of [`estimate_csv`] against the general reader
+//! (the `csv` crate and `str::parse`), [`super::super::run`] and [`super::super::write_rows`]
+//! (`String`s by `write::push_number`), byte for byte.
 
 use super::*;
 use crate::pipeline::{write_rows, Prep};
