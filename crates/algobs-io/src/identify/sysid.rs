@@ -22,8 +22,8 @@
 //!   `s^2 (J'J)^-1` of the last Jacobian (`s^2` the residual variance, as if the rounding
 //!   were white, which at low speeds it is not: read the deviations as a scale).
 
-use super::trajectory::simulate;
 use super::linalg::least_squares;
+use super::trajectory::simulate;
 use super::IdentifyError;
 use crate::read::Log;
 use algobs::InputModel;
