@@ -122,6 +122,57 @@ fn host_estimates(log: &[[f64; 3]], window: f64) -> Vec<Option<[f64; 3]>> {
 fn check_firmware(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
     let log = read_bin(bin)?;
     let host = host_estimates(&log, o.window);
+    let relative = |_: usize, a: f64, b: f64| (a - b).abs() / b.abs().max(a.abs()).max(1e-300);
+    let (n, worst, equal_bits) = compare_lines(output, &host, relative, 1e-12)?;
+    println!(
+        "firmware = host on all {n} estimates of {} samples: max relative difference {worst:e}, {equal_bits} of {} numbers bit-identical",
+        log.len(),
+        3 * n
+    );
+    Ok(())
+}
+
+/// A number of the firmware's output: its bits in hex, and its value in f64 (exact).
+trait Bits: Copy + PartialEq {
+    fn from_hex(s: &str) -> Option<Self>;
+    fn same_bits(self, other: Self) -> bool;
+    fn wide(self) -> f64;
+}
+
+impl Bits for f64 {
+    fn from_hex(s: &str) -> Option<Self> {
+        u64::from_str_radix(s, 16).ok().map(f64::from_bits)
+    }
+    fn same_bits(self, other: Self) -> bool {
+        self.to_bits() == other.to_bits()
+    }
+    fn wide(self) -> f64 {
+        self
+    }
+}
+
+impl Bits for f32 {
+    fn from_hex(s: &str) -> Option<Self> {
+        u32::from_str_radix(s, 16).ok().map(f32::from_bits)
+    }
+    fn same_bits(self, other: Self) -> bool {
+        self.to_bits() == other.to_bits()
+    }
+    fn wide(self) -> f64 {
+        self as f64
+    }
+}
+
+/// The firmware's lines `E k velocity acceleration disturbance` in OUTPUT against the host's
+/// estimates: each number within `bound` by `relative(output, firmware, host)` (0 where they
+/// are equal), an estimate of the host's for every line and a line for every one. Returns the
+/// lines, the largest relative difference and the bit-identical numbers.
+fn compare_lines<T: Bits>(
+    output: &str,
+    host: &[Option<[T; 3]>],
+    relative: impl Fn(usize, f64, f64) -> f64,
+    bound: f64,
+) -> Result<(usize, f64, usize), String> {
     let text = std::fs::read_to_string(output).map_err(|e| format!("{output}: {e}"))?;
     let mut seen = vec![false; host.len()];
     let (mut n, mut worst, mut equal_bits) = (0usize, 0.0f64, 0usize);
@@ -132,10 +183,11 @@ fn check_firmware(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
             return Err(bad());
         }
         let k: usize = f[1].parse().map_err(|_| bad())?;
-        let mut fw = [0.0; 3];
-        for (j, x) in fw.iter_mut().enumerate() {
-            *x = f64::from_bits(u64::from_str_radix(f[2 + j], 16).map_err(|_| bad())?);
-        }
+        let fw: Vec<T> = f[2..]
+            .iter()
+            .map(|x| T::from_hex(x))
+            .collect::<Option<_>>()
+            .ok_or_else(bad)?;
         let Some(Some(h)) = host.get(k) else {
             return Err(format!(
                 "sample {k}: the firmware has an estimate, the host none"
@@ -144,14 +196,17 @@ fn check_firmware(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
         seen[k] = true;
         n += 1;
         for j in 0..3 {
-            let d = (fw[j] - h[j]).abs() / h[j].abs().max(fw[j].abs()).max(1e-300);
-            let d = if fw[j] == h[j] { 0.0 } else { d };
+            let (a, b) = (fw[j].wide(), h[j].wide());
+            let d = if fw[j] == h[j] {
+                0.0
+            } else {
+                relative(j, a, b)
+            };
             worst = worst.max(d);
-            equal_bits += (fw[j].to_bits() == h[j].to_bits()) as usize;
-            if d.is_nan() || d > 1e-12 {
+            equal_bits += fw[j].same_bits(h[j]) as usize;
+            if d.is_nan() || d > bound {
                 return Err(format!(
-                    "sample {k}, output {j}: firmware {:e}, host {:e} (relative difference {d:e})",
-                    fw[j], h[j]
+                    "sample {k}, output {j}: firmware {a:e}, host {b:e} (relative difference {d:e})"
                 ));
             }
         }
@@ -166,12 +221,7 @@ fn check_firmware(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
             "{missing} host estimates have no firmware line ({n} lines)"
         ));
     }
-    println!(
-        "firmware = host on all {n} estimates of {} samples: max relative difference {worst:e}, {equal_bits} of {} numbers bit-identical",
-        log.len(),
-        3 * n
-    );
-    Ok(())
+    Ok((n, worst, equal_bits))
 }
 
 /// The log as f32 steps, count increments and inputs.
@@ -234,50 +284,10 @@ fn check_firmware32(bin: &str, output: &str, o: &Opts) -> Result<(), String> {
             scale[j] = scale[j].max(h[j].abs());
         }
     }
-    let text = std::fs::read_to_string(output).map_err(|e| format!("{output}: {e}"))?;
-    let (mut n, mut worst, mut equal_bits) = (0usize, 0.0f64, 0usize);
-    let mut seen = vec![false; host.len()];
-    for line in text.lines().filter(|l| l.starts_with("E ")) {
-        let f: Vec<&str> = line.split_whitespace().collect();
-        let bad = || format!("{output}: bad line {line:?}");
-        if f.len() != 5 {
-            return Err(bad());
-        }
-        let k: usize = f[1].parse().map_err(|_| bad())?;
-        let mut fw = [0.0f32; 3];
-        for (j, x) in fw.iter_mut().enumerate() {
-            *x = f32::from_bits(u32::from_str_radix(f[2 + j], 16).map_err(|_| bad())?);
-        }
-        let Some(Some(h)) = host.get(k) else {
-            return Err(format!(
-                "sample {k}: the firmware has an estimate, the host none"
-            ));
-        };
-        seen[k] = true;
-        n += 1;
-        for j in 0..3 {
-            let (a, b) = (fw[j] as f64, h[j] as f64);
-            let m = a.abs().max(b.abs()).max(1e-6 * scale[j] as f64).max(1e-30);
-            let d = if a == b { 0.0 } else { (a - b).abs() / m };
-            worst = worst.max(d);
-            equal_bits += (fw[j].to_bits() == h[j].to_bits()) as usize;
-            if d.is_nan() || d > 1e-6 {
-                return Err(format!(
-                    "sample {k}, output {j}: firmware {a:e}, host {b:e} (relative difference {d:e})"
-                ));
-            }
-        }
-    }
-    let missing = host
-        .iter()
-        .zip(&seen)
-        .filter(|(h, s)| h.is_some() && !**s)
-        .count();
-    if missing > 0 || n == 0 {
-        return Err(format!(
-            "{missing} host estimates have no firmware line ({n} lines)"
-        ));
-    }
+    let relative = |j: usize, a: f64, b: f64| {
+        (a - b).abs() / a.abs().max(b.abs()).max(1e-6 * scale[j] as f64).max(1e-30)
+    };
+    let (n, worst, equal_bits) = compare_lines(output, &host, relative, 1e-6)?;
     let (mut sq, mut sq64, mut m) = (0.0, 0.0, 0usize);
     for (h, d) in host.iter().zip(&double) {
         if let (Some(h), Some(d)) = (h, d) {

@@ -39,6 +39,10 @@ use algobs::{
 use core::ffi::{c_char, c_void};
 use core::fmt::Write as _;
 
+mod buffer;
+
+use buffer::{deref, guard, init, layout_fits, reset, size_for, state_bytes, update_into, Header};
+
 /// Success.
 pub const ALGOBS_OK: i32 = 0;
 /// A pointer argument is NULL or not aligned for its type.
@@ -134,11 +138,10 @@ struct State {
     observer: WindowObserver<&'static mut [WindowSlot]>,
 }
 
-const _: () = assert!(core::mem::size_of::<State>() <= ALGOBS_FM_HEADER_BYTES);
-const _: () = assert!(core::mem::size_of::<WindowSlot>() == ALGOBS_FM_SLOT_BYTES);
-const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<State>() == 0);
-const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<WindowSlot>() == 0);
-const _: () = assert!(ALGOBS_FM_HEADER_BYTES % core::mem::align_of::<WindowSlot>() == 0);
+const _: () = assert!(layout_fits::<State, WindowSlot>(
+    ALGOBS_FM_HEADER_BYTES,
+    ALGOBS_FM_SLOT_BYTES
+));
 
 /// The core's configuration from the C one.
 fn core_config(c: &AlgobsFmConfig) -> Result<FiniteMemoryConfig, ParamError> {
@@ -163,129 +166,15 @@ fn core_config(c: &AlgobsFmConfig) -> Result<FiniteMemoryConfig, ParamError> {
     Ok(config)
 }
 
-/// Bytes of the state for `config` (None on overflow).
-fn state_bytes(config: &FiniteMemoryConfig) -> Option<usize> {
-    config
-        .capacity()
-        .checked_mul(ALGOBS_FM_SLOT_BYTES)?
-        .checked_add(ALGOBS_FM_HEADER_BYTES)
-}
-
-/// Run `f`, turning a panic into `ALGOBS_ERR_PANIC` (with `std`).
-fn guard(f: impl FnOnce() -> i32) -> i32 {
-    #[cfg(feature = "std")]
-    {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or(ALGOBS_ERR_PANIC)
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        f()
-    }
-}
-
-/// A shared reference from a C pointer: None when NULL or misaligned.
-///
-/// # Safety
-/// A non-NULL aligned `p` points to a valid `T` for `'a`.
-#[allow(unsafe_code)]
-unsafe fn deref<'a, T>(p: *const T) -> Option<&'a T> {
-    if !p.is_aligned() {
-        return None;
-    }
-    // SAFETY: not NULL (as_ref checks) and aligned; the API's contract is that a non-NULL
-    // pointer points to a valid T for the call.
-    unsafe { p.as_ref() }
-}
-
-/// A state buffer's header ([`State`], [`StateF32`]): `#[repr(C)]`, its magic number first
-/// (written last by its init), then the buffer's address at init.
-trait Header {
-    /// The magic number its init writes.
-    const MAGIC: u64;
-    /// The buffer's address at init.
-    fn addr(&self) -> usize;
-}
-
 impl Header for State {
     const MAGIC: u64 = MAGIC_F64;
     fn addr(&self) -> usize {
         self.addr
     }
-}
-
-/// The initialised state `H` behind `state`, or the error code.
-///
-/// # Safety
-/// A non-NULL `state` points to at least the header's bytes (`ALGOBS_FM_HEADER_BYTES` or
-/// `ALGOBS_FM32_HEADER_BYTES`), readable and writable, not used by anything else for `'a`.
-#[allow(unsafe_code)]
-unsafe fn state_mut<'a, H: Header>(state: *mut c_void) -> Result<&'a mut H, i32> {
-    if state.is_null() {
-        return Err(ALGOBS_ERR_NULL);
+    fn reset(&mut self) {
+        self.observer.reset();
+        self.last_t = f64::NEG_INFINITY;
     }
-    if state as usize % ALGOBS_FM_ALIGN != 0 {
-        return Err(ALGOBS_ERR_MISALIGNED);
-    }
-    // SAFETY: non-NULL, aligned for u64, and the buffer is at least the header's bytes
-    // long by the contract (a buffer the init never saw fails this check but for a 1-in-2^64
-    // match of its first 8 bytes).
-    let magic = unsafe { (state as *const u64).read() };
-    if magic != H::MAGIC {
-        return Err(ALGOBS_ERR_NOT_INITIALISED);
-    }
-    // SAFETY: the magic says the init wrote an `H` here (it writes the magic last).
-    let s = unsafe { &mut *(state as *mut H) };
-    if s.addr() != state as usize {
-        return Err(ALGOBS_ERR_MOVED);
-    }
-    Ok(s)
-}
-
-/// The checks of an init before it touches the buffer: the configuration (NULL, valid) and
-/// the state pointer (NULL, aligned); the core's configuration or the error code.
-///
-/// # Safety
-/// `config` is NULL or points to a configuration.
-#[allow(unsafe_code)]
-unsafe fn init_config(
-    state: *mut c_void,
-    config: *const AlgobsFmConfig,
-) -> Result<FiniteMemoryConfig, i32> {
-    // SAFETY: the caller's contract.
-    let Some(c) = (unsafe { deref(config) }) else {
-        return Err(ALGOBS_ERR_NULL);
-    };
-    if state.is_null() {
-        return Err(ALGOBS_ERR_NULL);
-    }
-    if state as usize % ALGOBS_FM_ALIGN != 0 {
-        return Err(ALGOBS_ERR_MISALIGNED);
-    }
-    core_config(c).map_err(|_| ALGOBS_ERR_CONFIG)
-}
-
-/// The ring of `capacity` default slots `offset` bytes into the buffer at `state`.
-///
-/// # Safety
-/// `state` is aligned to `ALGOBS_FM_ALIGN` and has at least `offset + capacity *
-/// size_of::<T>()` writable bytes that nothing else uses while the ring lives (the API's
-/// contract behind `'static`); `offset` is a multiple of `T`'s alignment, which divides
-/// `ALGOBS_FM_ALIGN` (the constant assertions).
-#[allow(unsafe_code)]
-unsafe fn ring_at<T: Default>(
-    state: *mut c_void,
-    offset: usize,
-    capacity: usize,
-) -> &'static mut [T] {
-    // SAFETY: the offset stays inside the buffer (the contract).
-    let ring = unsafe { (state as *mut u8).add(offset) } as *mut T;
-    for i in 0..capacity {
-        // SAFETY: slot `i < capacity` is inside the buffer and aligned (the contract).
-        unsafe { ring.add(i).write(T::default()) };
-    }
-    // SAFETY: the `capacity` slots were just written, and nothing else refers to them; they
-    // live as long as the caller's buffer.
-    unsafe { core::slice::from_raw_parts_mut(ring, capacity) }
 }
 
 /// Bytes the state buffer needs for a window of `window` s at the nominal step `step` s
@@ -297,11 +186,7 @@ unsafe fn ring_at<T: Default>(
 #[allow(unsafe_code)]
 #[no_mangle]
 pub extern "C" fn algobs_fm_size(window: f64, step: f64) -> usize {
-    let config = FiniteMemoryConfig::new(MotorParams::PAPER, window, step);
-    if config.validate().is_err() {
-        return 0;
-    }
-    state_bytes(&config).unwrap_or(0)
+    size_for(window, step, ALGOBS_FM_HEADER_BYTES, ALGOBS_FM_SLOT_BYTES)
 }
 
 /// Check a configuration for the double-precision observer (`algobs_fm_init`): `ALGOBS_OK`,
@@ -394,34 +279,31 @@ pub unsafe extern "C" fn algobs_fm_init(
     size: usize,
     config: *const AlgobsFmConfig,
 ) -> i32 {
-    guard(|| {
-        // SAFETY: the function's contract.
-        let config = match unsafe { init_config(state, config) } {
-            Ok(config) => config,
-            Err(code) => return code,
-        };
-        let capacity = config.capacity();
-        match state_bytes(&config) {
-            Some(n) if n <= size => {}
-            _ => return ALGOBS_ERR_BUFFER_TOO_SMALL,
-        }
-        // SAFETY: `state` is aligned (checked) with `size >= HEADER + capacity * SLOT` bytes
-        // (checked), for the observer alone (the contract).
-        let ring = unsafe { ring_at::<WindowSlot>(state, ALGOBS_FM_HEADER_BYTES, capacity) };
-        let Ok(observer) = WindowObserver::new(config, ring) else {
-            return ALGOBS_ERR_CONFIG;
-        };
-        let s = State {
-            magic: MAGIC_F64,
-            addr: state as usize,
-            last_t: f64::NEG_INFINITY,
-            observer,
-        };
-        // SAFETY: the header's bytes are in the buffer and aligned for State (checked above);
-        // the previous content, if any, needs no drop (State owns nothing).
-        unsafe { (state as *mut State).write(s) };
-        ALGOBS_OK
-    })
+    let capacity = |config: &FiniteMemoryConfig| match state_bytes(
+        config,
+        ALGOBS_FM_HEADER_BYTES,
+        ALGOBS_FM_SLOT_BYTES,
+    ) {
+        Some(n) if n <= size => Some(config.capacity()),
+        _ => None,
+    };
+    // SAFETY: the function's contract.
+    unsafe {
+        init(
+            state,
+            config,
+            ALGOBS_FM_HEADER_BYTES,
+            capacity,
+            |config, ring| {
+                Some(State {
+                    magic: MAGIC_F64,
+                    addr: state as usize,
+                    last_t: f64::NEG_INFINITY,
+                    observer: WindowObserver::new(config, ring).ok()?,
+                })
+            },
+        )
+    }
 }
 
 /// Feed one sample: time `t` (s, increasing), measured `position`, `input` (V). Writes the
@@ -442,19 +324,8 @@ pub unsafe extern "C" fn algobs_fm_update(
     input: f64,
     out: *mut AlgobsEstimate,
 ) -> i32 {
-    guard(|| {
-        if out.is_null() || !out.is_aligned() {
-            return ALGOBS_ERR_NULL;
-        }
-        // SAFETY: the function's contract.
-        let (code, e) = match unsafe { state_mut::<State>(state) } {
-            Err(code) => (code, AlgobsEstimate::default()),
-            Ok(s) => update(s, Sample::new(t, position, input)),
-        };
-        // SAFETY: non-NULL and aligned (checked); the contract: it points to an estimate.
-        unsafe { out.write(e) };
-        code
-    })
+    // SAFETY: the function's contract.
+    unsafe { update_into(state, out, |s| update(s, Sample::new(t, position, input))) }
 }
 
 fn update(s: &mut State, sample: Sample) -> (i32, AlgobsEstimate) {
@@ -484,14 +355,7 @@ fn update(s: &mut State, sample: Sample) -> (i32, AlgobsEstimate) {
 #[no_mangle]
 pub unsafe extern "C" fn algobs_fm_reset(state: *mut c_void) -> i32 {
     // SAFETY: the function's contract.
-    guard(|| match unsafe { state_mut::<State>(state) } {
-        Err(code) => code,
-        Ok(s) => {
-            s.observer.reset();
-            s.last_t = f64::NEG_INFINITY;
-            ALGOBS_OK
-        }
-    })
+    unsafe { reset::<State>(state) }
 }
 
 /// Bytes of the single-precision state's header; its ring of slots follows. For a static
@@ -531,16 +395,19 @@ struct StateF32 {
     observer: FiniteMemoryF32<&'static mut [SlotF32]>,
 }
 
-const _: () = assert!(core::mem::size_of::<StateF32>() <= ALGOBS_FM32_HEADER_BYTES);
-const _: () = assert!(core::mem::size_of::<SlotF32>() == ALGOBS_FM32_SLOT_BYTES);
-const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<StateF32>() == 0);
-const _: () = assert!(ALGOBS_FM_ALIGN % core::mem::align_of::<SlotF32>() == 0);
-const _: () = assert!(ALGOBS_FM32_HEADER_BYTES % core::mem::align_of::<SlotF32>() == 0);
+const _: () = assert!(layout_fits::<StateF32, SlotF32>(
+    ALGOBS_FM32_HEADER_BYTES,
+    ALGOBS_FM32_SLOT_BYTES
+));
 
 impl Header for StateF32 {
     const MAGIC: u64 = MAGIC_F32;
     fn addr(&self) -> usize {
         self.addr
+    }
+    fn reset(&mut self) {
+        self.observer.reset();
+        self.started = false;
     }
 }
 
@@ -553,15 +420,12 @@ impl Header for StateF32 {
 #[allow(unsafe_code)]
 #[no_mangle]
 pub extern "C" fn algobs_fm32_size(window: f64, step: f64) -> usize {
-    let config = FiniteMemoryConfig::new(MotorParams::PAPER, window, step);
-    if config.validate().is_err() {
-        return 0;
-    }
-    config
-        .capacity()
-        .checked_mul(ALGOBS_FM32_SLOT_BYTES)
-        .and_then(|n| n.checked_add(ALGOBS_FM32_HEADER_BYTES))
-        .unwrap_or(0)
+    size_for(
+        window,
+        step,
+        ALGOBS_FM32_HEADER_BYTES,
+        ALGOBS_FM32_SLOT_BYTES,
+    )
 }
 
 /// Initialise the single-precision observer in `state` (`size` bytes, aligned to
@@ -579,31 +443,29 @@ pub unsafe extern "C" fn algobs_fm32_init(
     size: usize,
     config: *const AlgobsFmConfig,
 ) -> i32 {
-    guard(|| {
-        // SAFETY: the function's contract.
-        let config = match unsafe { init_config(state, config) } {
-            Ok(config) => config,
-            Err(code) => return code,
-        };
+    // Every whole slot after the header, at least `MIN_SAMPLES + 1`.
+    let capacity = |_: &FiniteMemoryConfig| {
         let capacity = size.saturating_sub(ALGOBS_FM32_HEADER_BYTES) / ALGOBS_FM32_SLOT_BYTES;
-        if size < ALGOBS_FM32_HEADER_BYTES || capacity <= algobs::finite_memory::MIN_SAMPLES {
-            return ALGOBS_ERR_BUFFER_TOO_SMALL;
-        }
-        // SAFETY: as in `algobs_fm_init`: aligned, `size >= HEADER + capacity * SLOT`.
-        let ring = unsafe { ring_at::<SlotF32>(state, ALGOBS_FM32_HEADER_BYTES, capacity) };
-        let Ok(observer) = FiniteMemoryF32::new(config, ring) else {
-            return ALGOBS_ERR_CONFIG;
-        };
-        let s = StateF32 {
-            magic: MAGIC_F32,
-            addr: state as usize,
-            started: false,
-            observer,
-        };
-        // SAFETY: the header's bytes are in the buffer and aligned for StateF32.
-        unsafe { (state as *mut StateF32).write(s) };
-        ALGOBS_OK
-    })
+        (size >= ALGOBS_FM32_HEADER_BYTES && capacity > algobs::finite_memory::MIN_SAMPLES)
+            .then_some(capacity)
+    };
+    // SAFETY: the function's contract.
+    unsafe {
+        init(
+            state,
+            config,
+            ALGOBS_FM32_HEADER_BYTES,
+            capacity,
+            |config, ring| {
+                Some(StateF32 {
+                    magic: MAGIC_F32,
+                    addr: state as usize,
+                    started: false,
+                    observer: FiniteMemoryF32::new(config, ring).ok()?,
+                })
+            },
+        )
+    }
 }
 
 /// Feed one sample in single precision: `dt` the time since the previous sample (s; ignored
@@ -628,19 +490,8 @@ pub unsafe extern "C" fn algobs_fm32_update(
     input: f32,
     out: *mut AlgobsEstimateF32,
 ) -> i32 {
-    guard(|| {
-        if out.is_null() || !out.is_aligned() {
-            return ALGOBS_ERR_NULL;
-        }
-        // SAFETY: the function's contract.
-        let (code, e) = match unsafe { state_mut::<StateF32>(state) } {
-            Err(code) => (code, AlgobsEstimateF32::default()),
-            Ok(s) => update_f32(s, dt, dy, input),
-        };
-        // SAFETY: non-NULL and aligned (checked); the contract: it points to an estimate.
-        unsafe { out.write(e) };
-        code
-    })
+    // SAFETY: the function's contract.
+    unsafe { update_into(state, out, |s| update_f32(s, dt, dy, input)) }
 }
 
 fn update_f32(s: &mut StateF32, dt: f32, dy: f32, input: f32) -> (i32, AlgobsEstimateF32) {
@@ -671,14 +522,7 @@ fn update_f32(s: &mut StateF32, dt: f32, dy: f32, input: f32) -> (i32, AlgobsEst
 #[no_mangle]
 pub unsafe extern "C" fn algobs_fm32_reset(state: *mut c_void) -> i32 {
     // SAFETY: the function's contract.
-    guard(|| match unsafe { state_mut::<StateF32>(state) } {
-        Err(code) => code,
-        Ok(s) => {
-            s.observer.reset();
-            s.started = false;
-            ALGOBS_OK
-        }
-    })
+    unsafe { reset::<StateF32>(state) }
 }
 
 /// A static, NUL-terminated English message for a return code.
