@@ -131,9 +131,10 @@ pub(super) fn psi_prime_of(b: f64, tau: f64) -> f64 {
 /// `|B tau|` below which the f32 forms use their series.
 pub(super) const SERIES_X_F32: f32 = 0.5;
 
-/// `1/(j + 2)!`, `j = 0..9`: `psi = tau^2 sum_j (-x)^j/(j + 2)!` to `f32` precision for
-/// `|x| < 0.5` (`0.5^9/11! = 5e-11`).
-const PSI_SERIES_F32: [f32; 9] = [
+/// `1/k!`, `k = 2..=11`, in `f32`: the series' coefficients. `psi = tau^2 sum_j (-x)^j/(j + 2)!`
+/// takes the first nine, to `f32` precision for `|x| < 0.5` (`0.5^9/11! = 5e-11`); the step
+/// model's `phi3 = sum_j (-x)^j/(j + 3)!` the last nine (`0.5^8/11! = 1e-10`).
+pub(super) const INV_FACTORIALS_F32: [f32; 10] = [
     1.0 / 2.0,
     1.0 / 6.0,
     1.0 / 24.0,
@@ -143,7 +144,11 @@ const PSI_SERIES_F32: [f32; 9] = [
     1.0 / 40320.0,
     1.0 / 362880.0,
     1.0 / 3628800.0,
+    1.0 / 39916800.0,
 ];
+
+/// `psi`'s coefficients, `1/(j + 2)!`, `j = 0..9`.
+const PSI_SERIES_F32: &[f32] = INV_FACTORIALS_F32.split_at(9).0;
 
 /// `sum_j (-x)^j c_j` by Horner, in `f32`.
 #[inline(always)]
@@ -160,7 +165,7 @@ pub(super) fn series_f32(x: f32, c: &[f32]) -> f32 {
 pub(super) fn psi_f32(b: f32, tau: f32) -> f32 {
     let x = b * tau;
     if x.abs() < SERIES_X_F32 {
-        tau * tau * series_f32(x, &PSI_SERIES_F32)
+        tau * tau * series_f32(x, PSI_SERIES_F32)
     } else {
         (libm::expm1f(-x) + x) / (b * b)
     }
@@ -172,7 +177,7 @@ pub(super) fn psi_prime_f32(b: f32, tau: f32) -> f32 {
     let x = b * tau;
     if x.abs() < SERIES_X_F32 {
         // phi_1 = 1 - x phi_2.
-        tau * (1.0 - x * series_f32(x, &PSI_SERIES_F32))
+        tau * (1.0 - x * series_f32(x, PSI_SERIES_F32))
     } else {
         -libm::expm1f(-x) / b
     }

@@ -77,8 +77,8 @@
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::psi::{psi_f32, psi_prime_f32, series_f32, SERIES_X_F32};
-use super::sums::MIN_SAMPLES;
+use super::psi::{psi_f32, psi_prime_f32, series_f32, INV_FACTORIALS_F32, SERIES_X_F32};
+use super::sums::{check_ring_len, MIN_SAMPLES};
 use super::FiniteMemoryConfig;
 use crate::estimator::{InputModel, PerOutput};
 use crate::params::{in_range, ParamError};
@@ -270,12 +270,7 @@ impl<S: AsRef<[SlotF32]> + AsMut<[SlotF32]>> FiniteMemoryF32<S> {
     /// [`F32_MAX_BT`] ([`check_config_f32`] checks it alone).
     pub fn new(config: FiniteMemoryConfig, ring: S) -> Result<Self, ParamError> {
         check_config_f32(&config)?;
-        in_range(
-            "ring length (samples a window can hold)",
-            ring.as_ref().len() as f64,
-            (MIN_SAMPLES + 1) as f64,
-            1e12,
-        )?;
+        check_ring_len(ring.as_ref().len())?;
         let p = config.params();
         let window = config.window();
         let cap = ring.as_ref().len();
@@ -533,19 +528,8 @@ pub fn check_config_f32(config: &FiniteMemoryConfig) -> Result<(), ParamError> {
 /// `phi_(k+1) = (1/k! - phi_k)/x` up.
 fn phi_0123(x: f32) -> [f32; 4] {
     if x < SERIES_X {
-        // 1/(j + 3)!, j = 0..8 (0.5^8/11! = 1e-10).
-        const C: [f32; 9] = [
-            1.0 / 6.0,
-            1.0 / 24.0,
-            1.0 / 120.0,
-            1.0 / 720.0,
-            1.0 / 5040.0,
-            1.0 / 40320.0,
-            1.0 / 362880.0,
-            1.0 / 3628800.0,
-            1.0 / 39916800.0,
-        ];
-        let p3 = series_f32(x, &C);
+        // 1/(j + 3)!, j = 0..8.
+        let p3 = series_f32(x, &INV_FACTORIALS_F32[1..]);
         let p2 = 0.5 - x * p3;
         let p1 = 1.0 - x * p2;
         [1.0 - x * p1, p1, p2, p3]

@@ -3,6 +3,8 @@
 // `!(x > y)` is meant: it is true for NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use crate::params::{in_range, ParamError};
+
 /// Relative slack of the window's span (see the module docs).
 pub(super) const SPAN_SLACK: f64 = 1e-6;
 /// Steps that agree to this relative tolerance share one step model, corrected to first order
@@ -24,6 +26,17 @@ pub(super) const SLIDING_MAX_BT: f64 = 4.6;
 pub(super) const QUEUE_MAX_BT: f64 = 200.0;
 /// Fewest samples a window must hold for an estimate (one more than its unknowns).
 pub const MIN_SAMPLES: usize = 4;
+
+/// A ring of `len` slots for a window observer: at least [`MIN_SAMPLES`] + 1.
+pub(super) fn check_ring_len(len: usize) -> Result<(), ParamError> {
+    in_range(
+        "ring length (samples a window can hold)",
+        len as f64,
+        (MIN_SAMPLES + 1) as f64,
+        1e12,
+    )?;
+    Ok(())
+}
 
 /// The nine sums of one accumulator (positions `w` relative to its reference).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

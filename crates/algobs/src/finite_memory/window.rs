@@ -160,8 +160,8 @@
 //!
 //! ## Start-up and sample count
 //! After a (re)start nothing is reported until the samples span the window (`t_k - t_start >=
-//! T`, with the same slack), and never while the window holds fewer than [`MIN_SAMPLES`]
-//! samples. A step longer than the window empties it: it fills afresh from the sample after
+//! T`, with the same slack), and never while the window holds fewer than
+//! [`MIN_SAMPLES`](super::MIN_SAMPLES) samples. A step longer than the window empties it: it fills afresh from the sample after
 //! the step, as after a restart, and reports again once the new samples span the window. A
 //! shorter gap only leaves the window with fewer samples. The window holds at most the
 //! ring's length of samples: when more arrive within one span the oldest leave early,
@@ -172,7 +172,7 @@
 use super::engine::TimeWindow;
 #[cfg(feature = "alloc")]
 use super::engine::Uniform;
-use super::sums::{WindowSlot, MIN_SAMPLES};
+use super::sums::{check_ring_len, WindowSlot};
 use super::FiniteMemoryConfig;
 use crate::estimator::{Estimate, PerOutput, Sample, StateEstimator};
 use crate::params::{in_range, ParamError};
@@ -213,9 +213,10 @@ pub struct WindowObserver<S> {
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
     /// An observer for `config` on the ring `ring`, whose length is the most samples a window
-    /// holds (at least [`MIN_SAMPLES`] + 1; [`FiniteMemoryConfig::capacity`] is the size that
-    /// holds any steps down to half the nominal one; `config.max_samples()` is not used). The
-    /// configuration must be causal (`lag = 0`).
+    /// holds (at least [`MIN_SAMPLES`](super::MIN_SAMPLES) + 1;
+    /// [`FiniteMemoryConfig::capacity`] is the size that holds any steps down to half the
+    /// nominal one; `config.max_samples()` is not used). The configuration must be causal
+    /// (`lag = 0`).
     pub fn new(config: FiniteMemoryConfig, ring: S) -> Result<Self, ParamError> {
         config.validate()?;
         in_range(
@@ -224,12 +225,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             0.0,
             0.0,
         )?;
-        in_range(
-            "ring length (samples a window can hold)",
-            ring.as_ref().len() as f64,
-            (MIN_SAMPLES + 1) as f64,
-            1e12,
-        )?;
+        check_ring_len(ring.as_ref().len())?;
         let p = config.params();
         Ok(Self {
             window: TimeWindow::new(

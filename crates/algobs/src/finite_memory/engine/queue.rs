@@ -228,38 +228,8 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// `e^(-B h)` and `E` from the oldest in every slot (the layout the re-summed reference
     /// reads); returns `E` at the newest.
     pub(super) fn rescan_response(&mut self) -> f64 {
-        let cap = self.cap;
-        let newest = self.count - 1;
-        let mut i = self.tail_slot;
-        let first = self.ring.as_ref()[i];
-        self.acc[0].start(self.tail, first.t, first.y);
-        self.acc[1].active = false;
-        self.serving = 0;
-        let (mut prev_t, mut e) = (first.t, 1.0);
-        for j in self.tail..=newest {
-            let WindowSlot { t, y, u, dir, .. } = self.ring.as_ref()[i];
-            let u_eff = u - self.coulomb_over_a * dir;
-            let f = if j == self.tail {
-                1.0
-            } else {
-                let [f01, f11, wp, wv] = self.step_input(t - prev_t, u_eff);
-                let z = &mut self.acc[0];
-                let zv = z.zv;
-                z.zp += f01 * zv + wp;
-                z.zv = f11 * zv + wv;
-                e *= f11;
-                f11
-            };
-            self.u_prev = u_eff;
-            prev_t = t;
-            let zp = self.acc[0].zp;
-            let slot = &mut self.ring.as_mut()[i];
-            slot.w[0] = y - zp;
-            slot.f = f;
-            slot.e[0] = e;
-            i = next(i, cap);
-        }
-        self.last_t = prev_t;
+        let (last_t, e) = self.rescan(|_, _, _, _| {});
+        self.last_t = last_t;
         e
     }
 

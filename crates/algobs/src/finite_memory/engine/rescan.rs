@@ -18,6 +18,20 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         // The response `z` afresh from the window's oldest sample (a response from another
         // start differs by a free motion, which the regression absorbs), then `w` and the
         // sums, anchored there.
+        let (_, e) = self.rescan(|s, tau, dw, e| {
+            let psi = s.psi.value(tau, e);
+            s.acc[0].sums.add(tau, psi, dw);
+        });
+        self.acc[0].e = e;
+        self.live = true;
+    }
+
+    /// The response `z` afresh from the window's oldest sample through the newest (the first
+    /// accumulator restarts there, the second stops), with `w`, `e^(-B h)` and `E` from the
+    /// oldest in every slot; `visit(self, tau, w - w_0, E)` after each sample's slot, `tau` and
+    /// `w - w_0` relative to the oldest. Returns the newest's time and `E`.
+    #[inline(always)]
+    pub(super) fn rescan(&mut self, mut visit: impl FnMut(&mut Self, f64, f64, f64)) -> (f64, f64) {
         let mut i = self.tail_slot;
         let first = self.ring.as_ref()[i];
         self.acc[0].start(self.tail, first.t, first.y);
@@ -41,17 +55,14 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             self.u_prev = u_eff;
             prev_t = t;
             let w = y - self.acc[0].zp;
-            let tau = t - first.t;
-            let psi = self.psi.value(tau, e);
             let slot = &mut self.ring.as_mut()[i];
             slot.w[0] = w;
             slot.f = f;
             slot.e[0] = e;
-            self.acc[0].sums.add(tau, psi, w - first.y);
+            visit(self, t - first.t, w - first.y, e);
             i = if i + 1 == self.cap { 0 } else { i + 1 };
         }
-        self.acc[0].e = e;
-        self.live = true;
+        (prev_t, e)
     }
 
     /// The window's sums from scratch, anchored at its oldest sample, with `tau` and
