@@ -1,18 +1,13 @@
 //! `algobs compare` end to end: the table, its JSON and the figures, with every estimator.
 
-use std::process::Command;
+mod common;
+use common::*;
 
 #[test]
 fn compare_writes_the_table_and_figures() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("compare");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(["compare", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<serde_json::Value> =
-        serde_json::from_str(&std::fs::read_to_string(out.join("compare.json")).unwrap()).unwrap();
+    let (_dir, out, _) = run_out(&["compare"], "compare");
+    let rows = read_json(&out.join("compare.json"));
+    let rows = rows.as_array().unwrap();
     for name in [
         "finite-memory",
         "growing window (inf)",

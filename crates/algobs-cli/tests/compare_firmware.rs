@@ -1,27 +1,14 @@
 //! `algobs compare --scenario firmware` end to end: the table on stdout and in its files, every
 //! estimator in it, the figure, and the standard scenarios not run.
 
-use std::process::Command;
+mod common;
+use common::*;
 
 #[test]
 fn firmware_scenario_writes_its_table() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("fw");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args([
-            "compare",
-            "--scenario",
-            "firmware",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let stdout = String::from_utf8(o.stdout).unwrap();
-    let rows: Vec<serde_json::Value> =
-        serde_json::from_str(&std::fs::read_to_string(out.join("compare_firmware.json")).unwrap())
-            .unwrap();
+    let (_dir, out, stdout) = run_out(&["compare", "--scenario", "firmware"], "fw");
+    let rows = read_json(&out.join("compare_firmware.json"));
+    let rows = rows.as_array().unwrap();
     let md = std::fs::read_to_string(out.join("compare_firmware.md")).unwrap();
     for name in [
         "algobs finite-memory (--mu 2, f64)",
@@ -38,7 +25,7 @@ fn firmware_scenario_writes_its_table() {
             "{name}"
         );
     }
-    for r in &rows {
+    for r in rows {
         let rms = r["rms"].as_array().unwrap();
         assert_eq!(rms.len(), 3);
         assert!(rms.iter().all(|x| x.as_f64().unwrap() > 0.0), "{r}");

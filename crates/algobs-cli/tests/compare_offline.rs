@@ -4,28 +4,15 @@
 //! equal where the friction is a constant (one direction), and far ahead of it at reversals,
 //! where algobs has the switch model and the smoother's random-walk disturbance does not.
 
-use std::process::Command;
+mod common;
+use common::*;
 
 #[test]
 fn offline_scenario_writes_its_table() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("off");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args([
-            "compare",
-            "--scenario",
-            "offline",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let stdout = String::from_utf8(o.stdout).unwrap();
+    let (_dir, out, stdout) = run_out(&["compare", "--scenario", "offline"], "off");
     eprintln!("{stdout}");
-    let rows: Vec<serde_json::Value> =
-        serde_json::from_str(&std::fs::read_to_string(out.join("compare_offline.json")).unwrap())
-            .unwrap();
+    let rows = read_json(&out.join("compare_offline.json"));
+    let rows = rows.as_array().unwrap();
     let md = std::fs::read_to_string(out.join("compare_offline.md")).unwrap();
     assert_eq!(
         md.trim_end(),

@@ -1,33 +1,8 @@
 //! Hostile input for every command that reads data: a clear message naming the row and the
 //! column, a non-zero exit, no partial output, the input untouched, never a panic.
 
-use std::process::{Command, Output, Stdio};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(args)
-        .output()
-        .expect("run algobs")
-}
-
-fn run_stdin(args: &[&str], input: &[u8]) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let data = input.to_vec();
-    let w = std::thread::spawn(move || {
-        let _ = stdin.write_all(&data);
-    });
-    let out = child.wait_with_output().unwrap();
-    w.join().unwrap();
-    out
-}
+mod common;
+use common::*;
 
 /// A level-5 MAT-file with real (or complex) double matrices: `(name, rows, cols, data, complex)`.
 fn mat_file(vars: &[(&str, usize, usize, Vec<f64>, bool)]) -> Vec<u8> {
@@ -215,19 +190,7 @@ fn check(cmd: &str, c: &Case) {
     let out = dir.path().join("out.csv");
     let p = inp.to_str().unwrap();
     let mut args: Vec<&str> = match cmd {
-        "estimate" => vec![
-            "estimate",
-            "--input",
-            p,
-            "--a",
-            "61.14",
-            "--b",
-            "15.14",
-            "--window",
-            "0.01",
-            "--output",
-            out.to_str().unwrap(),
-        ],
+        "estimate" => estimate_args(p, &["--window", "0.01", "--output", out.to_str().unwrap()]),
         _ => vec!["identify", "--input", p],
     };
     args.extend(&c.extra);
@@ -282,18 +245,7 @@ fn stream_reports_every_bad_line() {
         ("0.003,1e400,1", "not a finite"),
     ] {
         let text = format!("t,position,input\n0,0,1\n0.001,0,1\n0.002,0,1\n{line}\n0.004,0,1\n");
-        let o = run_stdin(
-            &[
-                "stream",
-                "--a",
-                "1",
-                "--b",
-                "1",
-                "--estimator",
-                "backward-difference",
-            ],
-            text.as_bytes(),
-        );
+        let o = run_stdin(&STREAM_BACKWARD, text.as_bytes());
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(
             o.status.success()

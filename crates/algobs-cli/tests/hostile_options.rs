@@ -2,15 +2,8 @@
 //! treatment of bad samples (flagged, warned, NaN never spreading), outputs never replacing the
 //! input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(args)
-        .output()
-        .expect("run algobs")
-}
+mod common;
+use common::*;
 
 fn csv_log(n: usize) -> String {
     let mut s = String::from("t,position,input\n");
@@ -121,27 +114,23 @@ fn restart_treatment_flags_and_warns_and_never_spreads_nan() {
     std::fs::write(&inp, restart_log()).unwrap();
     let p = inp.to_str().unwrap();
     // Default: an error naming the row.
-    let o = run(&["estimate", "--input", p, "--a", "61.14", "--b", "15.14"]);
+    let o = run(&estimate_args(p, &[]));
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("line 2002"));
     for est in ["finite-memory", "algebraic", "backward-difference"] {
         let out = dir.path().join(format!("{est}.csv"));
-        let mut args = vec![
-            "estimate",
-            "--input",
+        let mut args = estimate_args(
             p,
-            "--a",
-            "61.14",
-            "--b",
-            "15.14",
-            "--estimator",
-            est,
-            "--on-bad-sample",
-            "restart",
-            "--max-gap",
-            "0.01",
-            "--output",
-            out.to_str().unwrap(),
-        ];
+            &[
+                "--estimator",
+                est,
+                "--on-bad-sample",
+                "restart",
+                "--max-gap",
+                "0.01",
+                "--output",
+                out.to_str().unwrap(),
+            ],
+        );
         // (The friction switch is the finite-memory observer's.)
         if est == "finite-memory" {
             args.extend(["--mu", "2"]);

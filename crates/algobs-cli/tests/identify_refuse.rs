@@ -2,20 +2,13 @@
 //! the log does not support, with the reason and what data would help, and every
 //! option a hint names exists.
 
+mod common;
+use common::*;
+
 use algobs::MotorParams;
 use algobs_io::sim::noise::GaussianNoise;
 use algobs_io::sim::ode::dormand_prince_step;
 use algobs_io::sim::Plant;
-use std::f64::consts::PI;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(args)
-        .output()
-        .expect("run algobs")
-}
 
 fn input(t: f64) -> f64 {
     0.9 * (2.0 * PI * 0.5 * t).sin() + 0.3 * (2.0 * PI * 3.1 * t).sin()
@@ -43,6 +36,27 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `identify` on the log (`--input-model smooth`), then `extra`.
+fn identify(p: &str, extra: &[&str]) -> Output {
+    run(&[
+        &["identify", "--input", p, "--input-model", "smooth"][..],
+        extra,
+    ]
+    .concat())
+}
+
+/// `estimate --identify` on the log (`--input-model smooth`).
+fn estimate_identified(p: &str) -> Output {
+    run(&[
+        "estimate",
+        "--input",
+        p,
+        "--identify",
+        "--input-model",
+        "smooth",
+    ])
+}
+
 #[test]
 fn noise_one_is_refused_by_identify_and_estimate() {
     let dir = tempfile::tempdir().unwrap();
@@ -50,11 +64,7 @@ fn noise_one_is_refused_by_identify_and_estimate() {
     write_log(&p, 1.0, 1.0);
     let p = p.to_str().unwrap();
     for extra in [&[][..], &["--json"][..]] {
-        let o = run(&[
-            &["identify", "--input", p, "--input-model", "smooth"][..],
-            extra,
-        ]
-        .concat());
+        let o = identify(p, extra);
         let e = stderr(&o);
         assert!(!o.status.success(), "{e}");
         assert!(
@@ -66,14 +76,7 @@ fn noise_one_is_refused_by_identify_and_estimate() {
             assert!(e.contains(needle), "{needle}: {e}");
         }
     }
-    let o = run(&[
-        "estimate",
-        "--input",
-        p,
-        "--identify",
-        "--input-model",
-        "smooth",
-    ]);
+    let o = estimate_identified(p);
     let e = stderr(&o);
     assert!(!o.status.success(), "{e}");
     for needle in ["--identify", "relative residual", "--a and --b"] {
@@ -87,18 +90,11 @@ fn a_negative_gain_is_refused_with_its_value() {
     let p = dir.path().join("flipped.csv");
     write_log(&p, 1e-3, -1.0);
     let p = p.to_str().unwrap();
-    let o = run(&["identify", "--input", p, "--input-model", "smooth"]);
+    let o = identify(p, &[]);
     let e = stderr(&o);
     assert!(!o.status.success(), "{e}");
     assert!(e.contains("A = -61.") && e.contains("<= 0"), "{e}");
-    let o = run(&[
-        "estimate",
-        "--input",
-        p,
-        "--identify",
-        "--input-model",
-        "smooth",
-    ]);
+    let o = estimate_identified(p);
     assert!(
         !o.status.success() && stderr(&o).contains("<= 0"),
         "{}",
@@ -112,27 +108,13 @@ fn a_supported_log_is_identified_and_estimated() {
     let p = dir.path().join("ok.csv");
     write_log(&p, 1e-2, 1.0);
     let p = p.to_str().unwrap();
-    let o = run(&[
-        "identify",
-        "--input",
-        p,
-        "--input-model",
-        "smooth",
-        "--json",
-    ]);
+    let o = identify(p, &["--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let a = j["A"].as_f64().unwrap();
     let sd = j["std"]["A"].as_f64().unwrap();
     assert!((a - 61.14).abs() < 4.0 * sd, "{a} +- {sd}");
-    let o = run(&[
-        "estimate",
-        "--input",
-        p,
-        "--identify",
-        "--input-model",
-        "smooth",
-    ]);
+    let o = estimate_identified(p);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 

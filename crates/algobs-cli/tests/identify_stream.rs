@@ -1,41 +1,7 @@
 //! `algobs identify`, `estimate --identify` and `stream` end to end.
 
-use std::io::Write;
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_algobs"))
-}
-
-fn emps() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/emps/DATA_EMPS.mat")
-}
-
-/// The EMPS file, or `None` (with a message) when `../shared` is not beside the checkout.
-fn emps_or_skip(test: &str) -> Option<PathBuf> {
-    let p = emps();
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipped {test}: the EMPS data set {} was not found",
-            p.display()
-        );
-        None
-    }
-}
-
-const EMPS_COLS: [&str; 8] = [
-    "--time-col",
-    "t",
-    "--position-col",
-    "qm",
-    "--input-col",
-    "vir",
-    "--input-model",
-    "hold",
-];
+mod common;
+use common::*;
 
 #[test]
 fn identify_json_on_emps_has_the_agreed_keys_and_values() {
@@ -161,48 +127,20 @@ fn estimate_identify_on_emps_adds_friction_and_plots() {
     );
 }
 
-fn stream_equals_estimate(extra: &[&str]) {
+/// `stream` on a log of 3 s at 1 kHz gives what `estimate` gives on it.
+fn stream_equals_estimate_on_a_log(extra: &[&str]) {
     let rows = (0..3000).map(|k| {
         let t = k as f64 * 1e-3;
         (t, (3.0 * t).sin() + 0.2 * t, (5.0 * t).cos())
     });
     let (_d, p) = write_log(rows);
-    let mut args = vec!["--a", "61.14", "--b", "15.14"];
-    args.extend_from_slice(extra);
-    let est = bin()
-        .args(["estimate", "--input", p.to_str().unwrap()])
-        .args(&args)
-        .output()
-        .unwrap();
-    assert!(
-        est.status.success(),
-        "{}",
-        String::from_utf8_lossy(&est.stderr)
-    );
-    let mut child = bin()
-        .arg("stream")
-        .args(&args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let input = std::fs::read(&p).unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || stdin.write_all(&input).unwrap());
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    assert!(out.status.success());
-    assert_eq!(
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(est.stdout).unwrap(),
-        "{extra:?}"
-    );
+    stream_equals_estimate(&p, extra);
 }
 
 #[test]
 fn stream_gives_exactly_what_estimate_gives() {
-    stream_equals_estimate(&[]);
-    stream_equals_estimate(&[
+    stream_equals_estimate_on_a_log(&[]);
+    stream_equals_estimate_on_a_log(&[
         "--input-model",
         "hold",
         "--mu",
@@ -210,40 +148,19 @@ fn stream_gives_exactly_what_estimate_gives() {
         "--direction-threshold",
         "0.01",
     ]);
-    stream_equals_estimate(&["--estimator", "algebraic"]);
-    stream_equals_estimate(&["--estimator", "backward-difference"]);
+    stream_equals_estimate_on_a_log(&["--estimator", "algebraic"]);
+    stream_equals_estimate_on_a_log(&["--estimator", "backward-difference"]);
 }
 
 #[test]
 fn stream_reports_and_skips_bad_lines_or_stops() {
     let text = "t,position,input\n0,0,1\n0.001,abc,1\n0.002,0.1,1\n0.002,0.1,1\n0.003,0.2,1\n";
     let run = |strict: bool| {
-        let mut c = bin();
-        c.args([
-            "stream",
-            "--a",
-            "1",
-            "--b",
-            "1",
-            "--estimator",
-            "backward-difference",
-        ]);
+        let mut args = STREAM_BACKWARD.to_vec();
         if strict {
-            c.arg("--strict");
+            args.push("--strict");
         }
-        let mut child = c
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
-        child.wait_with_output().unwrap()
+        run_stdin(&args, text.as_bytes())
     };
     let o = run(false);
     assert!(o.status.success());

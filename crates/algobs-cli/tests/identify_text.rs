@@ -36,26 +36,15 @@ fn text_and_json_carry_units_fit_quality_and_directions() {
 
 #[test]
 fn a_motor_that_turns_both_ways_prints_its_per_direction_model() {
-    let emps =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/emps/DATA_EMPS.mat");
-    if !emps.exists() {
-        eprintln!("skipped: {} not found", emps.display());
+    let Some(emps) = emps_or_skip("a_motor_that_turns_both_ways_prints_its_per_direction_model")
+    else {
         return;
-    }
-    let e = emps.to_str().unwrap();
+    };
     let args = [
-        "identify",
-        "--input",
-        e,
-        "--time-col",
-        "t",
-        "--position-col",
-        "qm",
-        "--input-col",
-        "vir",
-        "--input-model",
-        "hold",
-    ];
+        &["identify", "--input", emps.to_str().unwrap()][..],
+        &EMPS_COLS,
+    ]
+    .concat();
     let o = run(&args);
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(

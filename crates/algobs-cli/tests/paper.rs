@@ -1,16 +1,11 @@
 //! `algobs paper` end to end: every output is written and summary.json has the agreed keys.
 
-use std::process::Command;
+mod common;
+use common::*;
 
 #[test]
 fn paper_writes_every_output_with_the_agreed_keys() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("paper");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(["paper", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_dir, out, stdout) = run_out(&["paper"], "paper");
     for f in [
         "summary.json",
         "report.md",
@@ -31,8 +26,7 @@ fn paper_writes_every_output_with_the_agreed_keys() {
         let name = e.unwrap().file_name().into_string().unwrap();
         assert!(!name.contains("04b") && !name.contains("14b"), "{name}");
     }
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = read_json(&out.join("summary.json"));
     let num = |path: &str| {
         let mut v = &s;
         for k in path.split('.') {
@@ -69,7 +63,6 @@ fn paper_writes_every_output_with_the_agreed_keys() {
         "self-contained"
     );
     // The report states the duration the command prints, that of the whole run.
-    let stdout = String::from_utf8_lossy(&o.stdout);
     let printed = stdout
         .rsplit_once(" (")
         .and_then(|(_, t)| t.strip_suffix(" s).\n"))
@@ -85,19 +78,14 @@ fn paper_writes_every_output_with_the_agreed_keys() {
 
 #[test]
 fn paper_runs_on_another_motor_and_records_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("paper");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(["paper", "--out", out.to_str().unwrap()])
-        .args([
-            "--a", "30", "--b", "5", "--mu", "1", "--noise", "1e-2", "--seed", "3",
-        ])
-        .args(["--rate", "2000", "--pole", "60"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (_dir, out, _) = run_out(
+        &[
+            "paper", "--a", "30", "--b", "5", "--mu", "1", "--noise", "1e-2", "--seed", "3",
+            "--rate", "2000", "--pole", "60",
+        ],
+        "paper",
+    );
+    let s = read_json(&out.join("summary.json"));
     let c = &s["config"];
     for (k, v) in [
         ("a", 30.0),
@@ -123,10 +111,7 @@ fn paper_runs_on_another_motor_and_records_it() {
         html.contains(note) && !html.contains("FAIL"),
         "report marks the claims"
     );
-    let bad = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(["paper", "--out", out.to_str().unwrap(), "--rate", "10"])
-        .output()
-        .unwrap();
+    let bad = run(&["paper", "--out", out.to_str().unwrap(), "--rate", "10"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--rate"));
 }
@@ -225,13 +210,7 @@ fn report_renders_in_chromium_with_every_figure_captioned() {
     let Some((base, _profile)) = chromium() else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("paper");
-    let o = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(["paper", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (dir, out, _) = run_out(&["paper"], "paper");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     for words in [
         "Why it fails",

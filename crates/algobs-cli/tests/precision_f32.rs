@@ -8,6 +8,7 @@
 mod common;
 
 use algobs_lab::compare::firmware::{log, phase_rms, PHASES, WINDOWS};
+use algobs_lab::simulate::Trajectory;
 use common::*;
 
 /// The velocity column of `estimate`'s output (None where not ready).
@@ -23,14 +24,19 @@ fn velocities(out: &std::process::Output) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// The firmware scenario's log as CSV in `dir`.
+fn write_log(dir: &Path, traj: &Trajectory) -> PathBuf {
+    let text =
+        csv((0..traj.t.len())
+            .map(|k| format!("{},{},{}", traj.t[k], traj.measured[k], traj.input[k])));
+    write(dir, "firmware.csv", &text)
+}
+
 #[test]
 fn f32_is_within_1_5x_of_f64_in_every_phase() {
     let traj = log();
     let dir = tempfile::tempdir().unwrap();
-    let text =
-        csv((0..traj.t.len())
-            .map(|k| format!("{},{},{}", traj.t[k], traj.measured[k], traj.input[k])));
-    let path = write(dir.path(), "firmware.csv", &text);
+    let path = write_log(dir.path(), &traj);
     for window in WINDOWS {
         let w = window.to_string();
         let base = ["--mu", "2", "--window", w.as_str()];
@@ -84,10 +90,7 @@ fn f32_needs_a_finite_window_and_the_finite_memory_observer() {
 fn detect_steps_follows_the_load_step_and_refuses_what_it_cannot_do() {
     let traj = log();
     let dir = tempfile::tempdir().unwrap();
-    let text =
-        csv((0..traj.t.len())
-            .map(|k| format!("{},{},{}", traj.t[k], traj.measured[k], traj.input[k])));
-    let path = write(dir.path(), "firmware.csv", &text);
+    let path = write_log(dir.path(), &traj);
     let base = ["--mu", "2", "--window", "0.05"];
     let plain = phase_rms(&traj, &velocities(&estimate(&path, &base)));
     let mut args = base.to_vec();

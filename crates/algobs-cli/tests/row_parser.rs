@@ -2,46 +2,22 @@
 //! byte-order mark, CRLF line ends, quoted and padded fields and extra columns (one holding
 //! a quoted comma) gives the same output through both commands, and the same as the plain CSV.
 
-use std::io::Write;
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
+mod common;
+use common::*;
 
-const MODEL: [&str; 4] = ["--a", "61.14", "--b", "15.14"];
-
-fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_algobs"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut pipe = child.stdin.take().unwrap();
-    let data = stdin.unwrap_or_default().to_vec();
-    let w = std::thread::spawn(move || {
-        let _ = pipe.write_all(&data);
-    });
-    let out = child.wait_with_output().unwrap();
-    w.join().unwrap();
-    assert!(
-        out.status.success(),
-        "algobs {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-/// `estimate` on a file and `stream` on its bytes: both outputs.
+/// `estimate` on a file and `stream` on its bytes: both outputs (both must succeed).
 fn both(path: &Path) -> (Vec<u8>, Vec<u8>) {
-    let p = path.to_str().unwrap();
-    let mut args = vec!["estimate", "--input", p];
-    args.extend(MODEL);
-    let est = run(&args, None).stdout;
-    let mut args = vec!["stream"];
-    args.extend(MODEL);
+    let est = estimate(path, &[]);
     let bytes = std::fs::read(path).unwrap();
-    let st = run(&args, Some(&bytes)).stdout;
-    (est, st)
+    let st = run_stdin(&["stream", "--a", "61.14", "--b", "15.14"], &bytes);
+    for (o, cmd) in [(&est, "estimate"), (&st, "stream")] {
+        assert!(
+            o.status.success(),
+            "algobs {cmd}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    (est.stdout, st.stdout)
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! `algobs estimate`: velocity, acceleration and disturbance from a log.
 
-use super::{model_warning, warn};
+use super::{model_warning, warn, write_output};
 use crate::args::EstimateArgs;
 use algobs_io::decimate::{self, Decimator};
 use algobs_io::identify::{identify, window_for, IdentifyError, IdentifyOptions};
@@ -140,20 +140,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
             path,
         )?;
     }
-    match output {
-        Some(path) => write_atomically(path, |w: &mut dyn Write| {
-            write(w).map_err(|source| WriteError {
-                path: path.clone(),
-                source,
-            })
-        })?,
-        None => {
-            let stdout = std::io::stdout();
-            let mut w = std::io::BufWriter::new(stdout.lock());
-            write(&mut w).context("writing to stdout")?;
-            w.flush().context("writing to stdout")?;
-        }
-    }
+    write_output(output, write)?;
     warn(pipe.take_warnings());
     warn(
         pipe.take_mismatch()

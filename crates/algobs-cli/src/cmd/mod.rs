@@ -14,10 +14,10 @@ pub mod stream;
 use crate::args::ColumnArgs;
 use algobs_io::pipeline::check::Mismatch;
 use algobs_io::read::{self, Log};
-use algobs_io::write::short;
+use algobs_io::write::{short, write_atomically, WriteError};
 use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Read the log named by `--input` with the column options.
 fn read_log(input: &Path, columns: &ColumnArgs) -> Result<Log> {
@@ -35,6 +35,30 @@ fn print(text: &str) -> Result<()> {
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .context("writing to stdout")
+}
+
+/// Write with `write` to `output` (atomically: [`write_atomically`]) or, without one, to
+/// stdout.
+fn write_output(
+    output: Option<&PathBuf>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    match output {
+        Some(path) => write_atomically(path, |w: &mut dyn Write| {
+            write(w).map_err(|source| WriteError {
+                path: path.clone(),
+                source,
+            })
+        })?,
+        None => {
+            let stdout = std::io::stdout();
+            let mut w = std::io::BufWriter::new(stdout.lock());
+            write(&mut w)
+                .and_then(|()| w.flush())
+                .context("writing to stdout")?;
+        }
+    }
+    Ok(())
 }
 
 /// Print warnings to stderr.

@@ -4,9 +4,7 @@ use crate::args::{DriveArg, SimulateArgs};
 use algobs::MotorParams;
 use algobs_io::sim::log::{Drive, LogSpec, LogSpecError};
 use algobs_io::sim::Plant;
-use algobs_io::write::{write_atomically, WriteError};
-use anyhow::{Context, Result};
-use std::io::Write;
+use anyhow::Result;
 
 /// Run the command.
 pub fn run(args: &SimulateArgs) -> Result<()> {
@@ -35,23 +33,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     spec.counts = args.counts;
     let traj = spec.run().map_err(flag_words)?;
     let output = args.output.as_ref().filter(|p| p.as_os_str() != "-");
-    match output {
-        Some(path) => write_atomically(path, |w: &mut dyn Write| {
-            spec.write(&traj, w, args.truth)
-                .map_err(|source| WriteError {
-                    path: path.clone(),
-                    source,
-                })
-        })?,
-        None => {
-            let stdout = std::io::stdout();
-            let mut w = std::io::BufWriter::new(stdout.lock());
-            spec.write(&traj, &mut w, args.truth)
-                .and_then(|()| w.flush())
-                .context("writing to stdout")?;
-        }
-    }
-    Ok(())
+    super::write_output(output, |w| spec.write(&traj, w, args.truth))
 }
 
 /// A setting out of range, in the words of the command's options.

@@ -1,5 +1,5 @@
-//! Shared helpers of the real-log tests (`real_logs.rs`, `real_logs_messages.rs`): the
-//! independent integrator's logs, CSV writing, running the binary.
+//! Shared helpers of the command-line tests: the independent integrator's logs, CSV writing,
+//! running the binary (on arguments, on stdin, on an output folder) and reading its results.
 #![allow(dead_code, unused_imports)]
 
 pub use algobs_lab::ode::dormand_prince_step;
@@ -19,6 +19,21 @@ pub fn bin() -> Command {
 
 pub fn run(args: &[&str]) -> Output {
     bin().args(args).output().expect("run algobs")
+}
+
+/// `algobs ARGS --out DIR` into a new temporary folder, which must succeed: the folder (it
+/// lives as long as the value), DIR (`name` in it) and stdout.
+pub fn run_out(args: &[&str], name: &str) -> (tempfile::TempDir, PathBuf, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join(name);
+    let o = run(&[args, &["--out", out.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (dir, out, String::from_utf8(o.stdout).unwrap())
+}
+
+/// A JSON file.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 pub fn run_stdin(args: &[&str], input: &[u8]) -> Output {
@@ -100,6 +115,37 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// The EMPS benchmark's data set, `../shared` beside the checkout.
+pub fn emps() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/emps/DATA_EMPS.mat")
+}
+
+/// The EMPS file, or `None` (with a message) when `../shared` is not beside the checkout.
+pub fn emps_or_skip(test: &str) -> Option<PathBuf> {
+    let p = emps();
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!(
+            "skipped {test}: the EMPS data set {} was not found",
+            p.display()
+        );
+        None
+    }
+}
+
+/// The EMPS file's columns and input model.
+pub const EMPS_COLS: [&str; 8] = [
+    "--time-col",
+    "t",
+    "--position-col",
+    "qm",
+    "--input-col",
+    "vir",
+    "--input-model",
+    "hold",
+];
+
 /// One parsed output row: the fields as text.
 pub fn fields(out: &str) -> Vec<Vec<String>> {
     out.lines()
@@ -108,19 +154,27 @@ pub fn fields(out: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
-pub fn estimate(p: &Path, extra: &[&str]) -> Output {
-    let mut args = vec![
-        "estimate",
-        "--input",
-        p.to_str().unwrap(),
-        "--a",
-        "61.14",
-        "--b",
-        "15.14",
-    ];
+/// `estimate --input INPUT` on the paper's motor (`--a 61.14 --b 15.14`), then `extra`.
+pub fn estimate_args<'a>(input: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec!["estimate", "--input", input, "--a", "61.14", "--b", "15.14"];
     args.extend_from_slice(extra);
-    run(&args)
+    args
 }
+
+pub fn estimate(p: &Path, extra: &[&str]) -> Output {
+    run(&estimate_args(p.to_str().unwrap(), extra))
+}
+
+/// `stream` with A = B = 1 and the backward difference (an estimate from the second row on).
+pub const STREAM_BACKWARD: [&str; 7] = [
+    "stream",
+    "--a",
+    "1",
+    "--b",
+    "1",
+    "--estimator",
+    "backward-difference",
+];
 
 /// The max velocity error after `from` seconds (of the true time), and the number of rows
 /// compared; every row from `from` on must have an estimate.
