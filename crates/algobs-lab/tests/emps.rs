@@ -1,6 +1,6 @@
 //! The EMPS benchmark (a real DC-motor-driven axis): identification against the published values.
 
-use algobs_lab::identify::{identify, IdentifyOptions};
+use algobs_lab::identify::{identify, IdentifyOptions, Physical};
 use algobs_lab::log::{read_log, Columns, Log};
 use std::path::PathBuf;
 
@@ -33,6 +33,18 @@ fn within(x: f64, reference: f64, rel: f64) -> bool {
     (x / reference - 1.0).abs() <= rel
 }
 
+/// "M a, Fv a, Fc a, offset a" of two models, each value as `pair` shows the two.
+fn side_by_side(a: &Physical, b: &Physical, pair: impl Fn(f64, f64) -> String) -> String {
+    let values = |p: &Physical| [p.inertia, p.viscous, p.coulomb.unwrap(), p.offset.unwrap()];
+    let (a, b) = (values(a), values(b));
+    ["M", "Fv", "Fc", "offset"]
+        .iter()
+        .enumerate()
+        .map(|(i, name)| format!("{name} {}", pair(a[i], b[i])))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[test]
 fn emps_parameters_match_the_published_ones() {
     let Some(log) = emps() else {
@@ -42,15 +54,8 @@ fn emps_parameters_match_the_published_ones() {
     let id = identify(&log, &IdentifyOptions::default()).unwrap();
     let (p, s) = id.physical(GTAU);
     println!(
-        "M {:.3} ({:.3}), Fv {:.3} ({:.3}), Fc {:.3} ({:.3}), offset {:.3} ({:.3})",
-        p.inertia,
-        s.inertia,
-        p.viscous,
-        s.viscous,
-        p.coulomb.unwrap(),
-        s.coulomb.unwrap(),
-        p.offset.unwrap(),
-        s.offset.unwrap()
+        "{}",
+        side_by_side(&p, &s, |x, sd| format!("{x:.3} ({sd:.3})"))
     );
     assert!(
         within(p.inertia, 95.1089, 0.05)
@@ -90,15 +95,8 @@ fn emps_halves_agree() {
     let (pa, _) = ia.physical(GTAU);
     let (pb, _) = ib.physical(GTAU);
     println!(
-        "halves: M {:.3} / {:.3}, Fv {:.3} / {:.3}, Fc {:.3} / {:.3}, offset {:.3} / {:.3}",
-        pa.inertia,
-        pb.inertia,
-        pa.viscous,
-        pb.viscous,
-        pa.coulomb.unwrap(),
-        pb.coulomb.unwrap(),
-        pa.offset.unwrap(),
-        pb.offset.unwrap()
+        "halves: {}",
+        side_by_side(&pa, &pb, |a, b| format!("{a:.3} / {b:.3}"))
     );
     assert!(
         within(pa.inertia, pb.inertia, 0.03)

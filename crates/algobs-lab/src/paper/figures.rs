@@ -6,7 +6,8 @@ use super::captions::{caption, scenario};
 use super::figures_closed::{closed_loop, finite_memory_voltage};
 use super::runs::{mu_values, OpenLoopRun, PaperResults, FINITE_MEMORY_WINDOW};
 use super::summary::Summary;
-use crate::plot::{Figure, Panel, Role, Series};
+use crate::plot::{Figure, Panel, Role, Scale, Series};
+use crate::simulate::Trajectory;
 use algobs::{CoulombEstimate, Estimate};
 
 /// A figure of the report: the drawing, its number and caption, the claims it supports.
@@ -44,47 +45,104 @@ const MU: &str = "Coulomb coefficient μ (rad/s²)";
 const BD: &str = "backward difference";
 const ALG: &str = "algebraic observer";
 
+/// One of the two states drawn: which estimate, its axis, its symbol and unit (of the error
+/// panels) and its truth.
+struct State<'a> {
+    of: fn(&Estimate) -> f64,
+    axis: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    truth: &'a [f64],
+}
+
+fn velocity(tr: &Trajectory) -> State<'_> {
+    State {
+        of: |e| e.velocity,
+        axis: VEL,
+        symbol: "θ̇",
+        unit: "rad/s",
+        truth: &tr.omega,
+    }
+}
+
+fn acceleration(tr: &Trajectory) -> State<'_> {
+    State {
+        of: |e| e.acceleration,
+        axis: ACC,
+        symbol: "θ̈",
+        unit: "rad/s²",
+        truth: &tr.alpha,
+    }
+}
+
+/// An estimator's line: its role, label and estimates.
+type Run<'a> = (Role, &'a str, &'a [Estimate]);
+/// A Coulomb estimator's line.
+type MuRun<'a> = (Role, &'a str, &'a [Option<CoulombEstimate>]);
+
+/// The backward difference's and the algebraic observer's lines of a run.
+fn both(run: &OpenLoopRun) -> [Run<'_>; 2] {
+    [
+        (Role::BackwardDifference, BD, &run.backward),
+        (Role::Algebraic, ALG, &run.algebraic),
+    ]
+}
+
+/// The Coulomb estimates from both estimators' states.
+fn both_mu(run: &OpenLoopRun) -> [MuRun<'_>; 2] {
+    [
+        (
+            Role::BackwardDifference,
+            "from numerical states",
+            &run.coulomb_backward,
+        ),
+        (
+            Role::Algebraic,
+            "from algebraic states",
+            &run.coulomb_algebraic,
+        ),
+    ]
+}
+
 /// The paper's figures in its order (Figs. 2-4, 6-7, 9-14; Figs. 1, 5 and 8 are diagrams),
 /// then the two beyond it.
 pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
     let (n, y) = (&r.open_noiseless, &r.open_noisy);
     let t = n.trajectory.t.clone();
     let ser = |role: Role, label: &str, v: Vec<f64>| Series::new(role, label, t.clone(), v);
-    let truth = |label: &str, v: &[f64]| ser(Role::Truth, label, v.to_vec());
-    let vel = |e: &[Estimate]| ys(e, |e| e.velocity);
-    let acc = |e: &[Estimate]| ys(e, |e| e.acceleration);
     let span = (t[0], t[t.len() - 1]);
     let mu = r.config.mu;
-    let true_mu = || Series::level(Role::Truth, "true μ", span, mu);
     let mu_err = |c: &[Option<CoulombEstimate>]| mus(c).iter().map(|m| m - mu).collect::<Vec<_>>();
     let (nt, yt) = (&n.trajectory, &y.trajectory);
-    // Panels (e) and (f) of Figs. 3 and 4: both estimators' errors against the truth.
-    let error_panels = |run: &OpenLoopRun, titles: [&str; 2]| {
-        let tr = &run.trajectory;
-        let pair = |f: fn(&Estimate) -> f64, truth: &[f64]| {
-            vec![
-                ser(
-                    Role::BackwardDifference,
-                    BD,
-                    minus(&ys(&run.backward, f), truth),
-                ),
-                ser(Role::Algebraic, ALG, minus(&ys(&run.algebraic, f), truth)),
-            ]
-        };
-        [
-            Panel::error(
-                titles[0],
-                "θ̇ₑ − θ̇",
-                "rad/s",
-                pair(|e| e.velocity, &tr.omega),
-            ),
-            Panel::error(
-                titles[1],
-                "θ̈ₑ − θ̈",
-                "rad/s²",
-                pair(|e| e.acceleration, &tr.alpha),
-            ),
-        ]
+    // A state's truth (labelled `truth`) and the runs' estimates of it.
+    let estimates = |title: &str, q: &State, truth: &str, runs: &[Run]| {
+        let mut v = vec![ser(Role::Truth, truth, q.truth.to_vec())];
+        v.extend(runs.iter().map(|&(role, l, e)| ser(role, l, ys(e, q.of))));
+        Panel::new(title, q.axis, v)
+    };
+    // The runs' errors against the state's truth.
+    let errors = |title: &str, q: &State, runs: &[Run]| {
+        let v = runs
+            .iter()
+            .map(|&(role, l, e)| ser(role, l, minus(&ys(e, q.of), q.truth)));
+        let quantity = format!("{}ₑ − {}", q.symbol, q.symbol);
+        Panel::error(title, &quantity, q.unit, v.collect())
+    };
+    // The noiseless run's backward difference less its algebraic estimate.
+    let difference = |title: &str, q: &State| {
+        let d = minus(&ys(&n.backward, q.of), &ys(&n.algebraic, q.of));
+        let axis = format!("{}ₙ − {}ₐ ({})", q.symbol, q.symbol, q.unit);
+        Panel::new(title, axis, vec![ser(Role::BackwardDifference, "", d)])
+    };
+    // The true μ and the runs' estimates of it.
+    let mu_estimates = |title: &str, runs: &[MuRun]| {
+        let mut v = vec![Series::level(Role::Truth, "true μ", span, mu)];
+        v.extend(runs.iter().map(|&(role, l, c)| ser(role, l, mus(c))));
+        Panel::new(title, MU, v)
+    };
+    let mu_errors = |title: &str, runs: &[MuRun]| {
+        let v = runs.iter().map(|&(role, l, c)| ser(role, l, mu_err(c)));
+        Panel::error(title, "μₑ − μ", "rad/s²", v.collect())
     };
     let mut figs = Vec::new();
     let mut push = |key: &str, name: &str, fig: Figure| {
@@ -120,262 +178,81 @@ pub fn figures(r: &PaperResults, s: &Summary) -> Vec<PaperFigure> {
             ],
         ),
     );
-    let [e3, f3] = error_panels(
-        n,
-        [
-            "(e) Velocity error against the truth",
-            "(f) Acceleration error against the truth",
-        ],
-    );
+    let (vn, an) = (velocity(nt), acceleration(nt));
+    let panels = vec![
+        estimates("(a) Velocity", &vn, "true θ̇", &both(n)),
+        difference("(b) Velocity difference, numerical − algebraic", &vn),
+        estimates("(c) Acceleration", &an, "true θ̈", &both(n)),
+        difference("(d) Acceleration difference, numerical − algebraic", &an),
+        errors("(e) Velocity error against the truth", &vn, &both(n)),
+        errors("(f) Acceleration error against the truth", &an, &both(n)),
+    ];
+    let open = scenario(r, "Open loop, no noise");
     push(
         "3",
         "fig03_noiseless_estimates",
-        Figure::new(
-            "",
-            scenario(r, "Open loop, no noise"),
-            vec![
-                Panel::new(
-                    "(a) Velocity",
-                    VEL,
-                    vec![
-                        truth("true θ̇", &nt.omega),
-                        ser(Role::BackwardDifference, BD, vel(&n.backward)),
-                        ser(Role::Algebraic, ALG, vel(&n.algebraic)),
-                    ],
-                ),
-                Panel::new(
-                    "(b) Velocity difference, numerical − algebraic",
-                    "θ̇ₙ − θ̇ₐ (rad/s)",
-                    vec![ser(
-                        Role::BackwardDifference,
-                        "",
-                        minus(&vel(&n.backward), &vel(&n.algebraic)),
-                    )],
-                ),
-                Panel::new(
-                    "(c) Acceleration",
-                    ACC,
-                    vec![
-                        truth("true θ̈", &nt.alpha),
-                        ser(Role::BackwardDifference, BD, acc(&n.backward)),
-                        ser(Role::Algebraic, ALG, acc(&n.algebraic)),
-                    ],
-                ),
-                Panel::new(
-                    "(d) Acceleration difference, numerical − algebraic",
-                    "θ̈ₙ − θ̈ₐ (rad/s²)",
-                    vec![ser(
-                        Role::BackwardDifference,
-                        "",
-                        minus(&acc(&n.backward), &acc(&n.algebraic)),
-                    )],
-                ),
-                e3,
-                f3,
-            ],
-        )
-        .columns(2),
+        Figure::new("", open.clone(), panels).columns(2),
     );
+    let (vy, ay) = (velocity(yt), acceleration(yt));
+    let [numerical, algebraic] = both(y);
+    let panels = vec![
+        estimates("(a) Numerical velocity", &vy, "true", &[numerical]),
+        estimates("(b) Algebraic velocity", &vy, "true", &[algebraic]),
+        estimates("(c) Numerical acceleration", &ay, "true", &[numerical]),
+        estimates("(d) Algebraic acceleration", &ay, "true", &[algebraic]),
+        errors("(e) Velocity errors", &vy, &both(y)),
+        errors("(f) Acceleration errors", &ay, &both(y)),
+    ];
     let noisy = scenario(r, "Open loop, position noise");
-    let [e4, f4] = error_panels(y, ["(e) Velocity errors", "(f) Acceleration errors"]);
     push(
         "4",
         "fig04_noisy_estimates",
-        Figure::new(
-            "",
-            noisy.clone(),
-            vec![
-                Panel::new(
-                    "(a) Numerical velocity",
-                    VEL,
-                    vec![
-                        truth("true", &yt.omega),
-                        ser(Role::BackwardDifference, BD, vel(&y.backward)),
-                    ],
-                ),
-                Panel::new(
-                    "(b) Algebraic velocity",
-                    VEL,
-                    vec![
-                        truth("true", &yt.omega),
-                        ser(Role::Algebraic, ALG, vel(&y.algebraic)),
-                    ],
-                ),
-                Panel::new(
-                    "(c) Numerical acceleration",
-                    ACC,
-                    vec![
-                        truth("true", &yt.alpha),
-                        ser(Role::BackwardDifference, BD, acc(&y.backward)),
-                    ],
-                ),
-                Panel::new(
-                    "(d) Algebraic acceleration",
-                    ACC,
-                    vec![
-                        truth("true", &yt.alpha),
-                        ser(Role::Algebraic, ALG, acc(&y.algebraic)),
-                    ],
-                ),
-                e4,
-                f4,
-            ],
-        )
-        .columns(2),
+        Figure::new("", noisy.clone(), panels).columns(2),
     );
+    let panels = vec![
+        mu_estimates("(a) Estimation of the Coulomb coefficient", &both_mu(n)),
+        mu_errors("(b) Estimation error", &both_mu(n)),
+    ];
     push(
         "6",
         "fig06_coulomb_noiseless",
-        Figure::new(
-            "",
-            scenario(r, "Open loop, no noise"),
-            vec![
-                Panel::new(
-                    "(a) Estimation of the Coulomb coefficient",
-                    MU,
-                    vec![
-                        true_mu(),
-                        ser(
-                            Role::BackwardDifference,
-                            "from numerical states",
-                            mus(&n.coulomb_backward),
-                        ),
-                        ser(
-                            Role::Algebraic,
-                            "from algebraic states",
-                            mus(&n.coulomb_algebraic),
-                        ),
-                    ],
-                ),
-                Panel::error(
-                    "(b) Estimation error",
-                    "μₑ − μ",
-                    "rad/s²",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            "from numerical states",
-                            mu_err(&n.coulomb_backward),
-                        ),
-                        ser(
-                            Role::Algebraic,
-                            "from algebraic states",
-                            mu_err(&n.coulomb_algebraic),
-                        ),
-                    ],
-                ),
+        Figure::new("", open, panels),
+    );
+    let [from_numerical, from_algebraic] = both_mu(y);
+    let panels = vec![
+        mu_estimates("(a) Numerical estimation", &[from_numerical]),
+        mu_estimates("(b) Algebraic estimation", &[from_algebraic]),
+        Panel::new(
+            "(c) Algebraic estimation error",
+            "μₑ − μ (rad/s²)",
+            vec![ser(Role::Algebraic, "", mu_err(&y.coulomb_algebraic))],
+        ),
+        mu_errors(
+            "(d) Both errors",
+            &[
+                (Role::BackwardDifference, "numerical", &y.coulomb_backward),
+                (Role::Algebraic, "algebraic", &y.coulomb_algebraic),
             ],
         ),
-    );
+    ];
     push(
         "7",
         "fig07_coulomb_noisy",
-        Figure::new(
-            "",
-            noisy.clone(),
-            vec![
-                Panel::new(
-                    "(a) Numerical estimation",
-                    MU,
-                    vec![
-                        true_mu(),
-                        ser(
-                            Role::BackwardDifference,
-                            "from numerical states",
-                            mus(&y.coulomb_backward),
-                        ),
-                    ],
-                ),
-                Panel::new(
-                    "(b) Algebraic estimation",
-                    MU,
-                    vec![
-                        true_mu(),
-                        ser(
-                            Role::Algebraic,
-                            "from algebraic states",
-                            mus(&y.coulomb_algebraic),
-                        ),
-                    ],
-                ),
-                Panel::new(
-                    "(c) Algebraic estimation error",
-                    "μₑ − μ (rad/s²)",
-                    vec![ser(Role::Algebraic, "", mu_err(&y.coulomb_algebraic))],
-                ),
-                Panel::error(
-                    "(d) Both errors",
-                    "μₑ − μ",
-                    "rad/s²",
-                    vec![
-                        ser(
-                            Role::BackwardDifference,
-                            "numerical",
-                            mu_err(&y.coulomb_backward),
-                        ),
-                        ser(Role::Algebraic, "algebraic", mu_err(&y.coulomb_algebraic)),
-                    ],
-                ),
-            ],
-        )
-        .columns(2),
+        Figure::new("", noisy.clone(), panels).columns(2),
     );
     closed_loop(r, s, &mut push);
     let fm = format!("finite memory ({FINITE_MEMORY_WINDOW} s)");
+    let finite = (Role::FiniteMemory, &fm[..], &y.finite_memory[..]);
+    let panels = vec![
+        estimates("(a) Finite-memory velocity", &vy, "true", &[finite]),
+        estimates("(b) Finite-memory acceleration", &ay, "true", &[finite]),
+        errors("(c) Velocity errors", &vy, &[algebraic, finite]).scale(Scale::Linear),
+        errors("(d) Acceleration errors", &ay, &[algebraic, finite]).scale(Scale::Linear),
+    ];
     push(
         "B1",
         "figB1_finite_memory_noisy",
-        Figure::new(
-            "",
-            noisy,
-            vec![
-                Panel::new(
-                    "(a) Finite-memory velocity",
-                    VEL,
-                    vec![
-                        truth("true", &yt.omega),
-                        ser(Role::FiniteMemory, &fm, vel(&y.finite_memory)),
-                    ],
-                ),
-                Panel::new(
-                    "(b) Finite-memory acceleration",
-                    ACC,
-                    vec![
-                        truth("true", &yt.alpha),
-                        ser(Role::FiniteMemory, &fm, acc(&y.finite_memory)),
-                    ],
-                ),
-                Panel::error(
-                    "(c) Velocity errors",
-                    "θ̇ₑ − θ̇",
-                    "rad/s",
-                    vec![
-                        ser(Role::Algebraic, ALG, minus(&vel(&y.algebraic), &yt.omega)),
-                        ser(
-                            Role::FiniteMemory,
-                            &fm,
-                            minus(&vel(&y.finite_memory), &yt.omega),
-                        ),
-                    ],
-                )
-                .scale(crate::plot::Scale::Linear),
-                Panel::error(
-                    "(d) Acceleration errors",
-                    "θ̈ₑ − θ̈",
-                    "rad/s²",
-                    vec![
-                        ser(Role::Algebraic, ALG, minus(&acc(&y.algebraic), &yt.alpha)),
-                        ser(
-                            Role::FiniteMemory,
-                            &fm,
-                            minus(&acc(&y.finite_memory), &yt.alpha),
-                        ),
-                    ],
-                )
-                .scale(crate::plot::Scale::Linear),
-            ],
-        )
-        .columns(2),
+        Figure::new("", noisy, panels).columns(2),
     );
     finite_memory_voltage(r, &mut push);
     figs
