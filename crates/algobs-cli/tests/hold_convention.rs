@@ -40,13 +40,7 @@ fn a_controller_log_is_exact_with_the_hold_model() {
         t0: 0.0,
         tf: 1.0,
     };
-    let spec = RunSpec {
-        step: 1e-3,
-        duration: 1.5,
-        initial: [0.0, 0.0],
-        noise: 0.0,
-        seed: 1,
-    };
+    let spec = RunSpec::new(1e-3, 1.5);
     let run = closed_loop(
         &plant,
         &controller,

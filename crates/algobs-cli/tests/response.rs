@@ -37,13 +37,7 @@ fn simulated(f: f64, window: f64) -> (f64, f64) {
     let rate = 1000.0;
     let p = MotorParams::PAPER.with_mu(2.0).unwrap();
     let periods = (4.0 * f).ceil().max(4.0);
-    let spec = RunSpec {
-        step: 1.0 / rate,
-        duration: 0.5 + periods / f,
-        initial: [0.0, 0.0],
-        noise: 0.0,
-        seed: 1,
-    };
+    let spec = RunSpec::new(1.0 / rate, 0.5 + periods / f);
     let load = Load::Sine {
         amplitude,
         frequency: f,

@@ -15,13 +15,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The paper's motor (A = 61.14, B = 15.14, Coulomb mu = 2) under V = 0.8 + phi(t), 1 s at
     // 1 kHz, position noise 1e-4 rad.
     let params = MotorParams::new(61.14, 15.14, 2.0)?;
-    let spec = RunSpec {
-        step: 1e-3,
-        duration: 1.0,
-        initial: [100.0, 0.0],
-        noise: 1e-4,
-        seed: 1,
-    };
+    let spec = RunSpec::new(1e-3, 1.0)
+        .starting_at([100.0, 0.0])
+        .with_noise(1e-4, 1);
     let traj = open_loop(&Plant::new(params), &Signal::paper_input(1.0), &spec);
 
     // The log a rig would write.

@@ -14,7 +14,7 @@
 //!
 //! // Half a second of the paper's motor at 1 kHz, no noise.
 //! let params = MotorParams::new(61.14, 15.14, 2.0).unwrap();
-//! let spec = RunSpec { step: 1e-3, duration: 0.5, initial: [100.0, 0.0], noise: 0.0, seed: 1 };
+//! let spec = RunSpec::new(1e-3, 0.5).starting_at([100.0, 0.0]);
 //! let traj = open_loop(&Plant::new(params), &Signal::paper_input(1.0), &spec);
 //! let log = Log::from_columns(traj.t.clone(), traj.measured.clone(), traj.input.clone());
 //!

@@ -47,13 +47,9 @@ fn scaled(d: [f64; 3]) -> f64 {
 fn paper_traj(noise: f64, seed: u64) -> Trajectory {
     let c = PaperConfig::default();
     let plant = Plant::new(c.params().unwrap());
-    let spec = RunSpec {
-        step: 1e-3,
-        duration: 2.0,
-        initial: [100.0, 0.0],
-        noise,
-        seed,
-    };
+    let spec = RunSpec::new(1e-3, 2.0)
+        .starting_at([100.0, 0.0])
+        .with_noise(noise, seed);
     open_loop(&plant, &Signal::paper_input(1.0), &spec)
 }
 
@@ -125,13 +121,7 @@ fn sine_traj_for(p: MotorParams, duration: f64, noise: f64, seed: u64) -> Trajec
         frequency: 1.0,
         phase: 0.0,
     };
-    let spec = RunSpec {
-        step: 1e-3,
-        duration,
-        initial: [0.0, 0.0],
-        noise,
-        seed,
-    };
+    let spec = RunSpec::new(1e-3, duration).with_noise(noise, seed);
     open_loop(&plant, &input, &spec)
 }
 
@@ -221,13 +211,9 @@ fn another_motor_at_2_khz_attains_the_bound() {
     let bound = kern.bound(1e-3).velocity;
     let (mut sum2, mut count) = (0.0, 0usize);
     for seed in 0..20 {
-        let spec = RunSpec {
-            step: 5e-4,
-            duration: 1.0,
-            initial: [-3.0, 2.0],
-            noise: 1e-3,
-            seed,
-        };
+        let spec = RunSpec::new(5e-4, 1.0)
+            .starting_at([-3.0, 2.0])
+            .with_noise(1e-3, seed);
         let traj = open_loop(&plant, &input, &spec);
         let mut obs = FiniteMemoryObserver::with_kernels(kern.clone());
         pool_velocity_errors(&mut obs, &traj, &mut sum2, &mut count);
@@ -257,13 +243,7 @@ fn the_papers_observer_loses_reversals_precision_and_accuracy() {
     assert!(late.rms > 0.1);
     // 2. Over a long run its t^3-weighted integrals lose precision (one-way motion, no noise).
     let plant = Plant::new(p);
-    let spec = RunSpec {
-        step: 1e-3,
-        duration: 1800.0,
-        initial: [0.0, 0.0],
-        noise: 0.0,
-        seed: 1,
-    };
+    let spec = RunSpec::new(1e-3, 1800.0);
     let long = open_loop(&plant, &Signal::Constant(0.8), &spec);
     let mut obs = algobs::AlgebraicObserver::new(algobs::AlgebraicConfig::new(p)).unwrap();
     let est: Vec<_> = long.samples().into_iter().map(|s| obs.update(s)).collect();

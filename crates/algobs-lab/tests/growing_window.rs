@@ -12,13 +12,9 @@ use algobs_lab::simulate::{open_loop, RunSpec, Trajectory};
 fn paper_traj(noise: f64, seed: u64, duration: f64, input: Signal) -> Trajectory {
     let c = PaperConfig::default();
     let plant = Plant::new(c.params().unwrap());
-    let spec = RunSpec {
-        step: 1e-3,
-        duration,
-        initial: [100.0, 0.0],
-        noise,
-        seed,
-    };
+    let spec = RunSpec::new(1e-3, duration)
+        .starting_at([100.0, 0.0])
+        .with_noise(noise, seed);
     open_loop(&plant, &input, &spec)
 }
 

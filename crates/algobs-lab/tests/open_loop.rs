@@ -127,13 +127,7 @@ fn any_rate_from_200_hz_to_10_khz() {
     let fine = open_loop(
         &Plant::new(p),
         &Signal::paper_input(1.0),
-        &RunSpec {
-            step: 1e-4,
-            duration: 2.0,
-            initial: [100.0, 0.0],
-            noise: 0.0,
-            seed: 1,
-        },
+        &RunSpec::new(1e-4, 2.0).starting_at([100.0, 0.0]),
     );
     for every in [50usize, 20, 5, 2, 1] {
         let rate = 1e4 / every as f64;

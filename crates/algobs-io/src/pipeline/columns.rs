@@ -87,13 +87,9 @@ mod tests {
     #[test]
     fn columns_give_the_rows_of_the_whole_log_run() {
         let params = MotorParams::new(61.14, 15.14, 2.0).unwrap();
-        let spec = RunSpec {
-            step: 1e-3,
-            duration: 0.5,
-            initial: [100.0, 0.0],
-            noise: 1e-3,
-            seed: 1,
-        };
+        let spec = RunSpec::new(1e-3, 0.5)
+            .starting_at([100.0, 0.0])
+            .with_noise(1e-3, 1);
         let traj = open_loop(&Plant::new(params), &Signal::paper_input(1.0), &spec);
         let mut log = Log::from_columns(traj.t.clone(), traj.measured.clone(), traj.input.clone());
         log.line = (0..log.len() as u64).collect();

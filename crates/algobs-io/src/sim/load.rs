@@ -116,13 +116,7 @@ mod tests {
     #[test]
     fn a_window_load_slows_the_motor_and_quantization_floors() {
         let plant = Plant::new(MotorParams::PAPER);
-        let spec = RunSpec {
-            step: 1e-3,
-            duration: 1.0,
-            initial: [0.0, 0.0],
-            noise: 0.0,
-            seed: 1,
-        };
+        let spec = RunSpec::new(1e-3, 1.0);
         let free = open_loop_loaded(&plant, &|_| 0.5, &Load::None, None, &spec);
         let load = Load::Window {
             start: 0.5,

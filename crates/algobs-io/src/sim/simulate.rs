@@ -23,6 +23,31 @@ pub struct RunSpec {
 }
 
 impl RunSpec {
+    /// `duration` s at the step `step`, from rest at 0, without noise (seed 1).
+    pub fn new(step: f64, duration: f64) -> Self {
+        Self {
+            step,
+            duration,
+            initial: [0.0, 0.0],
+            noise: 0.0,
+            seed: 1,
+        }
+    }
+
+    /// The same run from the position and velocity `initial`.
+    pub fn starting_at(self, initial: [f64; 2]) -> Self {
+        Self { initial, ..self }
+    }
+
+    /// The same run with position noise of standard deviation `noise` from the seed `seed`.
+    pub fn with_noise(self, noise: f64, seed: u64) -> Self {
+        Self {
+            noise,
+            seed,
+            ..self
+        }
+    }
+
     /// Number of samples.
     pub fn samples(&self) -> usize {
         (self.duration / self.step).round() as usize + 1

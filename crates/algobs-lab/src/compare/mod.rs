@@ -93,13 +93,9 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
             let traj = open_loop(
                 &plant,
                 &input,
-                &RunSpec {
-                    step: 1e-3,
-                    duration,
-                    initial: init,
-                    noise,
-                    seed: 7,
-                },
+                &RunSpec::new(1e-3, duration)
+                    .starting_at(init)
+                    .with_noise(noise, 7),
             );
             let samples = traj.samples();
             let mut fig = Vec::new();
@@ -177,13 +173,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
                 &pd,
                 e.as_mut(),
                 &reference,
-                &RunSpec {
-                    step: 1e-3,
-                    duration: 2.0,
-                    initial: [0.0, 0.0],
-                    noise,
-                    seed: 7,
-                },
+                &RunSpec::new(1e-3, 2.0).with_noise(noise, 7),
             );
             rows.push(row(
                 "closed loop (own loop)",
@@ -200,13 +190,7 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
     let long = open_loop(
         &plant,
         &sine,
-        &RunSpec {
-            step: 1e-3,
-            duration: 600.0,
-            initial: [0.0, 0.0],
-            noise: 1e-3,
-            seed: 7,
-        },
+        &RunSpec::new(1e-3, 600.0).with_noise(1e-3, 7),
     );
     let samples = long.samples();
     for (est_name, w, mut e) in estimators(p, InputModel::Smooth, 1e-3, &[0.1]) {
