@@ -22,7 +22,7 @@ use algobs_io::identify::{check_gain, identify as identify_log, IdentifyError, I
 use algobs_io::pipeline::columns::{check_window_span, run_columns};
 use algobs_io::pipeline::{self, Output, Pipeline, Prep};
 use algobs_io::read::{self, log_from_columns, BadSamples, Columns};
-use algobs_io::run::{Estimator, EstimatorSpec};
+use algobs_io::run::{EstimateOptions, Estimator, EstimatorSpec};
 use algobs_io::sim::{open_loop, Plant, RunSpec, Signal};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -40,82 +40,109 @@ pub(crate) const ARRAYS: &str = algobs_io::words::ARRAYS;
 /// The keyword arguments that name the three columns.
 pub(crate) const NAMES: [&str; 3] = ["t", "position", "input"];
 
+/// The value `keyword=name` names among `choices`, else a ValueError ending in `help`.
+fn choose<T: Copy>(keyword: &str, name: &str, choices: &[(&str, T)], help: &str) -> PyResult<T> {
+    choices
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|&(_, v)| v)
+        .ok_or_else(|| PyValueError::new_err(format!("{keyword}={name:?}: {help}")))
+}
+
 pub(crate) fn input_model(name: &str) -> PyResult<InputModel> {
-    match name {
-        "smooth" => Ok(InputModel::Smooth),
-        "hold" => Ok(InputModel::ZeroOrderHold),
-        _ => Err(PyValueError::new_err(format!(
-            "input_model={name:?}: must be \"smooth\" (a sampled smooth input) or \"hold\" (row k's input held until row k+1)"
-        ))),
-    }
+    let choices = [
+        ("smooth", InputModel::Smooth),
+        ("hold", InputModel::ZeroOrderHold),
+    ];
+    let help = "must be \"smooth\" (a sampled smooth input) or \"hold\" (row k's input held until row k+1)";
+    choose("input_model", name, &choices, help)
 }
 
 fn policy(name: &str) -> PyResult<BadSamples> {
-    match name {
-        "error" => Ok(BadSamples::Error),
-        "restart" => Ok(BadSamples::Restart),
-        _ => Err(PyValueError::new_err(format!(
-            "on_bad_sample={name:?}: must be \"error\" (refuse the log) or \"restart\" (restart the estimators after a NaN sample or a gap)"
-        ))),
-    }
+    let choices = [
+        ("error", BadSamples::Error),
+        ("restart", BadSamples::Restart),
+    ];
+    let help = "must be \"error\" (refuse the log) or \"restart\" (restart the estimators after a NaN sample or a gap)";
+    choose("on_bad_sample", name, &choices, help)
 }
 
 fn estimator(name: &str) -> PyResult<Estimator> {
-    match name {
-        "finite-memory" | "finite_memory" => Ok(Estimator::FiniteMemory),
-        "algebraic" => Ok(Estimator::Algebraic),
-        "backward-difference" | "backward_difference" => Ok(Estimator::BackwardDifference),
-        _ => Err(PyValueError::new_err(format!(
-            "estimator={name:?}: must be \"finite-memory\", \"algebraic\" or \"backward-difference\""
-        ))),
-    }
+    let choices = [
+        ("finite-memory", Estimator::FiniteMemory),
+        ("finite_memory", Estimator::FiniteMemory),
+        ("algebraic", Estimator::Algebraic),
+        ("backward-difference", Estimator::BackwardDifference),
+        ("backward_difference", Estimator::BackwardDifference),
+    ];
+    let help = "must be \"finite-memory\", \"algebraic\" or \"backward-difference\"";
+    choose("estimator", name, &choices, help)
 }
 
-/// The preprocessing options, checked (the CLI's `ColumnArgs::prep`).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn prep(
+/// The preprocessing keyword arguments (a dict from `_api.py`'s `_prep`).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct PrepArgs {
     time_scale: Option<f64>,
     position_scale: Option<f64>,
     input_scale: Option<f64>,
     wrap: Option<f64>,
     max_gap: Option<f64>,
-    step: Option<f64>,
-    on_bad_sample: &str,
-) -> PyResult<Prep> {
-    let prep = Prep {
-        time_scale,
-        position_scale,
-        input_scale,
-        wrap,
-        max_gap,
-        step,
-        policy: policy(on_bad_sample)?,
-    };
-    prep.check().map_err(value_error)?;
-    prep.check_step().map_err(value_error)?;
-    Ok(prep)
+    on_bad_sample: String,
 }
 
-/// The estimator settings as the CLI's `EstimatorArgs::spec`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn spec(
+impl PrepArgs {
+    /// The preprocessing options with the nominal step `step`, checked (the CLI's
+    /// `ColumnArgs::prep`).
+    pub(crate) fn prep(&self, step: Option<f64>) -> PyResult<Prep> {
+        let prep = Prep {
+            time_scale: self.time_scale,
+            position_scale: self.position_scale,
+            input_scale: self.input_scale,
+            wrap: self.wrap,
+            max_gap: self.max_gap,
+            step,
+            policy: policy(&self.on_bad_sample)?,
+        };
+        prep.check().map_err(value_error)?;
+        prep.check_step().map_err(value_error)?;
+        Ok(prep)
+    }
+}
+
+/// The estimator's keyword arguments (a dict from `_api.py`'s `_spec`).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct SpecArgs {
     a: f64,
     b: f64,
-    estimator_name: &str,
+    estimator: String,
     window: f64,
     mu: Option<f64>,
+    input_model: String,
     direction_threshold: f64,
     startup: Option<f64>,
-) -> PyResult<EstimatorSpec> {
-    Ok(EstimatorSpec {
-        estimator: estimator(estimator_name)?,
-        a: Some(a),
-        b: Some(b),
-        window,
-        mu: mu.unwrap_or(0.0),
-        direction_threshold,
-        startup: startup.unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
-    })
+}
+
+impl SpecArgs {
+    /// The estimator settings as the CLI's `EstimatorArgs::spec`, and the options they give.
+    pub(crate) fn options(&self) -> PyResult<(EstimatorSpec, EstimateOptions)> {
+        let spec = EstimatorSpec {
+            estimator: estimator(&self.estimator)?,
+            a: Some(self.a),
+            b: Some(self.b),
+            window: self.window,
+            mu: self.mu.unwrap_or(0.0),
+            direction_threshold: self.direction_threshold,
+            startup: self
+                .startup
+                .unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+        };
+        let options = spec
+            .options(input_model(&self.input_model)?, None)
+            .map_err(value_error)?;
+        Ok((spec, options))
+    }
 }
 
 type Columns5<'py> = (
@@ -165,20 +192,8 @@ fn estimate<'py>(
     t: PyReadonlyArray1<'py, f64>,
     position: PyReadonlyArray1<'py, f64>,
     input: PyReadonlyArray1<'py, f64>,
-    a: f64,
-    b: f64,
-    estimator_name: &str,
-    window: f64,
-    mu: Option<f64>,
-    input_model_name: &str,
-    direction_threshold: f64,
-    startup: Option<f64>,
-    time_scale: Option<f64>,
-    position_scale: Option<f64>,
-    input_scale: Option<f64>,
-    wrap: Option<f64>,
-    max_gap: Option<f64>,
-    on_bad_sample: &str,
+    spec: SpecArgs,
+    prep: PrepArgs,
     exact: bool,
     precision: &str,
     detect_steps: bool,
@@ -186,27 +201,8 @@ fn estimate<'py>(
     min_step: f64,
     two_sided: bool,
 ) -> PyResult<(Columns5<'py>, Vec<String>)> {
-    let prep = prep(
-        time_scale,
-        position_scale,
-        input_scale,
-        wrap,
-        max_gap,
-        None,
-        on_bad_sample,
-    )?;
-    let spec = spec(
-        a,
-        b,
-        estimator_name,
-        window,
-        mu,
-        direction_threshold,
-        startup,
-    )?;
-    let mut options = spec
-        .options(input_model(input_model_name)?, None)
-        .map_err(value_error)?;
+    let prep = prep.prep(None)?;
+    let (spec, mut options) = spec.options()?;
     // The CLI's --precision, --detect-steps and --two-sided (their checks are the CLI's).
     match precision {
         "f64" => {}
@@ -311,23 +307,10 @@ fn identify<'py>(
     gain: Option<f64>,
     mf_window: Option<f64>,
     input_model_name: &str,
-    time_scale: Option<f64>,
-    position_scale: Option<f64>,
-    input_scale: Option<f64>,
-    wrap: Option<f64>,
-    max_gap: Option<f64>,
-    on_bad_sample: &str,
+    prep: PrepArgs,
 ) -> PyResult<(String, Vec<String>)> {
     check_gain(gain).map_err(value_error)?;
-    let prep = prep(
-        time_scale,
-        position_scale,
-        input_scale,
-        wrap,
-        max_gap,
-        None,
-        on_bad_sample,
-    )?;
+    let prep = prep.prep(None)?;
     let model = input_model(input_model_name)?;
     let (t, x, u) = (
         t.as_slice()?.to_vec(),

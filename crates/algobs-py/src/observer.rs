@@ -9,7 +9,7 @@
 //! meanwhile).
 
 use crate::errors::{panic_error, value_error};
-use crate::{input_model, prep, spec, ARRAYS, NAMES};
+use crate::{PrepArgs, SpecArgs, ARRAYS, NAMES};
 use algobs_io::pipeline::{Pipeline, Prep};
 use algobs_io::read::columns::{check_row, stamp_as_read};
 use algobs_io::run::EstimateOptions;
@@ -58,46 +58,10 @@ fn warnings(pipe: &mut Pipeline) -> Vec<String> {
 #[pymethods]
 impl Streamer {
     #[new]
-    #[pyo3(signature = (a, b, estimator_name, window, mu, input_model_name, direction_threshold, startup, step, time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        a: f64,
-        b: f64,
-        estimator_name: &str,
-        window: f64,
-        mu: Option<f64>,
-        input_model_name: &str,
-        direction_threshold: f64,
-        startup: Option<f64>,
-        step: Option<f64>,
-        time_scale: Option<f64>,
-        position_scale: Option<f64>,
-        input_scale: Option<f64>,
-        wrap: Option<f64>,
-        max_gap: Option<f64>,
-        on_bad_sample: &str,
-    ) -> PyResult<Self> {
-        let prep = prep(
-            time_scale,
-            position_scale,
-            input_scale,
-            wrap,
-            max_gap,
-            step,
-            on_bad_sample,
-        )?;
-        let spec = spec(
-            a,
-            b,
-            estimator_name,
-            window,
-            mu,
-            direction_threshold,
-            startup,
-        )?;
-        let options = spec
-            .options(input_model(input_model_name)?, None)
-            .map_err(value_error)?;
+    #[pyo3(signature = (spec, step, prep))]
+    fn new(spec: SpecArgs, step: Option<f64>, prep: PrepArgs) -> PyResult<Self> {
+        let prep = prep.prep(step)?;
+        let (_, options) = spec.options()?;
         Ok(Self {
             state: Mutex::new(State {
                 options,

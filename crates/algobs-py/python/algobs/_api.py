@@ -55,6 +55,32 @@ def _optional(x: Any, name: str) -> Optional[float]:
     return None if x is None else _number(x, name)
 
 
+def _spec(a, b, estimator, window, mu, input_model, direction_threshold, startup) -> _algobs.Spec:
+    """The estimator's arguments, checked, for the native layer."""
+    return {
+        "a": _number(a, "a"),
+        "b": _number(b, "b"),
+        "estimator": str(estimator),
+        "window": _number(window, "window"),
+        "mu": _optional(mu, "mu"),
+        "input_model": str(input_model),
+        "direction_threshold": _number(direction_threshold, "direction_threshold"),
+        "startup": _optional(startup, "startup"),
+    }
+
+
+def _prep(time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample) -> _algobs.Prep:
+    """The preprocessing arguments, checked, for the native layer."""
+    return {
+        "time_scale": _optional(time_scale, "time_scale"),
+        "position_scale": _optional(position_scale, "position_scale"),
+        "input_scale": _optional(input_scale, "input_scale"),
+        "wrap": _optional(wrap, "wrap"),
+        "max_gap": _optional(max_gap, "max_gap"),
+        "on_bad_sample": str(on_bad_sample),
+    }
+
+
 class EstimateResult:
     """The estimates of :func:`estimate`, one entry per input row.
 
@@ -182,20 +208,8 @@ def estimate(
         _column(t, "t"),
         _column(position, "position"),
         _column(input, "input"),
-        _number(a, "a"),
-        _number(b, "b"),
-        str(estimator),
-        _number(window, "window"),
-        _optional(mu, "mu"),
-        str(input_model),
-        _number(direction_threshold, "direction_threshold"),
-        _optional(startup, "startup"),
-        _optional(time_scale, "time_scale"),
-        _optional(position_scale, "position_scale"),
-        _optional(input_scale, "input_scale"),
-        _optional(wrap, "wrap"),
-        _optional(max_gap, "max_gap"),
-        str(on_bad_sample),
+        _spec(a, b, estimator, window, mu, input_model, direction_threshold, startup),
+        _prep(time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample),
         bool(exact),
         str(precision),
         bool(detect_steps),
@@ -348,12 +362,7 @@ def identify(
         _optional(gain, "gain"),
         _optional(mf_window, "mf_window"),
         str(input_model),
-        _optional(time_scale, "time_scale"),
-        _optional(position_scale, "position_scale"),
-        _optional(input_scale, "input_scale"),
-        _optional(wrap, "wrap"),
-        _optional(max_gap, "max_gap"),
-        str(on_bad_sample),
+        _prep(time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample),
     )
     text, warns = _algobs.identify(*args)
     _warn(warns)
@@ -506,11 +515,9 @@ class _Streaming:
                  direction_threshold=0.0, startup=None, time_scale=None, position_scale=None,
                  input_scale=None, wrap=None, max_gap=None, on_bad_sample="error"):
         self._native = _algobs.Streamer(
-            _number(a, "a"), _number(b, "b"), self._estimator, _number(window, "window"),
-            _optional(mu, "mu"), str(input_model), _number(direction_threshold, "direction_threshold"),
-            _optional(startup, "startup"), _optional(step, "step"), _optional(time_scale, "time_scale"),
-            _optional(position_scale, "position_scale"), _optional(input_scale, "input_scale"),
-            _optional(wrap, "wrap"), _optional(max_gap, "max_gap"), str(on_bad_sample),
+            _spec(a, b, self._estimator, window, mu, input_model, direction_threshold, startup),
+            _optional(step, "step"),
+            _prep(time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample),
         )
 
     def update(self, t: float, position: float, input: float) -> Optional[Estimate]:
