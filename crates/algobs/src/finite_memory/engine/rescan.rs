@@ -30,7 +30,6 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// accumulator restarts there, the second stops), with `w`, `e^(-B h)` and `E` from the
     /// oldest in every slot; `visit(self, tau, w - w_0, E)` after each sample's slot, `tau` and
     /// `w - w_0` relative to the oldest. Returns the newest's time and `E`.
-    #[inline(always)]
     pub(super) fn rescan(&mut self, mut visit: impl FnMut(&mut Self, f64, f64, f64)) -> (f64, f64) {
         let mut i = self.tail_slot;
         let first = self.ring.as_ref()[i];
