@@ -397,7 +397,7 @@ pub struct OfflineArgs {
     /// model and of minimum variance on that window; every row gets an estimate (half windows
     /// at the ends and at restarts). `estimate` reads the whole log; `stream` gives the same
     /// rows a fixed lag behind its input: T/2 per pass of the friction switch's directions
-    /// (3 passes with --mu, 1.5 T; 1 without, T/2), in memory of that many rows, the last
+    /// (4 passes with --mu, 2 T; 1 without, T/2), in memory of that many rows, the last
     /// ones at the end of the input.
     #[arg(long)]
     pub two_sided: bool,

@@ -5,13 +5,13 @@
 //! unwrapping, gaps, bad rows, the held-input shift) and records each row's sample
 //! ([`Output::sample`]); this second pass splits the rows into segments at the causal pass's
 //! restarts (a gap, a bad row), gives each segment's samples to the two-sided estimate with the
-//! causal estimates' directions as the friction-switch model's first guess, refines them twice
+//! causal estimates' directions as the friction-switch model's first guess, refines them three times
 //! ([`algobs::finite_memory::two_sided_refined`]), and replaces each row's estimate. So the
 //! reliability rules are the causal path's, and a window never reaches across a restart.
 //!
 //! [`Lagged`] is the same for a stream (`algobs stream --two-sided`): the rows wait in a queue
 //! while [`algobs::finite_memory::TwoSidedLag`] (the same numbers, bit for bit) is a fixed lag
-//! behind them, `T/2` per pass (three passes with a Coulomb coefficient: `1.5 T`, one without),
+//! behind them, `T/2` per pass (four passes with a Coulomb coefficient: `2 T`, one without),
 //! and leave it in order with their estimates; a restart or a bad row ends the segment, as in
 //! [`apply`]. Memory: the rows of `(passes + 1) T/2` and up to two windows of samples per
 //! pass.
@@ -26,7 +26,7 @@ use algobs::finite_memory::{direction_of, two_sided_refined, TwoSidedEstimate, T
 use algobs::{Estimate, FiniteMemoryConfig, ParamError};
 
 /// Passes that refine the switch model's directions after the first.
-pub const REFINE_PASSES: usize = 2;
+pub const REFINE_PASSES: usize = 3;
 
 /// The window of the two-sided estimate these options describe, or why they cannot have one
 /// (the message names the options).
@@ -303,8 +303,8 @@ mod tests {
     fn a_stream_gives_its_rows_a_fixed_lag_behind_in_bounded_memory() {
         use crate::read::Columns;
         use crate::stream::Stream;
-        // 1 kHz, window 0.1 s, the switch model on (three passes): each pass gives a sample
-        // when the one 51 steps after it (more than T/2 = 50 steps) arrives, so 3 x 51 rows
+        // 1 kHz, window 0.1 s, the switch model on (four passes): each pass gives a sample
+        // when the one 51 steps after it (more than T/2 = 50 steps) arrives, so 4 x 51 rows
         // wait, however long the log.
         let mut options = EstimateOptions::new(
             EstimatorKind::FiniteMemory { window: 0.1 },
@@ -323,7 +323,7 @@ mod tests {
             }
             worst = worst.max(k + 1 - rows);
         }
-        assert_eq!(worst, 153, "rows waiting");
+        assert_eq!(worst, 4 * 51, "rows waiting");
         rows += stream.finish().unwrap().unwrap().lines().count();
         assert_eq!(rows, 20_000);
         assert_eq!(stream.missing_summary(), None);

@@ -33,6 +33,13 @@
 //! past and future: [`two_sided`] takes them from the caller (a first pass: the causal
 //! estimate's), and [`two_sided_refined`] re-estimates with the directions of its own previous
 //! pass, so that a reversal falls on the sample where the two-sided velocity changes sign.
+//! A reversal lies between two samples: the refined passes also place it inside its step, at
+//! the instant where the line through the previous pass's velocities crosses zero
+//! ([`crossing`]), and move the friction there exactly (`Fitter::reversal_effect`: the
+//! friction before the instant carried by the step's model to the step's end, plus the held
+//! friction after it). Switched at a sample instead (held or interpolated over the step), the
+//! friction would be off over part of a step, an error of up to about `mu h` in the velocity
+//! that decays as `e^(-B t)` and that windows holding the reversal cannot absorb.
 //!
 //! ## Validity and cost
 //! One call is one segment: the caller splits a log at its restarts (gaps, bad samples). Any
@@ -138,11 +145,14 @@ impl Fitter {
 
     /// The slot of `sample` with the switch model's `direction` (`+1`, `-1`, `0`; ignored
     /// without a Coulomb coefficient), after `prev` in its segment (`None`: the first).
+    /// `crossing`: where in the step into `sample` the motion reverses, as a fraction of the
+    /// step (see [`crossing`]); used where the direction flips from `prev`'s.
     pub(super) fn slot(
         &mut self,
         prev: Option<&Slot>,
         sample: Sample,
         direction: f64,
+        crossing: Option<f64>,
     ) -> Result<Slot, ParamError> {
         let dir = if self.coulomb > 0.0 {
             direction.clamp(-1.0, 1.0)
@@ -163,7 +173,15 @@ impl Fitter {
                 self.last_h = h;
             }
             let f = self.model.transition();
-            let [wp, wv, _] = self.model.input_effect(self.input_model, prev.u_eff, u_eff);
+            let [wp, wv] = match crossing {
+                Some(c) if prev.dir * dir < 0.0 => {
+                    self.reversal_effect(h, c, prev.sample.input, sample.input, prev.dir, dir)
+                }
+                _ => {
+                    let [wp, wv, _] = self.model.input_effect(self.input_model, prev.u_eff, u_eff);
+                    [wp, wv]
+                }
+            };
             step = [f[0][1], f[1][1], wp, wv];
         }
         Ok(Slot {
@@ -172,6 +190,35 @@ impl Fitter {
             u_eff,
             step,
         })
+    }
+
+    /// The effect over a step `h` (the current model's) in which the motion reverses at the
+    /// fraction `c` of the step: the input's own effect (the input model, between `u_prev` and
+    /// `u`) plus the switch model's friction `-mu d_prev` held for the first `c h` and
+    /// `-mu d` for the rest, each carried to the step's end by the exact model
+    /// (`x(h) = F(h - c h) G0(c h) f_prev + G0(h - c h) f`, `G0` the held input's gain of
+    /// [`StepModel`]), instead of the friction interpolated or held across the whole step.
+    fn reversal_effect(
+        &self,
+        h: f64,
+        c: f64,
+        u_prev: f64,
+        u: f64,
+        d_prev: f64,
+        d: f64,
+    ) -> [f64; 2] {
+        let [ip, iv, _] = self.model.input_effect(self.input_model, u_prev, u);
+        let (f_prev, f_new) = (-self.coulomb / self.a * d_prev, -self.coulomb / self.a * d);
+        let first = c.clamp(0.0, 1.0) * h;
+        let (g_first, _) = StepModel::new(self.a, self.b, first).input_gains();
+        let rest = StepModel::new(self.a, self.b, h - first);
+        let (g_rest, _) = rest.input_gains();
+        let f = rest.transition();
+        let (p1, v1) = (g_first[0] * f_prev, g_first[1] * f_prev);
+        [
+            ip + p1 + f[0][1] * v1 + g_rest[0] * f_new,
+            iv + f[1][1] * v1 + g_rest[1] * f_new,
+        ]
     }
 
     /// The estimate at `window[k]` from the samples of `window` (its whole two-sided window:
@@ -253,10 +300,26 @@ pub fn two_sided(
     directions: &[f64],
 ) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
     assert_eq!(samples.len(), directions.len(), "one direction per sample");
+    two_sided_with(config, samples, directions, &[])
+}
+
+/// [`two_sided`] with the previous pass's velocities (`velocities[i]`, or none), from which
+/// each reversal's time within its step is interpolated ([`crossing`]).
+fn two_sided_with(
+    config: &FiniteMemoryConfig,
+    samples: &[Sample],
+    directions: &[f64],
+    velocities: &[Option<f64>],
+) -> Result<Vec<Option<TwoSidedEstimate>>, ParamError> {
     let mut fitter = Fitter::new(config)?;
     let mut slots: Vec<Slot> = Vec::with_capacity(samples.len());
-    for (s, d) in samples.iter().zip(directions) {
-        let slot = fitter.slot(slots.last(), *s, *d)?;
+    for (i, (s, d)) in samples.iter().zip(directions).enumerate() {
+        let c = if i > 0 && !velocities.is_empty() {
+            crossing(velocities[i - 1], velocities[i])
+        } else {
+            None
+        };
+        let slot = fitter.slot(slots.last(), *s, *d, c)?;
         slots.push(slot);
     }
     let n = slots.len();
@@ -296,9 +359,21 @@ pub fn two_sided_refined(
                 *d = direction_of(e.velocity, config.direction_threshold());
             }
         }
-        out = two_sided(config, samples, &dir)?;
+        let velocities: Vec<Option<f64>> = out.iter().map(|e| e.map(|e| e.velocity)).collect();
+        out = two_sided_with(config, samples, &dir, &velocities)?;
     }
     Ok(out)
+}
+
+/// Where between two consecutive samples the motion reverses, from a pass's velocities there
+/// (`v_prev`, `v`; of opposite signs): the fraction `v_prev/(v_prev - v)` of the step at which
+/// the line through them crosses zero. `None` where either is missing or they do not change
+/// sign. The switch model then moves its friction at that instant rather than at a sample:
+/// a reversal placed half a step off would leave a velocity error of about `mu h` that
+/// decays as `e^(-B t)` (a test).
+pub(super) fn crossing(v_prev: Option<f64>, v: Option<f64>) -> Option<f64> {
+    let (p, v) = (v_prev?, v?);
+    (p * v < 0.0).then(|| p / (p - v))
 }
 
 #[cfg(test)]

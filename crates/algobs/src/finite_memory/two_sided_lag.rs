@@ -50,7 +50,7 @@
 
 use alloc::vec::Vec;
 
-use super::two_sided::{Fitter, Slot};
+use super::two_sided::{crossing, Fitter, Slot};
 use super::window::direction_of;
 #[cfg(doc)]
 use super::{two_sided, two_sided_refined};
@@ -68,6 +68,8 @@ struct Stage {
     /// `ring[0]`'s position among the segment's samples; the next sample to estimate.
     base: usize,
     next: usize,
+    /// The previous pass's velocity at the newest sample (for [`super::two_sided::crossing`]).
+    last_velocity: Option<f64>,
 }
 
 impl Stage {
@@ -77,18 +79,26 @@ impl Stage {
             ring: Vec::new(),
             base: 0,
             next: 0,
+            last_velocity: None,
         })
     }
 
     /// Add a sample; every sample whose window is now complete is estimated, in order, into
     /// `out` as (the sample, the direction it came with, its estimate).
+    /// `velocity`: the previous pass's velocity there (none for the first pass).
     fn push(
         &mut self,
         sample: Sample,
         direction: f64,
+        velocity: Option<f64>,
         out: &mut Vec<(Sample, f64, Option<TwoSidedEstimate>)>,
     ) -> Result<(), ParamError> {
-        let slot = self.fitter.slot(self.ring.last(), sample, direction)?;
+        let c = match self.ring.last() {
+            Some(_) => crossing(self.last_velocity, velocity),
+            None => None,
+        };
+        self.last_velocity = velocity;
+        let slot = self.fitter.slot(self.ring.last(), sample, direction, c)?;
         self.ring.push(slot);
         let newest = self.base + self.ring.len() - 1;
         while self.next < newest
@@ -111,6 +121,7 @@ impl Stage {
         self.ring.clear();
         self.base = 0;
         self.next = 0;
+        self.last_velocity = None;
     }
 
     /// Estimate sample `next` (`last`: the newest sample), then drop the slots no later sample
@@ -185,7 +196,7 @@ impl TwoSidedLag {
         out: &mut impl FnMut(Option<TwoSidedEstimate>),
     ) -> Result<(), ParamError> {
         self.buffers[0].clear();
-        self.stages[0].push(sample, direction, &mut self.buffers[0])?;
+        self.stages[0].push(sample, direction, None, &mut self.buffers[0])?;
         self.cascade(false, out)
     }
 
@@ -217,7 +228,7 @@ impl TwoSidedLag {
                 // estimate, the direction the sample came with where it has none.
                 let d =
                     estimate.map_or(dir, |e| direction_of(e.velocity, self.direction_threshold));
-                self.stages[j].push(sample, d, output)?;
+                self.stages[j].push(sample, d, estimate.map(|e| e.velocity), output)?;
             }
             if finish {
                 self.stages[j].finish(output);

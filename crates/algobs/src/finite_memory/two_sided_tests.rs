@@ -143,3 +143,35 @@ fn reversals_with_the_switch_model_refined_from_rough_directions() {
     std::eprintln!("velocity RMS: refined {refined:.2e}, directions all 0 {rough:.2e}");
     assert!(rough > 10.0 * refined, "{rough} vs {refined}");
 }
+
+#[test]
+fn a_reversal_between_samples_moves_the_friction_there() {
+    // Noiseless, mu = 2, reversals every second, window 0.5 s (after the start at rest): the
+    // refined passes place each reversal inside its step (from the previous pass's
+    // velocities); switching the friction at a sample instead, even with every sample's true
+    // direction, leaves an error of up to about mu h that decays as e^(-B t) after each
+    // reversal (measured: 3.8e-5 against 1.0e-4 rad/s RMS).
+    let n = 6000;
+    let (samples, truth) = run(&uniform(n, 1e-3), 0.0, 2.0, 0.0, 0.0);
+    let c = config(0.5, 2.0);
+    let refined = two_sided_refined(&c, &samples, &std::vec![0.0; n], 3).unwrap();
+    let true_directions: Vec<f64> = truth.iter().map(|&v| direction_of(v, 0.0)).collect();
+    let at_samples = two_sided(&c, &samples, &true_directions).unwrap();
+    let rms = |out: &[Option<TwoSidedEstimate>]| {
+        let s: f64 = out
+            .iter()
+            .zip(&truth)
+            .skip(200)
+            .map(|(e, v)| (e.unwrap().velocity - v).powi(2))
+            .sum();
+        (s / (n - 200) as f64).sqrt()
+    };
+    let (inside, at) = (rms(&refined), rms(&at_samples));
+    std::eprintln!("velocity RMS: reversal inside its step {inside:.2e}, at a sample {at:.2e}");
+    assert!(inside < 0.5 * at, "{inside} vs {at}");
+    // The crossing's fraction: where the line through the two velocities crosses zero.
+    assert_eq!(crossing(Some(-1.0), Some(3.0)), Some(0.25));
+    assert_eq!(crossing(Some(2.0), Some(-2.0)), Some(0.5));
+    assert_eq!(crossing(Some(1.0), Some(2.0)), None);
+    assert_eq!(crossing(None, Some(-2.0)), None);
+}
