@@ -159,9 +159,12 @@ pub struct EstimatorArgs {
     #[arg(long, value_enum, default_value = "finite-memory")]
     pub estimator: EstimatorArg,
     /// Window of the finite-memory observer (s; default 0.1); `inf`: the growing window (all
-    /// data since the last restart, which happens at each reversal).
-    #[arg(long, value_name = "SECONDS")]
-    pub window: Option<f64>,
+    /// data since the last restart, which happens at each reversal); `auto` (estimate): the
+    /// window whose own predicted velocity error is least on this log (the window's
+    /// Cramer-Rao factor times its residual; see algobs_io::auto_window), said on stderr,
+    /// causal (growing from --startup, default 0.05 s) or with --two-sided.
+    #[arg(long, value_name = "SECONDS|auto")]
+    pub window: Option<WindowArg>,
     /// Coulomb coefficient mu (rad/s^2) for the finite-memory observer's friction-switch
     /// model; 0 (the default) leaves the friction to the constant disturbance term.
     #[arg(long)]
@@ -170,7 +173,9 @@ pub struct EstimatorArgs {
     /// rest (default 0).
     #[arg(long)]
     pub direction_threshold: Option<f64>,
-    /// Start-up time of the algebraic observer and of --window inf (s, >= 0; default 0.05).
+    /// Start-up time of the algebraic observer and of --window inf (s, >= 0; default 0.05);
+    /// for a finite --window, the span from which the finite-memory observer reports, its
+    /// window growing into --window (default: the window itself; 0.05 with --window auto).
     #[arg(long, value_name = "SECONDS")]
     pub startup: Option<f64>,
     /// Arithmetic of the finite-memory observer: `f32` runs the single-precision core on the
@@ -190,6 +195,28 @@ pub struct EstimatorArgs {
     /// With --detect-steps: the smallest load step to model (rad/s^2, >= 0).
     #[arg(long, default_value_t = 0.0, requires = "detect_steps")]
     pub min_step: f64,
+}
+
+/// `--window`: seconds (`inf` for the growing window) or `auto`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WindowArg {
+    /// A window of this many seconds.
+    Seconds(f64),
+    /// Chosen from the log (algobs_io::auto_window).
+    Auto,
+}
+
+impl std::str::FromStr for WindowArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.trim().eq_ignore_ascii_case("auto") {
+            return Ok(Self::Auto);
+        }
+        s.trim()
+            .parse::<f64>()
+            .map(Self::Seconds)
+            .map_err(|_| format!("{s:?} is not a number of seconds, inf or auto"))
+    }
 }
 
 /// `--precision`.
@@ -242,13 +269,43 @@ impl EstimatorArgs {
         if self.direction_threshold.is_some() && !(fm && self.mu.is_some_and(|m| m > 0.0)) {
             anyhow::bail!("--direction-threshold is the standstill of the friction switch: it applies with --mu > 0 and the finite-memory observer");
         }
-        let growing = self.window == Some(f64::INFINITY);
-        if self.startup.is_some()
-            && (self.estimator == EstimatorArg::BackwardDifference || (fm && !growing))
-        {
-            anyhow::bail!("--startup is the start-up of --estimator algebraic and of --window inf: --estimator {name} with a finite window reports once its window is full (leave --startup out)");
+        if self.startup.is_some() && self.estimator == EstimatorArg::BackwardDifference {
+            anyhow::bail!("--startup is the start-up of the algebraic and the finite-memory observers: --estimator {name} has none (leave --startup out)");
+        }
+        if self.grow_from().is_some() && self.precision == PrecisionArg::F32 {
+            anyhow::bail!("--startup with a finite --window (and --window auto) grows the window in f64: leave --startup out for --precision f32 (it reports once its window is full)");
         }
         Ok(())
+    }
+
+    /// Whether the window is `auto`.
+    pub fn auto_window(&self) -> bool {
+        self.window == Some(WindowArg::Auto)
+    }
+
+    /// The window's seconds as given (`auto`: none yet).
+    pub fn window_seconds(&self) -> Option<f64> {
+        match self.window {
+            Some(WindowArg::Seconds(w)) => Some(w),
+            _ => None,
+        }
+    }
+
+    /// The span from which the finite-memory observer with a finite window reports (`None`:
+    /// once its window is full): `--startup`, or 0.05 s for `--window auto`.
+    fn grow_from(&self) -> Option<f64> {
+        let finite = match self.window {
+            Some(WindowArg::Seconds(w)) => w.is_finite(),
+            _ => true,
+        };
+        if self.estimator != EstimatorArg::FiniteMemory || !finite {
+            return None;
+        }
+        match (self.startup, self.auto_window()) {
+            (Some(s), _) => Some(s),
+            (None, true) => Some(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+            (None, false) => None,
+        }
     }
 
     /// The estimator as the user gave it (checked by [`EstimatorSpec::options`]).
@@ -261,12 +318,14 @@ impl EstimatorArgs {
             },
             a: self.a,
             b: self.b,
-            window: self.window.unwrap_or(0.1),
+            // (auto: a provisional window, for the preprocessing before the choice.)
+            window: self.window_seconds().unwrap_or(0.1),
             mu: self.mu.unwrap_or(0.0),
             direction_threshold: self.direction_threshold.unwrap_or(0.0),
             startup: self
                 .startup
                 .unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+            grow_from: self.grow_from(),
         }
     }
 }
@@ -331,7 +390,7 @@ impl EstimateArgs {
         if note {
             eprintln!("--bandwidth {hz} Hz: window {window:.6} s (B = {b})");
         }
-        e.window = Some(window);
+        e.window = Some(WindowArg::Seconds(window));
         Ok(e)
     }
 }
@@ -395,7 +454,8 @@ pub struct OfflineArgs {
     /// The two-sided (centred) estimate for a recorded log: each row's window reaches T/2
     /// before and after it (--window is its whole span T, up to twice the log), exact for the
     /// model and of minimum variance on that window; every row gets an estimate (half windows
-    /// at the ends and at restarts). `estimate` reads the whole log; `stream` gives the same
+    /// at the ends and at restarts). `estimate` reads the whole log, and without --window
+    /// chooses it (--window auto); `stream` (--window given, default 0.1) gives the same
     /// rows a fixed lag behind its input: T/2 per pass of the friction switch's directions
     /// (4 passes with --mu, 2 T; 1 without, T/2), in memory of that many rows, the last
     /// ones at the end of the input.

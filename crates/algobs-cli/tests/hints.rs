@@ -92,7 +92,11 @@ fn options_an_estimator_does_not_use_are_refused() {
             &["--direction-threshold", "0.1"][..],
             "--direction-threshold",
         ),
-        (&["--startup", "0.1"][..], "--startup"),
+        (
+            &["--estimator", "backward-difference", "--startup", "0.1"][..],
+            "--startup",
+        ),
+        (&["--precision", "f32", "--startup", "0.1"][..], "--startup"),
     ] {
         let o = estimate(&p, extra);
         let err = err_of(&o);
@@ -105,6 +109,7 @@ fn options_an_estimator_does_not_use_are_refused() {
     for extra in [
         &["--estimator", "algebraic", "--startup", "0.1"][..],
         &["--window", "inf", "--startup", "0.1"][..],
+        &["--window", "0.2", "--startup", "0.05"][..],
         &["--mu", "2", "--direction-threshold", "0.1"][..],
     ] {
         let o = estimate(&p, extra);

@@ -59,6 +59,7 @@
 //!   time base, units and gaps.
 #![forbid(unsafe_code)]
 
+pub mod auto_window;
 pub mod decimate;
 pub mod identify;
 pub mod pipeline;

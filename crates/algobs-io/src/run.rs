@@ -65,6 +65,10 @@ pub struct EstimateOptions {
     /// Load-step detection ([`algobs::LoadStepObserver`]): its likelihood-ratio threshold and
     /// smallest step (rad/s^2); `None`: the plain window. Finite-memory, finite window, f64.
     pub detect_steps: Option<(f64, f64)>,
+    /// The finite-memory observer (causal, finite window, f64) reports from a (re)start on
+    /// once its samples span this (s), its window growing into the full one
+    /// ([`FiniteMemoryConfig::with_startup`]); `None`: once they span the window.
+    pub grow_from: Option<f64>,
     /// Record each estimate's velocity bound factor ([`crate::pipeline::Output::velocity_factor`];
     /// costs an `O(N)` re-sum per row on uniform windows).
     pub bounds: bool,
@@ -93,6 +97,7 @@ impl EstimateOptions {
             step: 0.0,
             precision: Precision::F64,
             detect_steps: None,
+            grow_from: None,
             bounds: false,
         }
     }
@@ -201,10 +206,14 @@ impl EstimateOptions {
     }
 
     fn finite_memory_config(&self, window: f64) -> FiniteMemoryConfig {
-        FiniteMemoryConfig::new(self.params, window, self.step)
+        let c = FiniteMemoryConfig::new(self.params, window, self.step)
             .with_input_model(self.input_model)
             .with_coulomb(self.coulomb)
-            .with_direction_threshold(self.direction_threshold)
+            .with_direction_threshold(self.direction_threshold);
+        match self.grow_from {
+            Some(s) => c.with_startup(s),
+            None => c,
+        }
     }
 }
 
@@ -340,6 +349,9 @@ pub struct EstimatorSpec {
     pub direction_threshold: f64,
     /// Start-up time of the algebraic observer (s).
     pub startup: f64,
+    /// For the finite-memory observer with a finite window: report from this span on, the
+    /// window growing into the full one ([`EstimateOptions::grow_from`]).
+    pub grow_from: Option<f64>,
 }
 
 /// Why an [`EstimatorSpec`] is refused (the options in the front end's words).
@@ -407,6 +419,12 @@ impl EstimatorSpec {
         };
         let mut options = EstimateOptions::new(kind, params);
         options.startup = self.startup;
+        if let Some(g) = self.grow_from {
+            if !(g.is_finite() && g >= 0.0) {
+                return Err(SpecError::Startup(g));
+            }
+            options.grow_from = Some(g);
+        }
         options.coulomb = mu;
         options.direction_threshold = self.direction_threshold;
         options.input_model = input_model;

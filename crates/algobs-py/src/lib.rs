@@ -137,6 +137,7 @@ impl SpecArgs {
             startup: self
                 .startup
                 .unwrap_or(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+            grow_from: None,
         };
         let options = spec
             .options(input_model(&self.input_model)?, None)

@@ -2,12 +2,13 @@
 
 use super::{model_warning, warn, write_output};
 use crate::args::EstimateArgs;
+use algobs_io::auto_window;
 use algobs_io::decimate::{self, Decimator};
 use algobs_io::identify::{identify, window_for, IdentifyError, IdentifyOptions};
 use algobs_io::pipeline::file::{FileError, Progress};
 use algobs_io::pipeline::{self, Pipeline, Prep};
 use algobs_io::read::{self, source, LogRow};
-use algobs_io::run::{check_window, identified_friction};
+use algobs_io::run::{check_window, identified_friction, EstimateOptions, EstimatorKind};
 use algobs_io::two_sided;
 use algobs_io::write::{number, refuse_overwriting, write_atomically, WriteError};
 use algobs_lab::estimate_plot::{estimate_figure_for, role_of, write_figure, Units};
@@ -47,6 +48,7 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     // from the rows a min/max decimation keeps).
     // (--two-sided and --std need the whole log too.)
     if !args.identify
+        && !auto_window_asked(args)
         && !args.offline.two_sided
         && !args.offline.std
         && src.format == source::Format::Csv
@@ -97,6 +99,13 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
     if args.offline.two_sided {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }
+    let window = if auto_window_asked(args) {
+        let w = choose_window(args, &data, prep, &name, &options)?;
+        options.kind = EstimatorKind::FiniteMemory { window: w };
+        Some(w)
+    } else {
+        window
+    };
     options.bounds = args.offline.std && !args.offline.two_sided;
     // The estimator's colour in the figure (the same table as every figure's).
     let role = role_of(&options.kind);
@@ -164,6 +173,73 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Whether the window is chosen from the log: `--window auto`, and `--two-sided` with neither
+/// `--window` nor `--bandwidth` (the finite-memory observer).
+fn auto_window_asked(args: &EstimateArgs) -> bool {
+    args.estimator.auto_window()
+        || (args.offline.two_sided
+            && args.estimator.window.is_none()
+            && args.bandwidth.is_none()
+            && args.estimator.estimator == crate::args::EstimatorArg::FiniteMemory)
+}
+
+/// `--window auto`: the window of least predicted velocity error on this log
+/// ([`auto_window::choose`]), said on stderr with the candidates' span.
+fn choose_window(
+    args: &EstimateArgs,
+    data: &read::Log,
+    prep: Prep,
+    name: &str,
+    options: &EstimateOptions,
+) -> Result<f64> {
+    if !matches!(options.kind, EstimatorKind::FiniteMemory { .. }) {
+        bail!("--window auto chooses the finite-memory observer's window: use it with --estimator finite-memory");
+    }
+    if options.precision != algobs_io::run::Precision::F64 || options.detect_steps.is_some() {
+        bail!("--window auto runs the finite-memory observer in f64 without --detect-steps (give --window SECONDS for those)");
+    }
+    // (A bar of the candidates on a terminal.)
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let style = indicatif::ProgressStyle::with_template(
+            "choosing the window {wide_bar} {pos}/{len} windows {elapsed}, {eta} left",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        indicatif::ProgressBar::new(0).with_style(style)
+    });
+    let choice = auto_window::choose(
+        data,
+        prep,
+        name,
+        options,
+        args.offline.two_sided,
+        &mut |done, of| {
+            if let Some(b) = &bar {
+                b.set_length(of as u64);
+                b.set_position(done as u64);
+            }
+        },
+    )
+    .context("choosing the window (--window auto)")?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let (first, last) = (
+        choice.candidates[0].0,
+        choice.candidates.last().map_or(0.0, |c| c.0),
+    );
+    // (The window in full: `--window` with it gives the same estimates.)
+    eprintln!(
+        "window auto: {} s, {} (predicted velocity error {:.3e} in the position's unit per s; {} candidates, {:.3} to {:.3} s)",
+        number(choice.window),
+        if args.offline.two_sided { "two-sided" } else { "causal, growing from --startup" },
+        choice.predicted,
+        choice.candidates.len(),
+        first,
+        last
+    );
+    Ok(choice.window)
 }
 
 /// The `velocity_std` column of `--std`: the velocity's bound factor (per unit of position

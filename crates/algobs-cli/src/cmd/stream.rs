@@ -21,6 +21,9 @@ const SHOWN: u64 = 20;
 
 /// Run the command.
 pub fn run(args: &StreamArgs) -> Result<()> {
+    if args.estimator.auto_window() {
+        bail!("--window auto chooses the window from a whole log: `algobs estimate --window auto --input LOG` says which (on a log of the motor); give it to stream as --window SECONDS");
+    }
     let mut prep = args.columns.prep()?;
     let mut options = args
         .estimator

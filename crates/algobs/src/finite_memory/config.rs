@@ -27,6 +27,7 @@ pub struct FiniteMemoryConfig {
     direction_threshold: f64,
     lag: usize,
     max_samples: usize,
+    startup: Option<f64>,
 }
 
 impl FiniteMemoryConfig {
@@ -42,6 +43,7 @@ impl FiniteMemoryConfig {
             direction_threshold: 0.0,
             lag: 0,
             max_samples: 0,
+            startup: None,
         }
     }
 
@@ -90,6 +92,25 @@ impl FiniteMemoryConfig {
     pub fn with_max_samples(mut self, max_samples: usize) -> Self {
         self.max_samples = max_samples;
         self
+    }
+
+    /// Report from a (re)start on once the samples span `startup` (s, `>= 0`) instead of the
+    /// whole window: until they span the window the estimate is that of the window that
+    /// exists (all samples since the start, the same regression: exact, of minimum variance
+    /// for those samples, its larger bound reported), which then grows into the window. The
+    /// causal observers; a `startup` beyond the window is the window.
+    pub fn with_startup(mut self, startup: f64) -> Self {
+        self.startup = Some(startup);
+        self
+    }
+
+    /// The span of samples from which the causal observer reports: the window, or
+    /// [`Self::with_startup`]'s if shorter.
+    pub fn startup(&self) -> f64 {
+        match self.startup {
+            Some(s) if s < self.window => s,
+            _ => self.window,
+        }
     }
 
     /// The motor model.
@@ -168,6 +189,9 @@ impl FiniteMemoryConfig {
         positive("window", self.window)?;
         positive("step", self.step)?;
         non_negative("direction threshold", self.direction_threshold)?;
+        if let Some(startup) = self.startup {
+            non_negative("start-up span", startup)?;
+        }
         // (Samples in a uniform window at the nominal step: round(T/h) + 1.)
         let n = self.window / self.step;
         in_range(

@@ -25,9 +25,11 @@ pub(crate) struct TimeWindow<S> {
     model: InputModel,
     /// `mu / A`: the switch model's shift of the input per unit of direction.
     coulomb_over_a: f64,
-    /// `T (1 + slack)` and `T (1 - slack)`.
+    /// `T (1 + slack)` and `T (1 - slack)`; the start-up span (with the slack) from which
+    /// estimates are reported, at most `span_ready`.
     span_keep: f64,
     span_ready: f64,
+    span_report: f64,
     /// `psi` and `psi'` (their series for small `B T`, else the closed form).
     psi: Psi,
     sliding: bool,
@@ -79,11 +81,12 @@ pub(crate) struct TimeWindow<S> {
 }
 
 impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
-    /// An estimator for the model `(a, b)`, window `window` (s), holding at most `cap` samples.
+    /// An estimator for the model `(a, b)`, window `window` (s), reporting from `startup` (s,
+    /// at most the window) on, holding at most `cap` samples.
     pub(crate) fn new(
         a: f64,
         b: f64,
-        window: f64,
+        (window, startup): (f64, f64),
         model: InputModel,
         coulomb_over_a: f64,
         ring: S,
@@ -98,6 +101,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
             coulomb_over_a,
             span_keep: window * (1.0 + SPAN_SLACK),
             span_ready: window * (1.0 - SPAN_SLACK),
+            span_report: startup.min(window) * (1.0 - SPAN_SLACK),
             psi: Psi::new(b, window),
             sliding: bt <= SLIDING_MAX_BT,
             cap,
@@ -394,7 +398,10 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         self.ring.as_mut()[hs] = slot;
         self.head_slot = if hs + 1 == self.cap { 0 } else { hs + 1 };
         self.count = index + 1;
-        if !ready || self.len() < MIN_SAMPLES || t <= self.short_until {
+        if !(t - self.t_fill >= self.span_report)
+            || self.len() < MIN_SAMPLES
+            || t <= self.short_until
+        {
             return None;
         }
         if let (Some(out), Some(fast)) = (fast_out, &self.uniform) {
@@ -504,7 +511,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
         // No longer a window the fast path can serve: the accumulators take over (and, like
         // the general path, answer only for a window that spans the span and holds enough).
         self.rebuild();
-        if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES {
+        if t - self.t_fill < self.span_report || self.len() < MIN_SAMPLES {
             return Some(None);
         }
         Some(self.general_output(t, u_eff))

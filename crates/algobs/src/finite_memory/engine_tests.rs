@@ -7,7 +7,7 @@ fn psi_series_and_closed_form_agree() {
     let s = TimeWindow::new(
         1.0,
         b,
-        0.001,
+        (0.001, 0.001),
         InputModel::Smooth,
         0.0,
         [WindowSlot::default(); 8],
@@ -16,7 +16,7 @@ fn psi_series_and_closed_form_agree() {
     let mut c = TimeWindow::new(
         1.0,
         b,
-        1.0,
+        (1.0, 1.0),
         InputModel::Smooth,
         0.0,
         [WindowSlot::default(); 8],
@@ -63,7 +63,7 @@ fn exact_on_an_uneven_grid_with_a_linear_input() {
         let mut w = TimeWindow::new(
             a,
             b,
-            0.05,
+            (0.05, 0.05),
             InputModel::Smooth,
             0.0,
             [WindowSlot::default(); 200],
@@ -112,7 +112,7 @@ fn the_queue_equals_the_resum() {
             TimeWindow::new(
                 61.14,
                 b,
-                1.0,
+                (1.0, 1.0),
                 model,
                 2.0 / 61.14,
                 std::vec![WindowSlot::default(); 2100],

@@ -160,7 +160,9 @@
 //!
 //! ## Start-up and sample count
 //! After a (re)start nothing is reported until the samples span the window (`t_k - t_start >=
-//! T`, with the same slack), and never while the window holds fewer than
+//! T`, with the same slack; or the shorter start-up span of
+//! [`FiniteMemoryConfig::with_startup`], from which the estimate is that of the window that
+//! exists, all samples since the start, growing into the full one), and never while the window holds fewer than
 //! [`MIN_SAMPLES`](super::MIN_SAMPLES) samples. A step longer than the window empties it: it fills afresh from the sample after
 //! the step, as after a restart, and reports again once the new samples span the window. A
 //! shorter gap only leaves the window with fewer samples. The window holds at most the
@@ -231,7 +233,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> WindowObserver<S> {
             window: TimeWindow::new(
                 p.a(),
                 p.b(),
-                config.window(),
+                (config.window(), config.startup()),
                 config.input_model(),
                 config.coulomb() / p.a(),
                 ring,

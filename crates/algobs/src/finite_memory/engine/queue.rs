@@ -178,7 +178,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
                 q.back.add(t - q.back_t, e, w);
             }
         }
-        if t - self.t_fill < self.span_ready || self.len() < MIN_SAMPLES || t <= self.short_until {
+        if t - self.t_fill < self.span_report || self.len() < MIN_SAMPLES || t <= self.short_until {
             return None;
         }
         self.general_output(t, u_eff)

@@ -90,7 +90,7 @@ impl<S: AsRef<[WindowSlot]> + AsMut<[WindowSlot]>> TimeWindow<S> {
     /// its own time stamps, which the estimate attains); `None` when there is no estimate.
     pub(crate) fn bound_factors(&self) -> Option<[f64; 3]> {
         if self.count == 0
-            || self.last_t - self.t_fill < self.span_ready
+            || self.last_t - self.t_fill < self.span_report
             || self.len() < MIN_SAMPLES
             || self.last_t <= self.short_until
         {
