@@ -125,6 +125,21 @@ pub(crate) struct SpecArgs {
 }
 
 impl SpecArgs {
+    /// The span from which the finite-memory observer with a finite window reports (its
+    /// window growing into the full one): `startup`, or 0.05 s for the automatic window;
+    /// `None`: once the window is full.
+    pub(crate) fn grow_from(&self, auto: bool) -> Option<f64> {
+        let fm = matches!(estimator(&self.estimator), Ok(Estimator::FiniteMemory));
+        if !fm || !(auto || self.window.is_finite()) {
+            return None;
+        }
+        match (self.startup, auto) {
+            (Some(s), _) => Some(s),
+            (None, true) => Some(algobs::AlgebraicConfig::DEFAULT_STARTUP),
+            (None, false) => None,
+        }
+    }
+
     /// The estimator settings as the CLI's `EstimatorArgs::spec`, and the options they give.
     pub(crate) fn options(&self) -> PyResult<(EstimatorSpec, EstimateOptions)> {
         let spec = EstimatorSpec {
@@ -212,9 +227,12 @@ fn estimate<'py>(
     step_threshold: Option<f64>,
     min_step: f64,
     two_sided: bool,
-) -> PyResult<(Columns5<'py>, Vec<String>)> {
+    auto_window: bool,
+) -> PyResult<(Columns5<'py>, Vec<String>, Option<f64>)> {
     let prep = prep.prep(None)?;
-    let (spec, mut options) = spec.options()?;
+    let grow_from = spec.grow_from(auto_window);
+    let (mut spec, mut options) = spec.options()?;
+    options.grow_from = grow_from;
     // The CLI's --precision, --detect-steps and --two-sided (their checks are the CLI's).
     match precision {
         "f64" => {}
@@ -244,8 +262,18 @@ fn estimate<'py>(
     let exact = exact
         || options.precision != algobs_io::run::Precision::F64
         || options.detect_steps.is_some()
+        || options.grow_from.is_some()
         || two_sided;
     let (t, x, u) = (t.as_slice()?, position.as_slice()?, input.as_slice()?);
+    // window="auto": the CLI's choice (algobs_io::auto_window) on these columns.
+    let chosen = if auto_window {
+        let w = choose_window(py, t, x, u, prep, &options, two_sided)?;
+        options.kind = algobs_io::run::EstimatorKind::FiniteMemory { window: w };
+        spec.window = w;
+        Some(w)
+    } else {
+        None
+    };
     // The outputs are numpy's own arrays (numpy asks for huge pages for large ones: far fewer
     // page faults than fresh vectors), written without the GIL.
     let n = t.len();
@@ -305,7 +333,43 @@ fn estimate<'py>(
             Ok(warnings_of(&mut pipe))
         })?
     };
-    Ok((arrays, warnings))
+    Ok((arrays, warnings, chosen))
+}
+
+/// The window of least predicted velocity error on the columns (the GIL released).
+fn choose_window(
+    py: Python<'_>,
+    t: &[f64],
+    x: &[f64],
+    u: &[f64],
+    prep: algobs_io::pipeline::Prep,
+    options: &EstimateOptions,
+    two_sided: bool,
+) -> PyResult<f64> {
+    if !matches!(
+        options.kind,
+        algobs_io::run::EstimatorKind::FiniteMemory { window } if window.is_finite()
+    ) || options.precision != algobs_io::run::Precision::F64
+        || options.detect_steps.is_some()
+    {
+        return Err(PyValueError::new_err(
+            "window=\"auto\" chooses the finite-memory observer's window, in f64 without detect_steps",
+        ));
+    }
+    if x.len() != t.len() || u.len() != t.len() {
+        return Err(PyValueError::new_err(format!(
+            "t, position and input must have one length (they have {}, {} and {})",
+            t.len(),
+            x.len(),
+            u.len()
+        )));
+    }
+    let log = algobs_io::read::Log::from_columns(t.to_vec(), x.to_vec(), u.to_vec());
+    detached(py, move || {
+        algobs_io::auto_window::choose(&log, prep, ARRAYS, options, two_sided, &mut |_, _| {})
+            .map(|c| c.window)
+            .map_err(PyErrLater::new)
+    })
 }
 
 /// `algobs identify` on arrays: the CLI's `--json` object as text, warnings.

@@ -24,6 +24,8 @@ CASES = [
     (["--precision", "f32", "--window", "0.05"], {"precision": "f32", "window": 0.05}),
     (["--mu", "2", "--detect-steps", "--window", "0.05"], {"mu": 2.0, "detect_steps": True, "window": 0.05}),
     (["--two-sided", "--mu", "2"], {"two_sided": True, "mu": 2.0}),
+    (["--window", "auto", "--mu", "2"], {"window": "auto", "mu": 2.0}),
+    (["--window", "auto", "--startup", "0.1"], {"window": "auto", "startup": 0.1}),
     # a centred window may be up to twice the log (6 s here)
     (["--two-sided", "--window", "9"], {"two_sided": True, "window": 9.0}),
 ]
@@ -37,6 +39,8 @@ CASES = [
     ({"window": 6.5}, "longer than the log"),
     ({"precision": "f16"}, 'precision="f16"'),
     ({"step_threshold": 30.0}, "detect_steps=True"),
+    ({"window": "automatic"}, "window='automatic'"),
+    ({"window": "auto", "precision": "f32"}, "chooses the finite-memory"),
 ])
 def test_the_cli_options_refused_as_by_the_cli(noisy_log, kw, says):
     sim, _ = noisy_log
@@ -123,3 +127,18 @@ def test_identify_emps_inertia_within_5_percent(cli):
     want = json.loads(run_cli(cli, "identify", "--input", EMPS, "--time-col", "t", "--position-col", "qm",
                               "--input-col", "vir", "--input-model", "hold", "--gain", EMPS_GAIN, "--json").stdout)
     assert_same_numbers(m.to_dict(), want)
+
+
+def test_the_chosen_window_is_said(noisy_log):
+    sim, _ = noisy_log
+    args = (sim.t, sim.measured, sim.input)
+    auto = algobs.estimate(*args, a=A, b=B, window="auto")
+    assert auto.window > 0.1 and auto.ready[50:].all()
+    # Given back, the chosen window (growing from the same start-up) gives the same numbers.
+    again = algobs.estimate(*args, a=A, b=B, window=auto.window, startup=0.05)
+    np.testing.assert_array_equal(again.velocity, auto.velocity)
+    # two_sided without a window chooses one; with one given, it is used.
+    assert algobs.estimate(*args, a=A, b=B, two_sided=True).window == \
+        algobs.estimate(*args, a=A, b=B, two_sided=True, window="auto").window
+    assert algobs.estimate(*args, a=A, b=B, two_sided=True, window=0.2).window == 0.2
+    assert algobs.estimate(*args, a=A, b=B, estimator="algebraic").window is None

@@ -100,6 +100,11 @@ pub fn run(args: &EstimateArgs) -> Result<()> {
         two_sided::check(&options).map_err(anyhow::Error::msg)?;
     }
     let window = if auto_window_asked(args) {
+        // (The causal estimate grows from the start-up, --startup or 0.05 s; for --two-sided
+        // it gives the friction switch's first directions from then on.)
+        options.grow_from = options
+            .grow_from
+            .or(Some(algobs::AlgebraicConfig::DEFAULT_STARTUP));
         let w = choose_window(args, &data, prep, &name, &options)?;
         options.kind = EstimatorKind::FiniteMemory { window: w };
         Some(w)

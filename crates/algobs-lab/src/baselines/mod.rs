@@ -9,6 +9,9 @@
 //!   Numerical Algorithms 2009): a least-squares polynomial fit of degree `N` over a sliding
 //!   window with the Jacobi weight `u^kappa (1-u)^mu`, differentiated at the window's end
 //!   (causal, no delay). It uses no model: no input, no parameters.
+//! - [`LevantDifferentiator`]: Levant's robust exact differentiator (sliding modes, finite
+//!   time), any order, explicit or implicit Euler; no model, one parameter `L` (the Lipschitz
+//!   constant of the highest derivative), which `compare` tunes on the truth.
 //!
 //! The velocity estimators built into motor-controller firmware, each written from its
 //! firmware's source (named in its file), model-free, velocity only (they report acceleration 0):
@@ -19,12 +22,14 @@
 
 mod jacobi;
 mod kalman;
+mod levant;
 mod moteus;
 mod odrive;
 mod simplefoc;
 
 pub use jacobi::JacobiDifferentiator;
 pub use kalman::{rts_smooth, KalmanFilter};
+pub use levant::{Discretization, LevantDifferentiator};
 pub use moteus::MoteusPll;
 pub use odrive::OdrivePll;
 pub use simplefoc::SimpleFocVelocity;

@@ -26,9 +26,13 @@
 //! the truth. The tuning criterion is the geometric mean of the three phases' RMS errors (one
 //! setting for the whole log, each phase weighted alike whatever its scale); the "best per
 //! phase" row gives each phase's own best setting of the grid (a different setting per column,
-//! which no single run achieves: a lower bound for the estimator).
+//! which no single run achieves: a lower bound for the estimator). Levant's second-order
+//! differentiator (explicit and implicit Euler, [`crate::baselines::LevantDifferentiator`])
+//! has its `L` tuned the same way, on `L = 10^(k/4)` from 1 to 1e10.
 
-use crate::baselines::{MoteusPll, OdrivePll, SimpleFocVelocity};
+use crate::baselines::{
+    Discretization, LevantDifferentiator, MoteusPll, OdrivePll, SimpleFocVelocity,
+};
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, Role, Series};
 use crate::simulate::{RunSpec, Trajectory};
@@ -279,6 +283,10 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
             rms: phase_rms(&traj, &v),
         });
     }
+    for disc in [Discretization::Explicit, Discretization::Implicit] {
+        progress("firmware: Levant");
+        rows.push(levant_row(&traj, disc));
+    }
     for which in 0..3 {
         let name = GRIDS[which].0;
         progress(name);
@@ -334,6 +342,31 @@ pub fn run(mut progress: impl FnMut(&str)) -> Vec<FirmwareRow> {
         });
     }
     rows
+}
+
+/// Levant's second-order differentiator with `discretization`, its `L` tuned on the truth
+/// as the firmware estimators are (the least geometric mean of the phases' RMS over
+/// `L = 10^(k/4)`, 1 to 1e10).
+fn levant_row(traj: &Trajectory, discretization: Discretization) -> FirmwareRow {
+    let geo = |r: &[f64; 3]| r.iter().map(|x| x.ln()).sum::<f64>();
+    let (l, rms) = (0..=40)
+        .map(|k| {
+            let l = 10f64.powf(k as f64 / 4.0);
+            let mut d = LevantDifferentiator::new(2, l, discretization);
+            (l, phase_rms(traj, &run_estimator(&mut d, traj)))
+        })
+        .filter(|(_, r)| r.iter().all(|x| x.is_finite()))
+        .min_by(|a, b| geo(&a.1).total_cmp(&geo(&b.1)))
+        .expect("a finite L on the grid");
+    let label = match discretization {
+        Discretization::Explicit => "explicit",
+        Discretization::Implicit => "implicit",
+    };
+    FirmwareRow {
+        estimator: format!("Levant differentiator (2nd order, {label}), truth-tuned (geometric mean of the phases)"),
+        setting: format!("L {l:.3e}"),
+        rms,
+    }
 }
 
 /// The table as markdown.

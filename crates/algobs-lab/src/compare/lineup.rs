@@ -1,7 +1,7 @@
 //! The estimators compared, each as the user would configure it, and one row of errors.
 
 use super::Row;
-use crate::baselines::{JacobiDifferentiator, KalmanFilter};
+use crate::baselines::{Discretization, JacobiDifferentiator, KalmanFilter, LevantDifferentiator};
 use crate::metrics::error_stats;
 use crate::simulate::Trajectory;
 use algobs::{
@@ -101,4 +101,33 @@ pub(super) fn bound(p: MotorParams, window: Option<f64>, name: &str, noise: f64)
                 .ok()
         })
         .flatten()
+}
+
+/// Levant's second-order differentiator with `discretization`, its `L` tuned on the truth:
+/// the least velocity RMS from [`super::FROM`] on over `L = 10^(k/4)`, `k = 0 .. 40` (1 to
+/// 1e10), which no user without the truth could do. Its row (the `L` in the name) and
+/// estimates.
+pub(super) fn levant_tuned(
+    scenario: &str,
+    noise: f64,
+    traj: &Trajectory,
+    discretization: Discretization,
+) -> (Row, Vec<Estimate>) {
+    let samples = traj.samples();
+    let label = match discretization {
+        Discretization::Explicit => "explicit",
+        Discretization::Implicit => "implicit",
+    };
+    (0..=40)
+        .map(|k| {
+            let l = 10f64.powf(k as f64 / 4.0);
+            let mut d = LevantDifferentiator::new(2, l, discretization);
+            let est: Vec<Estimate> = samples.iter().map(|s| d.update(*s)).collect();
+            let name =
+                format!("Levant differentiator (2nd order, {label}; L = {l:.3e}, truth-tuned)");
+            (row(scenario, noise, &name, None, traj, &est, None), est)
+        })
+        .filter(|(r, _)| r.velocity_rms.is_finite())
+        .min_by(|a, b| a.0.velocity_rms.total_cmp(&b.0.velocity_rms))
+        .expect("a finite L on the grid")
 }

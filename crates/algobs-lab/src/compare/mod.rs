@@ -13,6 +13,11 @@
 //! velocity estimators of ODrive, moteus and SimpleFOC on a quantized 8 kHz log with a load step.
 //! [`offline`] is `--scenario offline`: `estimate --two-sided` against the Kalman smoother on
 //! the same model.
+//!
+//! Levant's differentiator (second order, explicit and implicit Euler) is in the open-loop
+//! scenarios with its `L` tuned on the truth ([`lineup::levant_tuned`]: the least velocity
+//! RMS over `L = 10^(k/4)`, 1 to 1e10); not in the closed loop, where tuning it would mean a
+//! closed-loop run per `L`.
 
 pub mod firmware;
 mod lineup;
@@ -21,12 +26,13 @@ mod table;
 
 pub use table::markdown;
 
+use crate::baselines::Discretization;
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, Role, Series};
 use crate::signal::Signal;
 use crate::simulate::{closed_loop, open_loop, RunSpec};
 use algobs::{Estimate, InputModel, MotorParams, PdConfig, PdController};
-use lineup::{bound, estimators, row};
+use lineup::{bound, estimators, levant_tuned, row};
 use serde::Serialize;
 
 /// One row of the comparison.
@@ -139,6 +145,9 @@ pub fn run(mut progress: impl FnMut(&str)) -> Comparison {
                         )],
                     ));
                 }
+            }
+            for disc in [Discretization::Explicit, Discretization::Implicit] {
+                rows.push(levant_tuned(name, noise, &traj, disc).0);
             }
             if noise == 1e-3 {
                 figures.push(

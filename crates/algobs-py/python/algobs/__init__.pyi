@@ -25,6 +25,7 @@ class EstimateResult:
     ready: npt.NDArray[np.bool_]
     restarted: npt.NDArray[np.bool_]
     warnings: List[str]
+    window: Optional[float]
     def __len__(self) -> int: ...
     def to_dict(self) -> Dict[str, np.ndarray]: ...
 
@@ -36,7 +37,7 @@ def estimate(
     a: float,
     b: float,
     estimator: EstimatorName = ...,
-    window: float = ...,
+    window: Union[float, str, None] = ...,
     mu: Optional[float] = ...,
     input_model: InputModelName = ...,
     direction_threshold: float = ...,

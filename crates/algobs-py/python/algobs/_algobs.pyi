@@ -28,7 +28,8 @@ class Prep(TypedDict):
 def estimate(
     t: F64, position: F64, input: F64, spec: Spec, prep: Prep, exact: bool, precision: str,
     detect_steps: bool, step_threshold: Optional[float], min_step: float, two_sided: bool,
-) -> Tuple[Tuple[F64, F64, F64, B, B], List[str]]: ...
+    auto_window: bool,
+) -> Tuple[Tuple[F64, F64, F64, B, B], List[str], Optional[float]]: ...
 def identify(
     t: F64, position: F64, input: F64, gain: Optional[float], mf_window: Optional[float], input_model_name: str,
     prep: Prep,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 import warnings
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Union
 
 import numpy as np
 
@@ -92,17 +92,20 @@ class EstimateResult:
         restarted: bool, the row is bad or the estimators restarted there (the CLI's
             ``restarted`` column under ``on_bad_sample="restart"``).
         warnings: list of the warnings raised (also issued as :class:`AlgobsWarning`).
+        window: the finite-memory window used (s; with ``window="auto"`` the one chosen),
+            None for the other estimators.
     """
 
-    __slots__ = ("velocity", "acceleration", "disturbance", "ready", "restarted", "warnings")
+    __slots__ = ("velocity", "acceleration", "disturbance", "ready", "restarted", "warnings", "window")
 
-    def __init__(self, velocity, acceleration, disturbance, ready, restarted, warnings=()):
+    def __init__(self, velocity, acceleration, disturbance, ready, restarted, warnings=(), window=None):
         self.velocity = velocity
         self.acceleration = acceleration
         self.disturbance = disturbance
         self.ready = ready
         self.restarted = restarted
         self.warnings = list(warnings)
+        self.window = window
 
     def __len__(self) -> int:
         return len(self.velocity)
@@ -131,15 +134,20 @@ _ESTIMATE_DOC_OPTIONS = """
         estimator: ``"finite-memory"`` (default; the sliding-window observer, exact on the
             rows' own time stamps, minimum variance), ``"algebraic"`` (the paper's observer),
             ``"backward-difference"`` (Simulink's Derivative block).
-        window: the finite-memory window in seconds (default 0.1); ``float("inf")`` is the
-            growing-window observer (all data since the last reversal).
+        window: the finite-memory window in seconds (default 0.1, and ``"auto"`` with
+            ``two_sided``); ``float("inf")`` is the growing-window observer (all data since
+            the last reversal); ``"auto"`` the window of least predicted velocity error on
+            this log (the CLI's ``--window auto``; the result's ``window`` says which), the
+            causal one growing from ``startup`` (default 0.05 s).
+        startup: the algebraic observer's start-up (s, default 0.05); for a finite window, the
+            span from which the finite-memory observer reports, its window growing into the
+            full one (default: the window itself).
         mu: Coulomb coefficient of the finite-memory observer's friction-switch model at
             reversals; ``None`` (default) leaves friction to the constant disturbance, as the
             CLI without ``--mu``.
         input_model: ``"smooth"`` (a sampled smooth input) or ``"hold"`` (row k's input was
             output at ``t[k]`` and held until ``t[k+1]``, as from a digital controller).
         direction_threshold: velocity below which the motor counts as at rest (with mu).
-        startup: start-up time of the algebraic observer (s, default 0.05).
         time_scale, position_scale, input_scale: the log's value times the scale is in the
             model's unit (e.g. time_scale=1e-3 for milliseconds).
         wrap: the position is a counter modulo this period (in the log's unit), unwrapped.
@@ -165,7 +173,7 @@ def estimate(
     a: float,
     b: float,
     estimator: str = "finite-memory",
-    window: float = 0.1,
+    window: Union[float, str, None] = None,
     mu: Optional[float] = None,
     input_model: str = "smooth",
     direction_threshold: float = 0.0,
@@ -204,11 +212,19 @@ def estimate(
     for the flag): a model out of range (``a=-1``), a NaN or infinite value, a time that does
     not increase, a gap, a wrap jump, a window too short for the step or longer than the log.
     """
+    fm = str(estimator).replace("_", "-") == "finite-memory"
+    if isinstance(window, str):
+        if window != "auto":
+            raise ValueError(f"window={window!r}: a number of seconds, float('inf') or \"auto\"")
+        auto = True
+    else:
+        auto = window is None and bool(two_sided) and fm
+    given = 0.1 if window is None or auto else window
     args = (
         _column(t, "t"),
         _column(position, "position"),
         _column(input, "input"),
-        _spec(a, b, estimator, window, mu, input_model, direction_threshold, startup),
+        _spec(a, b, estimator, given, mu, input_model, direction_threshold, startup),
         _prep(time_scale, position_scale, input_scale, wrap, max_gap, on_bad_sample),
         bool(exact),
         str(precision),
@@ -216,10 +232,12 @@ def estimate(
         _optional(step_threshold, "step_threshold"),
         _number(min_step, "min_step"),
         bool(two_sided),
+        auto,
     )
-    (v, acc, d, ready, restarted), warns = _algobs.estimate(*args)
+    (v, acc, d, ready, restarted), warns, chosen = _algobs.estimate(*args)
     _warn(warns)
-    return EstimateResult(v, acc, d, ready, restarted, warns)
+    used = chosen if chosen is not None else (float(given) if fm else None)
+    return EstimateResult(v, acc, d, ready, restarted, warns, used)
 
 
 estimate.__doc__ = (estimate.__doc__ or "") + _ESTIMATE_DOC_OPTIONS
