@@ -1,4 +1,4 @@
-"""The Python package's benchmark (issue 13's "Done when"): algobs.estimate on 1e6 samples of a
+"""The Python package's benchmark: algobs.estimate on 1e6 samples of a
 uniform log against scipy.signal.savgol_filter(y, 101, 2, deriv=1) in the same run, the ratio,
 the time on a jittered log, and PyNumDiff's fastest comparable method when it is installed.
 
@@ -89,7 +89,7 @@ def main():
     print(f"{'':<68} {'time (ms)':>10} {'samples/s':>10}")
     for name, s in {**rows, **pynumdiff_rows}.items():
         print(f"{name:<68} {1e3 * s:>10.2f} {n / s:>10.3g}")
-    print(f"savgol_filter / algobs.estimate: {sg / ours:.2f}x (the issue asks >= 3x)")
+    print(f"savgol_filter / algobs.estimate: {sg / ours:.2f}x")
     print(f"savgol_filter / algobs.estimate(exact=True): {sg / rows['algobs.estimate(exact=True) (per-sample path)']:.2f}x")
     if pynumdiff_rows:
         fastest = min(pynumdiff_rows, key=pynumdiff_rows.get)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`algobs estimate --two-sided` against PyNumDiff and scipy's Savitzky-Golay on noisy logs.
 
-Issue 16, Done-when bullet 1: the velocity RMS of `--two-sided` (t >= 0.3 s) is at most half
+The claim checked: the velocity RMS of `--two-sided` (t >= 0.3 s) is at most half
 of PyNumDiff's best truth-tuned method on the same logs:
 
   (a) the paper's open loop: A = 61.14, B = 15.14, mu = 2, V = 0.8 + phi(t) (the ERRATA Bezier

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # algobs estimate --two-sided against PyNumDiff (truth-tuned by its own optimizer) and
-# scipy.signal.savgol_filter on three noisy logs (issue 16, Done-when bullet 1); then the EMPS
+# scipy.signal.savgol_filter on three noisy logs; then the EMPS
 # force residual (bullet 3) with scripts/emps_force_residual.py.
 # A venv under target/ gets numpy, scipy, pynumdiff and cvxpy (for PyNumDiff's TV methods)
 # where missing. The tuning takes about two hours on 2 cores (cached in

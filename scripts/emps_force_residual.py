@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""EMPS: how well each model explains the raw measured force (issue 16, Done-when bullet 3).
+"""EMPS: how well each model explains the raw measured force.
 
-Protocol (the issue's): the residual `gtau*vir - (M a + Fv v + Fc sign(v) + F0)` at every
+Protocol: the residual `gtau*vir - (M a + Fv v + Fc sign(v) + F0)` at every
 sample from 1 s after the start to 1 s before the end, its relative 2-norm
 `||r|| / ||gtau*vir||`, the force raw (not filtered).
 
@@ -115,7 +115,7 @@ def estimate(exe, path, p, model, window=None, two_sided=False, extra=()):
 
 
 def estimate_identify(exe, path, model, extra=()):
-    """`estimate --identify` as the issue measured it (its own identification)."""
+    """`estimate --identify` (its own identification)."""
     args = ["estimate", "--input", path, "--time-col", "t", "--position-col", "qm",
             "--input-col", "vir", "--input-model", model, "--identify"] + list(extra)
     d = np.genfromtxt(io.StringIO(run(exe, args)), delimiter=",", names=True)
@@ -155,13 +155,15 @@ def main():
     force_prev = np.concatenate([[force[0]], force[:-1]])  # row k-1's force at row k
     rows = []
     v, a = estimate_identify(exe, path, "smooth")
-    rows.append(("causal `estimate --identify` (issue: 4.67 %)", "smooth", "0.1", v, a, phys,
+    rows.append(("causal `estimate --identify`", "smooth", "0.1", v, a, phys,
                  None))
     v, a = estimate_identify(exe, path, "hold")
-    rows.append(("causal `estimate --identify` (issue: 5.94 %)", "hold", "0.1", v, a, physh,
+    rows.append(("causal `estimate --identify`", "hold", "0.1", v, a, physh,
                  None))
     v, a = estimate_identify(exe, path, "smooth", ["--two-sided", "--window", "0.05"])
     rows.append(("`estimate --two-sided --identify`", "smooth", "0.05", v, a, phys, None))
+    v, a, _ = estimate(exe, path, phys, "smooth", None, two_sided=True)
+    rows.append(("`--two-sided`, no `--window` (auto)", "smooth", "auto", v, a, phys, None))
     for model, p in (("smooth", phys), ("hold", physh)):
         for win in WINDOWS:
             v, a, _ = estimate(exe, path, p, model, win, two_sided=True, extra=["--std"])

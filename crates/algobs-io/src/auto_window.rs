@@ -34,8 +34,10 @@
 //! Windows on a geometric grid, ratio `2^(1/4)`, from 20 nominal steps (at least 0.02 s
 //! when the log allows it) up to the log's span (at most [`MAX_AUTO_WINDOW`]); each is a
 //! full estimate of the log (the causal one twice: its factors, and the two-sided residuals),
-//! so `auto` costs about 25 to 45 estimates of the log. One window serves the whole log
-//! (the window does not vary along it).
+//! so `auto` costs about 25 to 45 estimates of the log, fewer where the search stops early:
+//! once four candidates in a row predict a larger error than the best so far (past a minimum
+//! the longer windows are dearer, `O(N T)` each for the two-sided form, and rarely better).
+//! One window serves the whole log (the window does not vary along it).
 
 use crate::pipeline::{Pipeline, PipelineError, Prep};
 use crate::read::Log;
@@ -119,8 +121,11 @@ pub fn choose(
     if grid.is_empty() {
         return Err(AutoError::TooShort { span, rows });
     }
-    let mut scored = Vec::with_capacity(grid.len());
+    let mut scored: Vec<(f64, f64)> = Vec::with_capacity(grid.len());
     for (i, &w) in grid.iter().enumerate() {
+        if worse_since_best(&scored) >= GIVE_UP {
+            break;
+        }
         let mut opts = *options;
         opts.kind = EstimatorKind::FiniteMemory { window: w };
         opts.bounds = false;
@@ -150,6 +155,20 @@ pub fn choose(
         predicted: best.1,
         candidates: scored,
     })
+}
+
+/// The search stops once this many candidates in a row are worse than the best so far.
+const GIVE_UP: usize = 4;
+
+/// How many of the latest candidates came after the best one (with a finite error).
+fn worse_since_best(scored: &[(f64, f64)]) -> usize {
+    let best = scored
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, e))| e.is_finite())
+        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+        .map(|(i, _)| i);
+    best.map_or(0, |i| scored.len() - 1 - i)
 }
 
 /// `E(T)` of the module docs: the root mean square of `factor_i residual_i` over the rows

@@ -96,3 +96,27 @@ fn a_wrong_model_takes_a_shorter_window() {
     assert!(choice.window < 0.5 * longest, "{}", choice.window);
     assert!(got < long, "{got} vs {long}");
 }
+
+#[test]
+fn the_search_stops_four_candidates_past_the_best() {
+    assert_eq!(worse_since_best(&[]), 0);
+    assert_eq!(worse_since_best(&[(1.0, 3.0), (2.0, 2.0), (3.0, 1.0)]), 0);
+    assert_eq!(
+        worse_since_best(&[(1.0, 1.0), (2.0, 2.0), (3.0, f64::NAN)]),
+        2
+    );
+    assert_eq!(worse_since_best(&[(1.0, f64::NAN), (2.0, f64::NAN)]), 0);
+    // A wrong model's choice (a minimum inside the grid) stops early.
+    let (log, _) = log(Drive::Sine);
+    let opts = options(61.14 * 1.2, 15.14 * 1.2);
+    let choice = choose(&log, Prep::default(), "test", &opts, true, &mut |_, _| {}).unwrap();
+    let i = choice
+        .candidates
+        .iter()
+        .position(|c| c.0 == choice.window)
+        .unwrap();
+    assert_eq!(
+        choice.candidates.len(),
+        (i + 1 + GIVE_UP).min(candidates(2.0, 2001).len())
+    );
+}

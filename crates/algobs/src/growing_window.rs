@@ -55,16 +55,17 @@
 //! sample, no allocation, `no_std`; sound over 30 minutes in the tests. Positions are taken
 //! relative to the first sample of the run.
 //!
-//! **Why about `x_0` and not about the latest state.** Until this version the start-up kept
-//! `R x_k = d` about the latest state, `R <- R F^-1`. That is the same least-squares problem in the
-//! coordinates `x_k = Phi_k x_0 + c_k`, i.e. `R_k = R Phi_k^-1`, and `Phi_k^-1 = F(-(t_k - t_0))`
+//! **Why about `x_0` and not about the latest state.** A start-up that kept `R x_k = d` about
+//! the latest state, `R <- R F^-1`, would solve the same least-squares problem in the
+//! coordinates `x_k = Phi_k x_0 + c_k`, i.e. `R_k = R Phi_k^-1`, but `Phi_k^-1 = F(-(t_k - t_0))`
 //! runs the stable motor backwards: its velocity and disturbance columns grow as
-//! `e^(B (t_k - t_0))` (and `/B`), so the old samples' rows became nearly proportional in those two
-//! columns and `cond(R)` grew as `e^(B t)`. Rounding of relative size `eps e^(B t)` then swamped
-//! the information the recent samples carry: on `A = 5e4, B = 900` at 10 kHz the velocity error
-//! (floor 2.2e-6 rad/s) was 3.2e-6 at `B startup = 30`, 2.4e-5 at 33, 1.2e-3 at 36, 7e-2 at 40,
-//! 0.68 rad/s (of 42) at 45, growing as `e^(B startup)`, and past `B startup = 709` the factor
-//! overflowed and no estimate ever came (the default start-up 0.05 s with `B = 1e6`). About `x_0`,
+//! `e^(B (t_k - t_0))` (and `/B`), so the early samples' rows become nearly proportional in those
+//! two columns and `cond(R)` grows as `e^(B t)`. Rounding of relative size `eps e^(B t)` then
+//! swamps the information the recent samples carry: measured on `A = 5e4, B = 900` at 10 kHz,
+//! the velocity error (floor 2.2e-6 rad/s) is 3.2e-6 at `B startup = 30`, 2.4e-5 at 33, 1.2e-3
+//! at 36, 7e-2 at 40, 0.68 rad/s (of 42) at 45, growing as `e^(B startup)`, and past
+//! `B startup = 709` the factor overflows and no estimate ever comes (the default start-up
+//! 0.05 s with `B = 1e6`). About `x_0`,
 //! `Phi_k = F(t_k - t_0)` runs the motor forwards and only shrinks what is uncertain: for `B >= 0`
 //! and `tau = t_k - t_0` its entries are `1`, `tau phi_1(B tau) <= min(tau, 1/B)`,
 //! `tau^2 phi_2(B tau) <= tau^2/2`, `e^(-B tau) <= 1` and `tau phi_1(B tau)` (`phi.rs`),
