@@ -21,9 +21,25 @@
 //! residual as the noise. Where the model holds, `r_i` stays at `sigma` and `E` falls with
 //! `T` (as `T^-3/2` for short windows), so the longest window that keeps its residual at the
 //! noise wins; where the model's error over longer windows lifts the residual faster than the
-//! factor falls, a shorter one wins. For the causal estimate `f_i` is the causal window's
-//! factor and `r_i` the two-sided window's residual at the same row and `T` (the same samples'
-//! fit, centred: it describes how well the model explains a span `T` there).
+//! factor falls, a shorter one wins.
+//!
+//! ## The causal window
+//! The causal estimate has errors of its own that no residual shows: the friction switch's
+//! direction comes from the previous estimate (a sample late at each reversal, an error that
+//! stays in the window for `T`), and at a window's end the model's input detail weighs most.
+//! So the causal window is chosen against the two-sided estimate at its own chosen window
+//! `T_2`, `v2_i`, a reference several times more accurate (centred: a quarter of the standard
+//! deviation for the same span, its directions refined, its reversals placed inside their
+//! steps):
+//!
+//! ```text
+//! E_c(T)^2 = mean_i (v_i(T) - v2_i)^2        (over the rows where both exist)
+//! ```
+//!
+//! For errors `e_c` of the causal and `e_2` of the reference, `E[(e_c - e_2)^2] = E[e_c^2] +
+//! E[e_2^2] - 2 E[e_c e_2]`, within `(1 +- sqrt(E[e_2^2]/E[e_c^2]))^2` of the causal mean
+//! square error, noise and bias alike; only what both share (a wrong model over both spans)
+//! is not seen, and that lifts the two-sided residual above.
 //!
 //! What this does not see: a misfit smaller than the noise that still moves the velocity
 //! (its effect on the velocity can be up to `sqrt(n)` times its share in the residual): the
@@ -33,8 +49,9 @@
 //! ## The candidates
 //! Windows on a geometric grid, ratio `2^(1/4)`, from 20 nominal steps (at least 0.02 s
 //! when the log allows it) up to the log's span (at most [`MAX_AUTO_WINDOW`]); each is a
-//! full estimate of the log (the causal one twice: its factors, and the two-sided residuals),
-//! so `auto` costs about 25 to 45 estimates of the log, fewer where the search stops early:
+//! full estimate of the log
+//! so `auto` costs about 25 to 45 estimates of the log (the causal choice: the two-sided
+//! search, then one causal run per candidate), fewer where the search stops early:
 //! once four candidates in a row predict a larger error than the best so far (past a minimum
 //! the longer windows are dearer, `O(N T)` each for the two-sided form, and rarely better).
 //! One window serves the whole log (the window does not vary along it).
@@ -56,7 +73,7 @@ const RATIO: f64 = 1.189_207_115_002_721; // 2^(1/4)
 pub struct WindowChoice {
     /// The chosen window (s).
     pub window: f64,
-    /// Its predicted velocity error `E(T)` (the position's unit per second).
+    /// Its predicted velocity error, `E(T)` or `E_c(T)` (the position's unit per second).
     pub predicted: f64,
     /// Every candidate: its window (s) and predicted error (NaN: no estimate at all).
     pub candidates: Vec<(f64, f64)>,
@@ -121,40 +138,98 @@ pub fn choose(
     if grid.is_empty() {
         return Err(AutoError::TooShort { span, rows });
     }
+    // The two-sided search, and its estimate at its choice (the causal search's reference).
+    let mut reference: Vec<Option<f64>> = Vec::new();
+    let two = search(
+        &grid,
+        progress,
+        |w| {
+            let opts = with_window(options, w);
+            let (mut outputs, _) = Pipeline::new(opts, prep, name).run_log(log)?;
+            let centred = two_sided::apply(&mut outputs, &opts)?;
+            let factors: Vec<Option<f64>> = centred
+                .iter()
+                .map(|e| e.map(|e| e.velocity_factor))
+                .collect();
+            Ok((predicted_error(&factors, &centred), centred))
+        },
+        |centred| {
+            reference = centred.iter().map(|e| e.map(|e| e.velocity)).collect();
+        },
+    )?;
+    if two_sided {
+        return Ok(two);
+    }
+    search(
+        &grid,
+        progress,
+        |w| {
+            let (outputs, _) = Pipeline::new(with_window(options, w), prep, name).run_log(log)?;
+            let causal: Vec<Option<f64>> = outputs
+                .iter()
+                .map(|o| o.estimate.ready.then_some(o.estimate.velocity))
+                .collect();
+            Ok((rms_difference(&causal, &reference), ()))
+        },
+        |_| {},
+    )
+}
+
+/// `options` with the finite-memory window `w`.
+fn with_window(options: &EstimateOptions, w: f64) -> EstimateOptions {
+    let mut opts = *options;
+    opts.kind = EstimatorKind::FiniteMemory { window: w };
+    opts.bounds = false;
+    opts
+}
+
+/// Score the candidates in order (`score`: the predicted error and what the best one's run
+/// left, given to `keep` for the chosen one), stopping [`GIVE_UP`] past the best.
+fn search<T>(
+    grid: &[f64],
+    progress: &mut dyn FnMut(usize, usize),
+    mut score: impl FnMut(f64) -> Result<(f64, T), AutoError>,
+    keep: impl FnOnce(&T),
+) -> Result<WindowChoice, AutoError> {
     let mut scored: Vec<(f64, f64)> = Vec::with_capacity(grid.len());
+    let mut best: Option<(f64, f64, T)> = None;
     for (i, &w) in grid.iter().enumerate() {
         if worse_since_best(&scored) >= GIVE_UP {
             break;
         }
-        let mut opts = *options;
-        opts.kind = EstimatorKind::FiniteMemory { window: w };
-        opts.bounds = false;
-        let (mut outputs, _) = Pipeline::new(opts, prep, name).run_log(log)?;
-        let centred = two_sided::apply(&mut outputs, &opts)?;
-        let factors: Vec<Option<f64>> = if two_sided {
-            centred
-                .iter()
-                .map(|e| e.map(|e| e.velocity_factor))
-                .collect()
-        } else {
-            opts.bounds = true;
-            let (causal, _) = Pipeline::new(opts, prep, name).run_log(log)?;
-            causal.iter().map(|o| o.velocity_factor).collect()
-        };
-        scored.push((w, predicted_error(&factors, &centred)));
+        let (e, run) = score(w)?;
+        scored.push((w, e));
+        if e.is_finite() && best.as_ref().is_none_or(|b| e < b.1) {
+            best = Some((w, e, run));
+        }
         progress(i + 1, grid.len());
     }
-    let best = scored
-        .iter()
-        .filter(|(_, e)| e.is_finite())
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .copied()
-        .ok_or(AutoError::NoEstimate)?;
+    let (window, predicted, run) = best.ok_or(AutoError::NoEstimate)?;
+    keep(&run);
     Ok(WindowChoice {
-        window: best.0,
-        predicted: best.1,
+        window,
+        predicted,
         candidates: scored,
     })
+}
+
+/// The root mean square of `a_i - b_i` over the rows that have both (NaN where none has).
+pub fn rms_difference(a: &[Option<f64>], b: &[Option<f64>]) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (x, y) in a.iter().zip(b) {
+        if let (Some(x), Some(y)) = (x, y) {
+            let d = x - y;
+            if d.is_finite() {
+                sum += d * d;
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        (sum / n as f64).sqrt()
+    }
 }
 
 /// The search stops once this many candidates in a row are worse than the best so far.

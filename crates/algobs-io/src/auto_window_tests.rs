@@ -120,3 +120,40 @@ fn the_search_stops_four_candidates_past_the_best() {
         (i + 1 + GIVE_UP).min(candidates(2.0, 2001).len())
     );
 }
+
+/// The causal choice (against the two-sided reference), on the reversals of a sine input
+/// with the friction switch: within 1.2 times the truth's best causal window on the grid,
+/// growing from the same start-up, every row from 0.3 s estimated.
+#[test]
+fn the_causal_window_is_near_the_truths_best() {
+    let (log, truth) = log(Drive::Sine);
+    let mut opts = options(61.14, 15.14);
+    opts.coulomb = 2.0;
+    opts.grow_from = Some(0.05);
+    let causal_rms = |w: f64| {
+        let (out, _) = Pipeline::new(with_window(&opts, w), Prep::default(), "test")
+            .run_log(&log)
+            .unwrap();
+        let e: Vec<f64> = out
+            .iter()
+            .zip(&truth)
+            .skip(300)
+            .map(|(o, v)| {
+                assert!(o.estimate.ready);
+                o.estimate.velocity - v
+            })
+            .collect();
+        (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
+    };
+    let choice = choose(&log, Prep::default(), "test", &opts, false, &mut |_, _| {}).unwrap();
+    let best = candidates(2.0, 2001)
+        .into_iter()
+        .map(causal_rms)
+        .fold(f64::INFINITY, f64::min);
+    let got = causal_rms(choice.window);
+    eprintln!(
+        "causal: chosen {} s: {got:.3e}, best on the grid {best:.3e}",
+        choice.window
+    );
+    assert!(got <= 1.2 * best, "{got} vs {best}");
+}
