@@ -48,7 +48,12 @@
 //!
 //! ## The candidates
 //! Windows on a geometric grid, ratio `2^(1/4)`, from 20 nominal steps (at least 0.02 s
-//! when the log allows it) up to the log's span (at most [`MAX_AUTO_WINDOW`]); each is a
+//! when the log allows it) up to the log's span (at most [`MAX_AUTO_WINDOW`] and
+//! [`MAX_AUTO_STEPS`] steps, and at most [`BUDGET`] samples summed over a two-sided pass
+//! over the whole log: the two-sided estimate re-sums each row's window, `O(N T)`, so a
+//! longer log gets shorter candidates, 0.42 s at 1 kHz for 600000 rows; `--window` gives any
+//! other); a log of more than [`EXCERPT_ROWS`] rows is judged on its middle ones (a minute at
+//! 1 kHz; the whole log then runs once at the window chosen). Each is a
 //! full estimate of the log
 //! so `auto` costs about 25 to 45 estimates of the log (the causal choice: the two-sided
 //! search, then one causal run per candidate), fewer where the search stops early:
@@ -62,8 +67,15 @@ use crate::run::{EstimateOptions, EstimatorKind};
 use crate::two_sided;
 use algobs::ParamError;
 
-/// The longest window `auto` tries (s).
+/// The longest window `auto` tries (s), and in steps of the log.
 pub const MAX_AUTO_WINDOW: f64 = 10.0;
+/// See [`MAX_AUTO_WINDOW`].
+pub const MAX_AUTO_STEPS: f64 = 8192.0;
+/// The most rows the search runs on: a longer log is judged on its middle ones.
+pub const EXCERPT_ROWS: usize = 60_000;
+/// The most samples, summed over the rows' windows, that `auto` lets one two-sided pass over
+/// the whole log re-sum (a pass costs about 20 ns a sample each way: some 10 s per pass).
+pub const BUDGET: f64 = 2.5e8;
 
 /// The grid's ratio between neighbouring windows.
 const RATIO: f64 = 1.189_207_115_002_721; // 2^(1/4)
@@ -101,13 +113,29 @@ pub enum AutoError {
     Params(#[from] ParamError),
 }
 
+/// The rows of a longer log that the search looks at: its middle [`EXCERPT_ROWS`].
+pub fn excerpt(rows: usize) -> Option<std::ops::Range<usize>> {
+    (rows > EXCERPT_ROWS).then(|| {
+        let start = (rows - EXCERPT_ROWS) / 2;
+        start..start + EXCERPT_ROWS
+    })
+}
+
 /// The candidate windows for a log of `span` seconds and `rows` rows (see the module docs).
 pub fn candidates(span: f64, rows: usize) -> Vec<f64> {
+    candidates_within(span, rows, rows)
+}
+
+/// [`candidates`] for a search on `rows` rows of a log of `full_rows` rows: at most
+/// [`BUDGET`]` / full_rows` steps (the two-sided pass over the whole log re-sums each row's
+/// window).
+pub fn candidates_within(span: f64, rows: usize, full_rows: usize) -> Vec<f64> {
     if span.is_nan() || span <= 0.0 || rows < 21 {
         return Vec::new();
     }
     let step = span / (rows - 1) as f64;
-    let top = span.min(MAX_AUTO_WINDOW);
+    let steps = MAX_AUTO_STEPS.min(BUDGET / full_rows.max(1) as f64);
+    let top = span.min(MAX_AUTO_WINDOW).min(steps * step);
     let mut w = (20.0 * step).max(0.02f64.min(top));
     let mut out = Vec::new();
     while w <= top * (1.0 + 1e-9) {
@@ -128,13 +156,24 @@ pub fn choose(
     two_sided: bool,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<WindowChoice, AutoError> {
+    // A long log is judged on its middle rows, with windows whose two-sided pass over all
+    // of it stays within the budget.
+    let full_rows = log.len();
+    let part;
+    let log = match excerpt(log.len()) {
+        Some(r) => {
+            part = log.slice(r);
+            &part
+        }
+        None => log,
+    };
     let rows = log.len();
     let span = if rows > 1 {
         log.stamp(rows - 1).since(&log.stamp(0)) * prep.time_scale.unwrap_or(1.0)
     } else {
         0.0
     };
-    let grid = candidates(span, rows);
+    let grid = candidates_within(span, rows, full_rows);
     if grid.is_empty() {
         return Err(AutoError::TooShort { span, rows });
     }

@@ -51,6 +51,16 @@ fn the_grid_spans_twenty_steps_to_the_log() {
     assert!((candidates(10.0, 1001)[0] - 0.2).abs() < 1e-12);
     assert!(candidates(1.0, 20).is_empty());
     assert!(candidates(100.0, 100_001).last().unwrap() <= &MAX_AUTO_WINDOW);
+    // At 10 kHz at most 8192 steps.
+    assert!(*candidates(100.0, 1_000_001).last().unwrap() <= 0.8192 + 1e-12);
+    // A long log: windows within the budget of its whole two-sided pass, and its middle rows.
+    let top = *candidates_within(600.0, 60_000, 600_001).last().unwrap();
+    assert!(
+        top <= BUDGET / 600_001.0 * 0.01 && top > 0.8 * BUDGET / 600_001.0 * 0.01,
+        "{top}"
+    );
+    assert_eq!(excerpt(EXCERPT_ROWS), None);
+    assert_eq!(excerpt(EXCERPT_ROWS + 10), Some(5..EXCERPT_ROWS + 5));
 }
 
 /// With the right model the residual stays at the noise and the longest windows win; the
