@@ -234,7 +234,8 @@ fn choose_window(
         choice.candidates[0].0,
         choice.candidates.last().map_or(0.0, |c| c.0),
     );
-    // (The window in full: `--window` with it gives the same estimates.)
+    // (The window in full: `--window` with it, and `--startup` with the start-up, gives the
+    // same estimates.)
     eprintln!(
         "window auto: {} s, {} (predicted velocity error {:.3e} in the position's unit per s; {} candidates, {:.3} to {:.3} s)",
         number(choice.window),
