@@ -133,7 +133,17 @@ def test_the_chosen_window_is_said(noisy_log):
     sim, _ = noisy_log
     args = (sim.t, sim.measured, sim.input)
     auto = algobs.estimate(*args, a=A, b=B, window="auto")
-    assert auto.window > 0.1 and auto.ready[50:].all()
+    assert auto.ready[50:].all()
+    # Near the truth's best of a few fixed windows growing from the same start-up (reversals
+    # without mu: the friction's switch is left to the window).
+    late = sim.t >= 0.3
+
+    def rms(r):
+        return float(np.sqrt(np.mean((r.velocity[late] - sim.omega[late]) ** 2)))
+
+    best = min(rms(algobs.estimate(*args, a=A, b=B, window=w, startup=0.05))
+               for w in (0.02, 0.05, 0.1, 0.2, 0.4, 0.8))
+    assert rms(auto) <= 1.2 * best, (auto.window, rms(auto), best)
     # Given back, the chosen window (growing from the same start-up) gives the same numbers.
     again = algobs.estimate(*args, a=A, b=B, window=auto.window, startup=0.05)
     np.testing.assert_array_equal(again.velocity, auto.velocity)
