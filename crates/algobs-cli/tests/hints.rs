@@ -170,3 +170,34 @@ fn stream_without_a_model_points_to_what_it_has() {
     );
     assert!(err.contains("algobs identify"), "{err}");
 }
+
+#[test]
+fn a_switching_input_read_as_smooth_names_the_held_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("steps.csv");
+    let o = run(&[
+        "simulate",
+        "--signal",
+        "steps",
+        "--duration",
+        "5",
+        "--output",
+        p.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let log = std::fs::read(&p).unwrap();
+    let args = ["--a", "61.14", "--b", "15.14"];
+    for (extra, says) in [(&[][..], true), (&["--input-model", "hold"][..], false)] {
+        let e = estimate(&p, extra);
+        let s = run_stdin(&[&["stream"][..], &args, extra].concat(), &log);
+        for o in [&e, &s] {
+            let err = err_of(o);
+            assert!(o.status.success(), "{err}");
+            assert_eq!(
+                err.contains("--input-model hold models it exactly"),
+                says,
+                "{extra:?}: {err}"
+            );
+        }
+    }
+}

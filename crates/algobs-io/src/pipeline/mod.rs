@@ -26,6 +26,7 @@ pub mod check;
 pub mod columns;
 pub mod file;
 mod prep;
+mod switching;
 mod text;
 
 pub use self::prep::*;
@@ -84,6 +85,9 @@ pub struct Pipeline {
     /// The check of the given model against the log's first seconds, and its verdict.
     check: Option<check::ModelCheck>,
     mismatch: Option<check::Mismatch>,
+    /// The switching-input heuristic (smooth input model only) and its warning.
+    switching: Option<switching::SwitchingInput>,
+    switching_warning: Option<String>,
 }
 
 impl Pipeline {
@@ -103,6 +107,9 @@ impl Pipeline {
             missing: Missing::default(),
             check: None,
             mismatch: None,
+            switching: (options.input_model == InputModel::Smooth)
+                .then(switching::SwitchingInput::default),
+            switching_warning: None,
         }
     }
 
@@ -235,7 +242,9 @@ impl Pipeline {
 
     /// Warnings raised since the last call.
     pub fn take_warnings(&mut self) -> Vec<String> {
-        self.pre.take_warnings()
+        let mut w = self.pre.take_warnings();
+        w.extend(self.switching_warning.take());
+        w
     }
 
     /// The counts of missing estimates so far.
@@ -344,6 +353,11 @@ impl Pipeline {
             InputModel::ZeroOrderHold => self.prev_input.unwrap_or(p.input),
         };
         self.prev_input = (!p.bad).then_some(p.input);
+        if let (Some(sw), false) = (self.switching.as_mut(), p.bad) {
+            if let Some(w) = sw.push(p.input, &self.pre.source_name) {
+                self.switching_warning = Some(w);
+            }
+        }
         let mut e = Estimate::NOT_READY;
         let mut given = None;
         let mut velocity_factor = None;
