@@ -254,16 +254,15 @@ fn search<T>(
 
 /// The root mean square of `a_i - b_i` over the rows that have both (NaN where none has).
 pub fn rms_difference(a: &[Option<f64>], b: &[Option<f64>]) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (x, y) in a.iter().zip(b) {
-        if let (Some(x), Some(y)) = (x, y) {
-            let d = x - y;
-            if d.is_finite() {
-                sum += d * d;
-                n += 1;
-            }
-        }
-    }
+    rms(a.iter().zip(b).map(|(x, y)| Some((*x)? - (*y)?)))
+}
+
+/// The root mean square of the finite values among `xs` (NaN where there are none).
+fn rms(xs: impl Iterator<Item = Option<f64>>) -> f64 {
+    let (sum, n) = xs
+        .flatten()
+        .filter(|x| x.is_finite())
+        .fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
     if n == 0 {
         f64::NAN
     } else {
@@ -291,21 +290,10 @@ pub fn predicted_error(
     factors: &[Option<f64>],
     centred: &[Option<algobs::finite_memory::TwoSidedEstimate>],
 ) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (f, e) in factors.iter().zip(centred) {
-        if let (Some(f), Some(e)) = (f, e) {
-            let s = f * e.residual;
-            if s.is_finite() {
-                sum += s * s;
-                n += 1;
-            }
-        }
-    }
-    if n == 0 {
-        f64::NAN
-    } else {
-        (sum / n as f64).sqrt()
-    }
+    rms(factors
+        .iter()
+        .zip(centred)
+        .map(|(f, e)| Some((*f)? * (*e)?.residual)))
 }
 
 #[cfg(test)]

@@ -109,27 +109,11 @@ pub(super) fn corrected(m: u64, k: usize) -> (f64, bool) {
     checked(m, k)
 }
 
-/// `m / 10^k` correctly rounded for `2^53 < m` and `k <= 22`: `m / 5^k` in integers, to 64
-/// bits and more and a remainder, rounded to 53 bits, times `2^-k` (the reference of the
-/// tests; [`checked`] is the same with its verdict).
+/// `m / 10^k` correctly rounded for `2^53 < m` and `k <= 22`: [`checked`]'s value without its
+/// verdict (what the tests compare with Rust's own parser).
 #[cfg(test)]
 pub(super) fn divided(m: u64, k: usize) -> f64 {
-    let d = u128::from(POW5[k]);
-    // `m 2^s / d` is in `(2^62, 2^64)`: a quotient of one `u64` (one hardware division).
-    let s = m.leading_zeros() + 127 - d.leading_zeros();
-    let n = u128::from(m) << s;
-    // (One division: the remainder from it.)
-    let q = n / d;
-    let r = n - q * d;
-    let shift = 128 - q.leading_zeros() - 53;
-    let mut mantissa = (q >> shift) as u64;
-    let (rest, half) = (q & ((1 << shift) - 1), 1u128 << (shift - 1));
-    if rest > half || (rest == half && (r != 0 || mantissa & 1 == 1)) {
-        // (2^53 at most: exact.)
-        mantissa += 1;
-    }
-    let e2 = shift as i32 - s as i32 - k as i32;
-    mantissa as f64 * f64::from_bits(((1023 + e2) as u64) << 52)
+    checked(m, k).0
 }
 
 /// `10^k` for `k` up to 19.
